@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(stepguard VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(STEPGUARD_WERROR "Treat warnings as errors" ON)
+option(STEPGUARD_BUILD_TESTS "Build the tests" ON)
+set(STEPGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
+
+# Warnings as errors on every target of the project (not on third-party headers,
+# which come in as SYSTEM includes from Debian's packages).
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+                    -Wcast-align -Wunused -Woverloaded-virtual -Wconversion -Wsign-conversion
+                    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+if(STEPGUARD_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(STEPGUARD_SANITIZE)
+  add_compile_options(-fsanitize=${STEPGUARD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${STEPGUARD_SANITIZE})
+endif()
+
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_path(READERWRITERQUEUE_INCLUDE_DIR readerwriterqueue/readerwriterqueue.h REQUIRED)
+
+# Headers are included by their path from the repository root:
+# #include "pipeline/dropoff_classifier.h".
+include_directories(${PROJECT_SOURCE_DIR})
+
+add_subdirectory(pipeline)
+add_subdirectory(drivers)
+add_subdirectory(alerts)
+add_subdirectory(config)
+add_subdirectory(daemon)
+add_subdirectory(tools/scenegen)
+
+if(STEPGUARD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "alerts/arbiter_params.h"
+#include "drivers/recording_params.h"
+#include "pipeline/dropoff_params.h"
+#include "pipeline/matcher_params.h"
+#include "pipeline/mount.h"
+#include "pipeline/rectifier_params.h"
+#include "pipeline/runtime_params.h"
+
+namespace stepguard {
+
+// Severity of a log line; journald priorities follow syslog's.
+enum class LogLevel : std::uint8_t { kDebug, kInfo, kWarning, kError };
+
+// Where frames come from. Only recordings exist so far; live cameras are their own issue.
+enum class SourceType : std::uint8_t { kReplay };
+
+// The frame source of `stepguard run`.
+struct SourceParams {
+  SourceType type = SourceType::kReplay;
+  std::string path;              // recording folder (EuRoC layout, holding mav0/)
+  std::string calibration_file;  // stereo calibration YAML; empty = the recording's sensor.yaml
+  bool realtime = true;          // replay paced by the recorded timestamps
+  bool loop = false;             // start the recording again at its end
+};
+
+// Logging.
+struct LogParams {
+  LogLevel level = LogLevel::kInfo;
+};
+
+// The whole configuration of the service: one YAML file, every key declared once in
+// config/parameters.cpp.
+struct Config {
+  SourceParams source;
+  RecordingParams recording;
+  Mount mount;
+  RectifierParams rectifier;
+  MatcherParams matcher;
+  DropOffParams dropoff;
+  ArbiterParams arbiter;
+  RuntimeParams runtime;
+  LogParams log;
+};
+
+}  // namespace stepguard

@@ -1,0 +1,8 @@
+# daemon/: main(), the command line, wiring of stages from config, logging.
+add_library(stepguard_daemon STATIC
+  placeholder.cpp
+)
+target_link_libraries(stepguard_daemon PUBLIC stepguard_config stepguard_drivers stepguard_alerts
+                                              stepguard_pipeline CLI11::CLI11 PkgConfig::SYSTEMD)
+add_executable(stepguard main.cpp)
+target_link_libraries(stepguard PRIVATE stepguard_daemon)

@@ -1,0 +1,26 @@
+#pragma once
+
+namespace stepguard {
+
+// Parameters of the seed drop-off classifier (descending-stairs-low-power-stereo.txt,
+// Algorithms 1 and 2). The paper splits the image into upper and lower halves; at its
+// mount those halves are the floor from 1.00 m to 1.69 m and from 0.62 m to 1.00 m. Here
+// the bands are given in metres of floor distance, so a different mount keeps the same
+// meaning for the user, and the image rows of each band follow from the mount.
+//
+// The ground thresholds T_Gu and T_Gl are heights below the camera's horizontal plane;
+// they are configured as a margin below the floor (T_G = camera height + margin) so that
+// a new mount height does not silently move them.
+struct DropOffParams {
+  double danger_distance_m = 1.00;   // floor nearer than this is the lower band
+  double warning_distance_m = 1.69;  // floor from danger_distance_m to this is the upper band
+  double t_gl_margin_m = 0.04;       // T_Gl - camera height
+  double t_gu_margin_m = 0.04;       // T_Gu - camera height
+  double t_rl = 0.02;                // T_Rl: below-ground share raising the lower band
+  double t_ru = 0.02;                // T_Ru: same for the upper band
+  double min_valid_share = 0.30;     // less valid depth than this in a band: unknown
+  double histogram_bin_m = 0.01;     // bin width of Algorithm 1's height histogram
+  double edge_row_share = 0.25;      // a row whose below-ground share reaches this is past the edge
+};
+
+}  // namespace stepguard

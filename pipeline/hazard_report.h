@@ -1,0 +1,38 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+namespace stepguard {
+
+// The seed classifier's three classes (Algorithm 2), plus unknown for a frame whose
+// depth is too sparse to tell: such a frame must never read as a safe floor.
+enum class DropOffState : std::uint8_t { kUnknown, kSafe, kWarning, kDanger };
+
+// Which third of the image a hazard lies in, seen from the user.
+enum class Side : std::uint8_t { kNone, kLeft, kCentre, kRight };
+
+std::string_view to_string(DropOffState state);
+std::string_view to_string(Side side);
+
+// The drop-off part of a frame's hazard report.
+struct DropOffResult {
+  DropOffState state = DropOffState::kUnknown;
+  double distance_m = -1.0;  // floor distance to the nearest drop edge seen, -1 when none
+  Side side = Side::kNone;
+  double lower_ratio = 0.0;  // share of valid lower-band pixels below T_Gl (Algorithm 1, R)
+  double upper_ratio = 0.0;  // same for the upper band and T_Gu
+  double lower_valid_share = 0.0;  // share of lower-band pixels with valid depth
+  double upper_valid_share = 0.0;
+};
+
+// Everything the perception stages say about one frame.
+struct HazardReport {
+  std::uint64_t frame_index = 0;
+  std::int64_t t_ns = 0;          // capture timestamp of the frame (sensor clock)
+  std::int64_t t_mono_ns = 0;     // CLOCK_MONOTONIC when the frame entered the pipeline
+  DropOffResult dropoff;
+  double valid_depth_share = 0.0;  // share of the classified view with valid depth
+};
+
+}  // namespace stepguard

@@ -1,0 +1,12 @@
+#pragma once
+
+namespace stepguard {
+
+// How the stage threads are joined. A realtime pipeline prefers the newest frame: when a
+// stage falls behind, older frames are dropped and counted. Offline replay as fast as
+// possible instead waits for the slower stage, so that every frame is scored.
+struct RuntimeParams {
+  int queue_capacity = 2;  // frames waiting between two stages (the pool holds two more)
+};
+
+}  // namespace stepguard

@@ -1,0 +1,24 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace stepguard {
+
+// One camera of OpenCV's pinhole model: K and the radial-tangential distortion
+// (k1, k2, p1, p2, k3), at the resolution the images were recorded at.
+struct CameraModel {
+  cv::Matx33d K = cv::Matx33d::eye();
+  cv::Vec<double, 5> D = cv::Vec<double, 5>::all(0.0);
+};
+
+// A calibrated stereo pair in OpenCV's convention: a point X0 in the left (cam0) frame is
+// X1 = R * X0 + T in the right (cam1) frame, T in metres.
+struct StereoCalibration {
+  CameraModel left;
+  CameraModel right;
+  cv::Matx33d R = cv::Matx33d::eye();
+  cv::Vec3d T = cv::Vec3d(-0.12, 0.0, 0.0);
+  cv::Size image_size;
+};
+
+}  // namespace stepguard
