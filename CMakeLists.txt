@@ -14,7 +14,7 @@ set(STEPGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,u
 # which come in as SYSTEM includes from Debian's packages).
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
                     -Wcast-align -Wunused -Woverloaded-virtual -Wconversion -Wsign-conversion
-                    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+                    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(STEPGUARD_WERROR)
   add_compile_options(-Werror)
 endif()

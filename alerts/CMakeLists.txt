@@ -1,5 +1,5 @@
 # alerts/: the arbiter (what to tell the user, when) and the cue vocabulary.
 add_library(stepguard_alerts STATIC
-  placeholder.cpp
+  arbiter.cpp
 )
 target_link_libraries(stepguard_alerts PUBLIC stepguard_pipeline)

@@ -6,10 +6,10 @@ namespace stepguard {
 // when k of the last n frames call for it, and held at least hold_s after it was last
 // confirmed, so one noisy frame neither raises nor clears a danger.
 struct ArbiterParams {
-  int confirm_k = 3;              // frames of the window that must agree to raise a cue
-  int confirm_n = 5;              // length of the confirmation window, frames
-  double hold_s = 0.6;            // minimum time a cue stays on after its last confirmation
-  double fault_after_s = 1.0;     // unknown depth for this long becomes a "cannot see" fault
+  int confirm_k = 3;           // frames of the window that must agree to raise a cue
+  int confirm_n = 5;           // length of the confirmation window, frames
+  double hold_s = 0.6;         // minimum time a cue stays on after its last confirmation
+  double fault_after_s = 1.0;  // unknown depth for this long becomes a "cannot see" fault
 };
 
 }  // namespace stepguard

@@ -1,6 +1,9 @@
 # daemon/: main(), the command line, wiring of stages from config, logging.
 add_library(stepguard_daemon STATIC
-  placeholder.cpp
+  alert_stage.cpp
+  bench.cpp
+  logger.cpp
+  service.cpp
 )
 target_link_libraries(stepguard_daemon PUBLIC stepguard_config stepguard_drivers stepguard_alerts
                                               stepguard_pipeline CLI11::CLI11 PkgConfig::SYSTEMD)

@@ -1,1 +1,209 @@
-int main() { return 0; }
+// stepguard: one binary, several verbs, one library underneath.
+
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "config/config_error.h"
+#include "config/config_loader.h"
+#include "config/config_render.h"
+#include "daemon/bench.h"
+#include "daemon/logger.h"
+#include "daemon/service.h"
+
+namespace stepguard {
+namespace {
+
+constexpr const char* kDefaultConfig = "/etc/stepguard/stepguard.yaml";
+
+// Options every pipeline verb shares.
+struct CommonOptions {
+  std::string config_file;
+  std::vector<std::string> overrides;
+  std::string log_level;
+};
+
+void add_common(CLI::App& verb, CommonOptions& common, bool config_required_default) {
+  verb.add_option("-c,--config", common.config_file,
+                  config_required_default
+                      ? "configuration file (default " + std::string(kDefaultConfig) + ")"
+                      : "configuration file (default: built-in defaults)");
+  verb.add_option("--set", common.overrides,
+                  "override one parameter, e.g. --set mount.tilt_deg=35 (repeatable)");
+  verb.add_option("--log-level", common.log_level, "debug, info, warning or error")
+      ->check(CLI::IsMember({"debug", "info", "warning", "error"}));
+}
+
+Config load(const CommonOptions& common, bool use_default_file) {
+  Config config;
+  if (!common.config_file.empty()) {
+    config = load_config_file(common.config_file);
+  } else if (use_default_file) {
+    config = load_config_file(kDefaultConfig);
+  }
+  apply_overrides(config, common.overrides);
+  if (!common.log_level.empty()) {
+    apply_override(config, "log.level=" + common.log_level);
+  }
+  validate(config, "command line");
+  return config;
+}
+
+int main_with_exceptions(int argc, char** argv) {
+  CLI::App app{"stepguard: warns of descending stairs, curbs and drop-offs from a stereo camera"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "stepguard 0.1.0");
+
+  CommonOptions common;
+  // run
+  CLI::App* run = app.add_subcommand("run", "run the service with the source its config names");
+  add_common(*run, common, true);
+
+  // replay
+  std::string recording, calibration, json_path;
+  bool fast = false, quiet = false, loop = false;
+  double camera_height_m = 0.0, tilt_deg = -1.0;
+  int width = 0, height = 0;
+  CLI::App* replay =
+      app.add_subcommand("replay", "run the pipeline on a recording, printing the cues it gives");
+  add_common(*replay, common, false);
+  replay->add_option("recording", recording, "recording folder (EuRoC layout, holds mav0/)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  replay->add_flag("--fast", fast, "as fast as possible, every frame scored (default: paced)");
+  replay->add_flag("--loop", loop, "start the recording again at its end");
+  replay->add_option("--json", json_path, "write one JSON line per frame to FILE ('-' = stdout)");
+  replay
+      ->add_option("--calibration", calibration,
+                   "stereo calibration file (default: the recording's sensor.yaml)")
+      ->check(CLI::ExistingFile);
+  replay->add_option("--camera-height", camera_height_m, "camera height above the floor, m");
+  replay->add_option("--tilt", tilt_deg, "camera tilt below the horizontal, degrees");
+  replay->add_option("--width", width, "working width, px");
+  replay->add_option("--height", height, "working height, px");
+  replay->add_flag("-q,--quiet", quiet, "do not print cue changes");
+
+  // check-config
+  std::string check_file;
+  bool print_defaults = false;
+  CLI::App* check = app.add_subcommand("check-config", "validate a configuration file and exit");
+  check->add_option("file", check_file, "configuration file");
+  check->add_flag("--print-defaults", print_defaults,
+                  "print the default configuration (the shipped stepguard.yaml)");
+
+  // bench
+  std::string bench_recording;
+  BenchRequest bench_request;
+  std::vector<std::string> resolutions;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "measure frames/s, stage latencies, dropped frames and peak RSS on a recording");
+  add_common(*bench, common, false);
+  bench->add_option("recording", bench_recording, "recording folder (EuRoC layout)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  bench->add_option("--resolution", resolutions,
+                    "WxH to measure (repeatable; default "
+                    "102x76 320x240 640x480)");
+  bench->add_option("--frames", bench_request.fast_frames, "frames of the fast pass (0 = all)");
+  bench->add_option("--paced-frames", bench_request.paced_frames,
+                    "frames of the paced pass (0 = skip it)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  if (check->parsed()) {
+    if (print_defaults) {
+      std::fputs(render_default_yaml().c_str(), stdout);
+      return 0;
+    }
+    if (check_file.empty()) {
+      std::fprintf(stderr, "stepguard check-config: name a file, or --print-defaults\n");
+      return 2;
+    }
+    load_config_file(check_file);
+    std::printf("%s: valid\n", check_file.c_str());
+    return 0;
+  }
+
+  block_stop_signals();
+  if (bench->parsed()) {
+    Config config = load(common, false);
+    config.source.path = bench_recording;
+    bench_request.resolutions.clear();
+    for (const std::string& r : resolutions) {
+      int w = 0, h = 0;
+      if (std::sscanf(r.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0) {
+        std::fprintf(stderr, "stepguard bench: --resolution %s: expected WxH\n", r.c_str());
+        return 2;
+      }
+      bench_request.resolutions.emplace_back(w, h);
+    }
+    if (bench_request.resolutions.empty()) {
+      bench_request.resolutions = BenchRequest{}.resolutions;
+    }
+    return run_bench(config, bench_request);
+  }
+
+  Config config = load(common, run->parsed());
+  std::FILE* json = nullptr;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> json_file(nullptr, &std::fclose);
+  if (replay->parsed()) {
+    config.source.path = recording;
+    config.source.realtime = !fast;
+    config.source.loop = loop;
+    if (!calibration.empty()) {
+      config.source.calibration_file = calibration;
+    }
+    if (camera_height_m > 0.0) {
+      apply_override(config, "mount.camera_height_m=" + std::to_string(camera_height_m));
+    }
+    if (tilt_deg >= 0.0) {
+      apply_override(config, "mount.tilt_deg=" + std::to_string(tilt_deg));
+    }
+    if (width > 0) {
+      apply_override(config, "rectifier.width_px=" + std::to_string(width));
+    }
+    if (height > 0) {
+      apply_override(config, "rectifier.height_px=" + std::to_string(height));
+    }
+    if (json_path == "-") {
+      json = stdout;
+    } else if (!json_path.empty()) {
+      json_file.reset(std::fopen(json_path.c_str(), "w"));
+      if (!json_file) {
+        std::fprintf(stderr, "stepguard replay: --json %s: cannot open for writing\n",
+                     json_path.c_str());
+        return 2;
+      }
+      json = json_file.get();
+    }
+  }
+  Logger logger(config.log.level);
+  RunOutputs outputs;
+  outputs.console = replay->parsed() && !quiet && json != stdout ? stdout : nullptr;
+  outputs.json = json;
+  run_service(config, outputs, logger);
+  return 0;
+}
+
+}  // namespace
+}  // namespace stepguard
+
+int main(int argc, char** argv) {
+  try {
+    return stepguard::main_with_exceptions(argc, argv);
+  } catch (const stepguard::ConfigError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stepguard: error: %s\n", e.what());
+    return 1;
+  }
+}

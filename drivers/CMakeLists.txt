@@ -1,5 +1,7 @@
 # drivers/: frame sources (recorded sequences now; cameras later). Knows nothing of hazards.
 add_library(stepguard_drivers STATIC
-  placeholder.cpp
+  calibration_io.cpp
+  euroc_index.cpp
+  replay_source.cpp
 )
 target_link_libraries(stepguard_drivers PUBLIC stepguard_pipeline yaml-cpp)

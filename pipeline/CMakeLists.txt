@@ -1,7 +1,14 @@
 # pipeline/: frame and hazard types, the algorithms and the stage runtime. Knows nothing of
 # devices, files, YAML or systemd.
 add_library(stepguard_pipeline STATIC
+  dropoff_classifier.cpp
+  ground_geometry.cpp
   hazard_report.cpp
+  latency_recorder.cpp
+  stereo_matcher.cpp
+  stereo_pairing.cpp
+  stereo_pipeline.cpp
+  stereo_rectifier.cpp
 )
 target_link_libraries(stepguard_pipeline PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)
 target_include_directories(stepguard_pipeline SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} ${READERWRITERQUEUE_INCLUDE_DIR})

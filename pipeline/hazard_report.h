@@ -20,8 +20,8 @@ struct DropOffResult {
   DropOffState state = DropOffState::kUnknown;
   double distance_m = -1.0;  // floor distance to the nearest drop edge seen, -1 when none
   Side side = Side::kNone;
-  double lower_ratio = 0.0;  // share of valid lower-band pixels below T_Gl (Algorithm 1, R)
-  double upper_ratio = 0.0;  // same for the upper band and T_Gu
+  double lower_ratio = 0.0;        // share of valid lower-band pixels below T_Gl (Algorithm 1, R)
+  double upper_ratio = 0.0;        // same for the upper band and T_Gu
   double lower_valid_share = 0.0;  // share of lower-band pixels with valid depth
   double upper_valid_share = 0.0;
 };
@@ -29,8 +29,10 @@ struct DropOffResult {
 // Everything the perception stages say about one frame.
 struct HazardReport {
   std::uint64_t frame_index = 0;
-  std::int64_t t_ns = 0;          // capture timestamp of the frame (sensor clock)
-  std::int64_t t_mono_ns = 0;     // CLOCK_MONOTONIC when the frame entered the pipeline
+  std::int64_t t_ns = 0;         // capture timestamp of the frame (sensor clock)
+  std::int64_t t_mono_ns = 0;    // CLOCK_MONOTONIC when the frame entered the pipeline
+  std::int64_t match_ns = 0;     // time spent rectifying and matching this frame
+  std::int64_t perceive_ns = 0;  // time spent classifying it
   DropOffResult dropoff;
   double valid_depth_share = 0.0;  // share of the classified view with valid depth
 };

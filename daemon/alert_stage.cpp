@@ -1,0 +1,96 @@
+#include "daemon/alert_stage.h"
+
+#include <cinttypes>
+#include <string>
+
+#include "pipeline/clock.h"
+
+namespace stepguard {
+
+namespace {
+
+const char* cue_phrase(Cue cue) {
+  switch (cue) {
+    case Cue::kNone:
+      return "clear       floor ahead is safe";
+    case Cue::kWarning:
+      return "WARNING     drop-off ahead";
+    case Cue::kDanger:
+      return "DANGER      drop-off close";
+    case Cue::kFault:
+      return "FAULT       cannot see the floor";
+  }
+  return "";
+}
+
+}  // namespace
+
+AlertStage::AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console,
+                       std::FILE* json)
+    : arbiter_(params), logger_(logger), console_(console), json_(json) {}
+
+void AlertStage::on_report(const HazardReport& report) {
+  const std::int64_t now = monotonic_ns();
+  if (first_t_ns_ < 0) {
+    first_t_ns_ = report.t_ns;
+  }
+  const std::optional<CueEvent> event = arbiter_.update(report, now);
+  if (event) {
+    announce(*event);
+  }
+  if (json_ != nullptr) {
+    const DropOffResult& d = report.dropoff;
+    std::fprintf(
+        json_,
+        "{\"t_ns\":%" PRId64 ",\"frame\":%" PRIu64
+        ",\"state\":\"%.*s\",\"distance_m\":%.3f,\"side\":\"%.*s\","
+        "\"valid_depth_share\":%.4f,\"lower_ratio\":%.4f,\"upper_ratio\":%.4f,"
+        "\"cue\":\"%.*s\",\"match_ms\":%.3f,\"perceive_ms\":%.3f,\"latency_ms\":%.3f}\n",
+        report.t_ns, report.frame_index, static_cast<int>(to_string(d.state).size()),
+        to_string(d.state).data(), d.distance_m, static_cast<int>(to_string(d.side).size()),
+        to_string(d.side).data(), report.valid_depth_share, d.lower_ratio, d.upper_ratio,
+        static_cast<int>(to_string(arbiter_.cue()).size()), to_string(arbiter_.cue()).data(),
+        static_cast<double>(report.match_ns) / 1e6, static_cast<double>(report.perceive_ns) / 1e6,
+        static_cast<double>(now - report.t_mono_ns) / 1e6);
+    std::fflush(json_);
+  }
+}
+
+void AlertStage::announce(const CueEvent& event) {
+  ++cue_changes_;
+  const double t_s = static_cast<double>(event.t_ns - first_t_ns_) / 1e9;
+  const double latency_ms = static_cast<double>(event.latency_ns) / 1e6;
+  char distance[32] = "";
+  if (event.distance_m >= 0.0 && (event.cue == Cue::kWarning || event.cue == Cue::kDanger)) {
+    std::snprintf(distance, sizeof distance, " at %.2f m", event.distance_m);
+  }
+  if (console_ != nullptr) {
+    std::fprintf(console_, "[%7.2f s] frame %5" PRIu64 "  %s%s%s%.*s  (latency %.0f ms)\n", t_s,
+                 event.frame_index, cue_phrase(event.cue), distance,
+                 event.side != Side::kNone && distance[0] ? ", " : "",
+                 event.side != Side::kNone && distance[0]
+                     ? static_cast<int>(to_string(event.side).size())
+                     : 0,
+                 to_string(event.side).data(), latency_ms);
+    std::fflush(console_);
+  }
+  char latency_text[32];
+  std::snprintf(latency_text, sizeof latency_text, "%.1f", latency_ms);
+  char distance_text[32];
+  std::snprintf(distance_text, sizeof distance_text, "%.2f", event.distance_m);
+  // A console already shows the change; the log keeps it at debug then, unless it is the journal.
+  const LogLevel level = console_ != nullptr && !logger_.to_journal() ? LogLevel::kDebug
+                         : event.cue == Cue::kNone                    ? LogLevel::kInfo
+                                                                      : LogLevel::kWarning;
+  logger_.log(level, std::string("cue ") + std::string(to_string(event.cue)),
+              {{"HAZARD", "dropoff"},
+               {"CUE", std::string(to_string(event.cue))},
+               {"PREVIOUS_CUE", std::string(to_string(event.previous))},
+               {"FRAME", std::to_string(event.frame_index)},
+               {"T_NS", std::to_string(event.t_ns)},
+               {"DISTANCE_M", distance_text},
+               {"SIDE", std::string(to_string(event.side))},
+               {"LATENCY_MS", latency_text}});
+}
+
+}  // namespace stepguard

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <cstdio>
+
+#include "alerts/arbiter.h"
+#include "daemon/logger.h"
+#include "pipeline/report_sink.h"
+
+namespace stepguard {
+
+// What the alert thread does with each report: the arbiter decides the cue; each change is
+// logged with journald fields (HAZARD=, CUE=, FRAME=, DISTANCE_M=, LATENCY_MS=) and, for a
+// person watching a replay, printed as a line on the console; optionally every frame is
+// written as one JSON line for scripts and tests. Formatting uses fixed buffers: a frame
+// allocates nothing here.
+class AlertStage : public ReportSink {
+ public:
+  AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console, std::FILE* json);
+
+  void on_report(const HazardReport& report) override;
+
+  const Arbiter& arbiter() const { return arbiter_; }
+  std::uint64_t cue_changes() const { return cue_changes_; }
+
+ private:
+  void announce(const CueEvent& event);
+
+  Arbiter arbiter_;
+  Logger& logger_;
+  std::FILE* console_;
+  std::FILE* json_;
+  std::int64_t first_t_ns_ = -1;
+  std::uint64_t cue_changes_ = 0;
+};
+
+}  // namespace stepguard

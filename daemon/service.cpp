@@ -1,0 +1,101 @@
+#include "daemon/service.h"
+
+#include <csignal>
+#include <ctime>
+#include <string>
+
+#include "daemon/alert_stage.h"
+#include "drivers/calibration_io.h"
+#include "drivers/replay_source.h"
+
+namespace stepguard {
+
+void block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+StereoCalibration calibration_for(const SourceParams& source) {
+  if (!source.calibration_file.empty()) {
+    return read_calibration_file(source.calibration_file);
+  }
+  return read_euroc_calibration(source.path + "/mav0");
+}
+
+PipelineParams pipeline_params(const Config& config, const StereoCalibration& calibration) {
+  PipelineParams params;
+  params.calibration = calibration;
+  params.rectifier = config.rectifier;
+  params.matcher = config.matcher;
+  params.mount = config.mount;
+  params.dropoff = config.dropoff;
+  params.runtime = config.runtime;
+  // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts.
+  params.drop_policy = config.source.realtime ? DropPolicy::kNewestWins : DropPolicy::kLossless;
+  return params;
+}
+
+PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger) {
+  if (config.source.path.empty()) {
+    throw std::invalid_argument("source.path: no recording to replay (set it in the config)");
+  }
+  const StereoCalibration calibration = calibration_for(config.source);
+  ReplaySource source(config.source.path, config.recording,
+                      ReplayOptions{config.source.realtime, config.source.loop},
+                      [&logger](std::string_view message) { logger.warning(message); });
+  if (source.frame_size() != calibration.image_size) {
+    throw std::invalid_argument(
+        config.source.path + ": images are " + std::to_string(source.frame_size().width) + "x" +
+        std::to_string(source.frame_size().height) + " but the calibration is for " +
+        std::to_string(calibration.image_size.width) + "x" +
+        std::to_string(calibration.image_size.height));
+  }
+  AlertStage alerts(config.arbiter, logger, outputs.console, outputs.json);
+  StereoPipeline pipeline(source, alerts, pipeline_params(config, calibration));
+  const DisparityRange& range = pipeline.matcher().range();
+  const RectifiedGeometry& g = pipeline.geometry();
+  logger.info(
+      "pipeline ready",
+      {{"RECORDING", config.source.path},
+       {"PAIRS", std::to_string(source.stats().pairs)},
+       {"WIDTH", std::to_string(g.size.width)},
+       {"HEIGHT", std::to_string(g.size.height)},
+       {"FOCAL_PX", std::to_string(g.fx_px)},
+       {"BASELINE_M", std::to_string(g.baseline_m)},
+       {"DISPARITY", std::to_string(range.min_disparity_px) + ".." +
+                         std::to_string(range.min_disparity_px + range.num_disparities - 1)},
+       {"BLOCK_PX", std::to_string(range.block_size_px)}});
+
+  pipeline.start();
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  const timespec poll{0, 50'000'000};
+  while (!pipeline.finished()) {
+    const int signal = sigtimedwait(&set, nullptr, &poll);
+    if (signal == SIGINT || signal == SIGTERM) {
+      logger.info("stopping on signal", {{"SIGNAL", std::to_string(signal)}});
+      pipeline.stop();
+      break;
+    }
+  }
+  pipeline.wait();
+  const PipelineStats stats = pipeline.stats();
+  const ReplayStats& replay = source.stats();
+  logger.info(
+      "pipeline stopped",
+      {{"FRAMES", std::to_string(stats.frames_reported)},
+       {"DROPPED", std::to_string(stats.dropped_before_match + stats.dropped_before_perceive +
+                                  stats.dropped_before_alert)},
+       {"UNPAIRED", std::to_string(replay.unpaired_left + replay.unpaired_right)},
+       {"SKIPPED", std::to_string(replay.skipped_frames + replay.rejected_rows)},
+       {"CUE_CHANGES", std::to_string(alerts.cue_changes())}});
+  return stats;
+}
+
+}  // namespace stepguard

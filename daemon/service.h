@@ -1,0 +1,34 @@
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "config/config.h"
+#include "daemon/logger.h"
+#include "pipeline/stereo_pipeline.h"
+
+namespace stepguard {
+
+// Where the output of a pipeline run goes.
+struct RunOutputs {
+  std::FILE* console = nullptr;  // cue changes as lines a person reads
+  std::FILE* json = nullptr;     // one JSON line per frame
+};
+
+// Builds the source, the stages and the alert sink from config, runs until the source ends
+// or SIGINT/SIGTERM arrives, and joins every thread. Returns the run's figures. Errors of
+// the recording or the configuration come out as exceptions naming what failed.
+// The caller must have blocked SIGINT and SIGTERM (block_stop_signals) before any thread
+// exists, so they are taken here and never interrupt a stage.
+PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger);
+
+// Blocks SIGINT, SIGTERM and SIGHUP in the calling thread and those it creates.
+void block_stop_signals();
+
+// The calibration a config names: its calibration file, else the recording's sensor.yaml.
+StereoCalibration calibration_for(const SourceParams& source);
+
+// The pipeline parameters a config gives for a calibration.
+PipelineParams pipeline_params(const Config& config, const StereoCalibration& calibration);
+
+}  // namespace stepguard

@@ -1,0 +1,176 @@
+#include "drivers/replay_source.h"
+
+#include <fstream>
+#include <thread>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "drivers/recording_error.h"
+#include "pipeline/clock.h"
+
+namespace stepguard {
+
+namespace {
+
+std::vector<std::int64_t> timestamps(const EurocImageIndex& index) {
+  std::vector<std::int64_t> t;
+  t.reserve(index.rows.size());
+  for (const EurocImageRow& row : index.rows) {
+    t.push_back(row.t_ns);
+  }
+  return t;
+}
+
+}  // namespace
+
+ReplaySource::ReplaySource(const std::string& recording_dir, const RecordingParams& params,
+                           const ReplayOptions& options, WarningCallback warn)
+    : params_(params),
+      options_(options),
+      warn_(std::move(warn)),
+      left_(read_euroc_image_index(recording_dir + "/mav0/cam0")),
+      right_(read_euroc_image_index(recording_dir + "/mav0/cam1")) {
+  for (const EurocImageIndex* index : {&left_, &right_}) {
+    if (!index->problems.empty() && params_.on_bad_frame == BadFramePolicy::kFail) {
+      throw RecordingError(index->problems.front());
+    }
+    for (const std::string& problem : index->problems) {
+      this->warn(problem + " (row skipped)");
+    }
+    stats_.rejected_rows += index->problems.size();
+  }
+  const auto tolerance_ns = static_cast<std::int64_t>(params_.pair_tolerance_ms * 1e6);
+  const StereoPairing pairing =
+      pair_by_timestamp(timestamps(left_), timestamps(right_), tolerance_ns);
+  pairs_ = pairing.pairs;
+  stats_.pairs = pairs_.size();
+  stats_.unpaired_left = pairing.unpaired_left.size();
+  stats_.unpaired_right = pairing.unpaired_right.size();
+  for (std::size_t l : pairing.unpaired_left) {
+    this->warn(left_.csv_path + ":" + std::to_string(left_.rows[l].row) +
+               ": left image has no right image within " +
+               std::to_string(params_.pair_tolerance_ms) + " ms (unpaired)");
+  }
+  for (std::size_t r : pairing.unpaired_right) {
+    this->warn(right_.csv_path + ":" + std::to_string(right_.rows[r].row) +
+               ": right image has no left image within " +
+               std::to_string(params_.pair_tolerance_ms) + " ms (unpaired)");
+  }
+  if (pairs_.empty()) {
+    throw RecordingError(recording_dir + ": no stereo pairs (" + std::to_string(left_.rows.size()) +
+                         " left and " + std::to_string(right_.rows.size()) + " right images)");
+  }
+  // The first pair fixes the size every later image must have.
+  const EurocImageRow& first = left_.rows[pairs_.front().left];
+  const cv::Mat header = cv::imread(first.path, cv::IMREAD_GRAYSCALE);
+  if (header.empty()) {
+    throw RecordingError(first.path + " (" + left_.csv_path + " row " + std::to_string(first.row) +
+                         ", frame 0): cannot read the image");
+  }
+  size_ = header.size();
+  first_t_ns_ = first.t_ns;
+}
+
+void ReplaySource::warn(const std::string& message) {
+  if (warn_) {
+    warn_(message);
+  }
+}
+
+std::vector<std::int64_t> ReplaySource::pair_timestamps() const {
+  std::vector<std::int64_t> t;
+  for (const StereoPairing::Pair& p : pairs_) {
+    t.push_back(left_.rows[p.left].t_ns);
+  }
+  return t;
+}
+
+bool ReplaySource::load(const EurocImageRow& row, cv::Mat& image, std::uint64_t frame) {
+  const auto where = [&] {
+    return row.path + " (" + row.path.substr(0, row.path.rfind("/data/")) + "/data.csv row " +
+           std::to_string(row.row) + ", frame " + std::to_string(frame) + ")";
+  };
+  std::string problem;
+  std::ifstream in(row.path, std::ios::binary | std::ios::ate);
+  if (!in) {
+    problem = "missing or unreadable file";
+  } else {
+    const auto bytes = static_cast<std::size_t>(in.tellg());
+    file_buffer_.resize(bytes);
+    in.seekg(0);
+    in.read(reinterpret_cast<char*>(file_buffer_.data()), static_cast<std::streamsize>(bytes));
+    try {
+      // Decodes into the frame's own buffer when the size matches: no new image per frame.
+      cv::imdecode(file_buffer_, cv::IMREAD_GRAYSCALE, &image);
+    } catch (const cv::Exception&) {
+      image.release();
+    }
+    if (!in || image.empty()) {
+      problem = "cannot decode the image";
+    } else if (image.size() != size_) {
+      problem = "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                ", the recording's first is " + std::to_string(size_.width) + "x" +
+                std::to_string(size_.height);
+      image.create(size_, CV_8UC1);
+    }
+  }
+  if (problem.empty()) {
+    return true;
+  }
+  if (params_.on_bad_frame == BadFramePolicy::kFail) {
+    throw RecordingError(where() + ": " + problem);
+  }
+  if (image.size() != size_ || image.type() != CV_8UC1) {
+    image.create(size_, CV_8UC1);
+  }
+  warn(where() + ": " + problem + " (frame skipped)");
+  return false;
+}
+
+bool ReplaySource::read(StereoFrame& frame) {
+  if (options_.max_frames > 0 && stats_.delivered >= options_.max_frames) {
+    return false;
+  }
+  for (;;) {
+    if (next_ == pairs_.size()) {
+      if (!options_.loop) {
+        return false;
+      }
+      // Keep timestamps increasing across loops, one frame period after the last.
+      const std::int64_t last = left_.rows[pairs_.back().left].t_ns;
+      const std::int64_t period =
+          pairs_.size() > 1 ? (last - first_t_ns_) / static_cast<std::int64_t>(pairs_.size() - 1)
+                            : 50'000'000;
+      loop_offset_ns_ += last - first_t_ns_ + period;
+      next_ = 0;
+    }
+    const std::uint64_t index = next_;
+    const StereoPairing::Pair pair = pairs_[next_++];
+    const EurocImageRow& left = left_.rows[pair.left];
+    const EurocImageRow& right = right_.rows[pair.right];
+    const std::int64_t t_ns = left.t_ns + loop_offset_ns_;
+    if (options_.realtime) {
+      if (start_mono_ns_ == 0) {
+        start_mono_ns_ = monotonic_ns();
+      }
+      const std::int64_t due = start_mono_ns_ + (t_ns - first_t_ns_);
+      const std::int64_t now = monotonic_ns();
+      if (due > now) {
+        std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
+      }
+    }
+    if (!load(left, frame.left, index) || !load(right, frame.right, index)) {
+      ++stats_.skipped_frames;
+      continue;
+    }
+    frame.index = index;
+    frame.t_ns = t_ns;
+    // A camera stamps the exposure; a replay stamps the moment the pair is due (or, as fast
+    // as possible, the moment it was read).
+    frame.t_mono_ns = options_.realtime ? start_mono_ns_ + (t_ns - first_t_ns_) : monotonic_ns();
+    ++stats_.delivered;
+    return true;
+  }
+}
+
+}  // namespace stepguard

@@ -1,0 +1,19 @@
+#pragma once
+
+#include <cstdint>
+
+#include <opencv2/core.hpp>
+
+namespace stepguard {
+
+// The matching stage's output for one pair: disparity at the working resolution, in 1/16
+// px (CV_16S, StereoBM's format), and how long rectification and matching took.
+struct DisparityFrame {
+  std::uint64_t index = 0;
+  std::int64_t t_ns = 0;
+  std::int64_t t_mono_ns = 0;
+  std::int64_t match_ns = 0;  // rectify + resize + match
+  cv::Mat disparity16;
+};
+
+}  // namespace stepguard

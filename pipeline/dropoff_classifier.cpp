@@ -1,0 +1,195 @@
+#include "pipeline/dropoff_classifier.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "pipeline/ground_geometry.h"
+
+namespace stepguard {
+
+namespace {
+
+// Heights are histogrammed up to this far below the floor; deeper ones share the last bin.
+constexpr double kHistogramDepthBelowFloorM = 3.0;
+// A band narrower than this many rows cannot be told from noise.
+constexpr int kMinBandRows = 3;
+
+Side side_of(double mean_column, int width) {
+  if (mean_column < width / 3.0) {
+    return Side::kLeft;
+  }
+  if (mean_column >= 2.0 * width / 3.0) {
+    return Side::kRight;
+  }
+  return Side::kCentre;
+}
+
+}  // namespace
+
+double share_below(const HeightHistogram& histogram, double t_g_m, double bin_m) {
+  if (histogram.valid == 0) {
+    return 0.0;
+  }
+  const auto first = static_cast<std::size_t>(std::max(0.0, std::ceil(t_g_m / bin_m)));
+  std::uint64_t deeper = 0;
+  for (std::size_t k = first; k < histogram.counts.size(); ++k) {
+    deeper += histogram.counts[k];
+  }
+  return static_cast<double>(deeper) / histogram.valid;
+}
+
+bool sub_predict(const HeightHistogram& histogram, double t_g_m, double t_r, double bin_m) {
+  return share_below(histogram, t_g_m, bin_m) > t_r;
+}
+
+DropOffState predict(bool lower_positive, bool lower_readable, bool upper_positive,
+                     bool upper_readable) {
+  if (lower_readable && lower_positive) {
+    return DropOffState::kDanger;
+  }
+  if (!lower_readable) {
+    return DropOffState::kUnknown;
+  }
+  if (upper_readable && upper_positive) {
+    return DropOffState::kWarning;
+  }
+  if (!upper_readable) {
+    return DropOffState::kUnknown;
+  }
+  return DropOffState::kSafe;
+}
+
+DropOffClassifier::DropOffClassifier(const DropOffParams& params, const RectifiedGeometry& geometry,
+                                     const Mount& mount)
+    : params_(params),
+      geometry_(geometry),
+      t_gl_m_(mount.camera_height_m + params.t_gl_margin_m),
+      t_gu_m_(mount.camera_height_m + params.t_gu_margin_m) {
+  const int rows = geometry.size.height;
+  const double theta = mount.tilt_deg * std::numbers::pi / 180.0;
+  const double f_t = geometry.fx_px * geometry.baseline_m;
+  height_coefficient_.resize(static_cast<std::size_t>(rows));
+  row_floor_distance_m_.resize(static_cast<std::size_t>(rows));
+  row_valid_.resize(static_cast<std::size_t>(rows));
+  row_below_.resize(static_cast<std::size_t>(rows));
+
+  // Rows run from far (top) to near (bottom); the bands are contiguous.
+  upper_first_ = upper_end_ = lower_first_ = lower_end_ = -1;
+  for (int v = 0; v < rows; ++v) {
+    const auto i = static_cast<std::size_t>(v);
+    // Eqs. 1 and 6 inverted: height = Z (((v - cy) / fy) cos(theta) + sin(theta)), Z = fT/d.
+    height_coefficient_[i] = static_cast<float>(
+        f_t * ((v - geometry.cy_px) / geometry.fy_px * std::cos(theta) + std::sin(theta)));
+    const double distance = floor_distance_for_row(v, geometry, mount);
+    row_floor_distance_m_[i] = distance;
+    if (distance < params.danger_distance_m) {
+      if (lower_first_ < 0) {
+        lower_first_ = v;
+      }
+      lower_end_ = v + 1;
+    } else if (distance < params.warning_distance_m) {
+      if (upper_first_ < 0) {
+        upper_first_ = v;
+      }
+      upper_end_ = v + 1;
+    }
+  }
+  const auto band_rows = [](int first, int end) { return first < 0 ? 0 : end - first; };
+  if (band_rows(lower_first_, lower_end_) < kMinBandRows ||
+      band_rows(upper_first_, upper_end_) < kMinBandRows) {
+    throw std::invalid_argument(
+        "at camera height " + std::to_string(mount.camera_height_m) + " m and tilt " +
+        std::to_string(mount.tilt_deg) + " deg the image holds " +
+        std::to_string(band_rows(lower_first_, lower_end_)) + " rows of floor nearer than " +
+        std::to_string(params.danger_distance_m) + " m and " +
+        std::to_string(band_rows(upper_first_, upper_end_)) + " rows up to " +
+        std::to_string(params.warning_distance_m) +
+        " m; each band needs at least 3: adjust the mount or dropoff distances");
+  }
+  const auto bins = static_cast<std::size_t>(
+      std::ceil((mount.camera_height_m + kHistogramDepthBelowFloorM) / params.histogram_bin_m));
+  lower_.counts.assign(bins, 0);
+  upper_.counts.assign(bins, 0);
+}
+
+DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::Rect& roi,
+                                          int min_valid_disparity16) {
+  CV_Assert(disparity16.type() == CV_16SC1 && disparity16.size() == geometry_.size);
+  const cv::Rect area = roi & cv::Rect(cv::Point(0, 0), geometry_.size);
+  std::fill(lower_.counts.begin(), lower_.counts.end(), 0U);
+  std::fill(upper_.counts.begin(), upper_.counts.end(), 0U);
+  lower_.valid = lower_.pixels = upper_.valid = upper_.pixels = 0;
+  const auto last_bin = static_cast<int>(lower_.counts.size()) - 1;
+  const auto inverse_bin = static_cast<float>(1.0 / params_.histogram_bin_m);
+  const int min_d16 = std::max(1, min_valid_disparity16);
+  double lower_column_sum = 0.0, upper_column_sum = 0.0;
+  std::uint32_t lower_below = 0, upper_below = 0;
+
+  const int row_begin = std::max(area.y, upper_first_);
+  const int row_end = std::min(area.y + area.height, lower_end_);
+  for (int v = row_begin; v < row_end; ++v) {
+    const auto i = static_cast<std::size_t>(v);
+    const bool lower = v >= lower_first_;
+    HeightHistogram& band = lower ? lower_ : upper_;
+    const auto t_g = static_cast<float>(lower ? t_gl_m_ : t_gu_m_);
+    const float coefficient = height_coefficient_[i] * 16.0F;
+    const short* row = disparity16.ptr<short>(v);
+    std::uint32_t valid = 0, below = 0;
+    double column_sum = 0.0;
+    for (int u = area.x; u < area.x + area.width; ++u) {
+      const int d16 = row[u];
+      if (d16 < min_d16) {
+        continue;
+      }
+      ++valid;
+      const float height = coefficient / static_cast<float>(d16);
+      const int bin = std::clamp(static_cast<int>(height * inverse_bin), 0, last_bin);
+      ++band.counts[static_cast<std::size_t>(bin)];
+      if (height > t_g) {
+        ++below;
+        column_sum += u;
+      }
+    }
+    band.valid += valid;
+    band.pixels += static_cast<std::uint32_t>(area.width);
+    row_valid_[i] = valid;
+    row_below_[i] = below;
+    (lower ? lower_below : upper_below) += below;
+    (lower ? lower_column_sum : upper_column_sum) += column_sum;
+  }
+
+  DropOffResult result;
+  result.lower_ratio = share_below(lower_, t_gl_m_, params_.histogram_bin_m);
+  result.upper_ratio = share_below(upper_, t_gu_m_, params_.histogram_bin_m);
+  result.lower_valid_share = lower_.pixels ? static_cast<double>(lower_.valid) / lower_.pixels : 0;
+  result.upper_valid_share = upper_.pixels ? static_cast<double>(upper_.valid) / upper_.pixels : 0;
+  const bool lower_positive = result.lower_ratio > params_.t_rl;
+  const bool upper_positive = result.upper_ratio > params_.t_ru;
+  result.state = predict(lower_positive, result.lower_valid_share >= params_.min_valid_share,
+                         upper_positive, result.upper_valid_share >= params_.min_valid_share);
+
+  // Where the edge is: the nearest row (from the bottom) that is mostly below the floor.
+  if (result.state == DropOffState::kDanger || result.state == DropOffState::kWarning) {
+    const auto min_row_valid = static_cast<std::uint32_t>(area.width / 4);
+    for (int v = row_end - 1; v >= row_begin; --v) {
+      const auto i = static_cast<std::size_t>(v);
+      if (row_valid_[i] > min_row_valid &&
+          row_below_[i] >= params_.edge_row_share * row_valid_[i]) {
+        result.distance_m = row_floor_distance_m_[i];
+        break;
+      }
+    }
+    const bool danger = result.state == DropOffState::kDanger;
+    const std::uint32_t below = danger ? lower_below : upper_below;
+    if (below > 0) {
+      result.side =
+          side_of((danger ? lower_column_sum : upper_column_sum) / below, geometry_.size.width);
+    }
+  }
+  return result;
+}
+
+}  // namespace stepguard

@@ -1,0 +1,83 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "pipeline/dropoff_params.h"
+#include "pipeline/hazard_report.h"
+#include "pipeline/mount.h"
+#include "pipeline/rectified_geometry.h"
+
+namespace stepguard {
+
+// Algorithm 1's histogram over one band: counts of valid pixels by height below the
+// camera's horizontal plane, in bins of DropOffParams::histogram_bin_m from 0 (heights
+// above the camera fall in bin 0; the last bin holds everything deeper).
+struct HeightHistogram {
+  std::vector<std::uint32_t> counts;
+  std::uint32_t valid = 0;   // pixels with depth
+  std::uint32_t pixels = 0;  // pixels of the band inside the matchable columns
+};
+
+// Algorithm 1, line 8: the share of valid pixels lying deeper than t_g_m below the camera,
+// read off the cumulative histogram. 0 when the band has no valid pixel.
+double share_below(const HeightHistogram& histogram, double t_g_m, double bin_m);
+
+// Algorithm 1: a band holds a descending step when more than t_r of its valid pixels lie
+// deeper than t_g_m.
+bool sub_predict(const HeightHistogram& histogram, double t_g_m, double t_r, double bin_m);
+
+// Algorithm 2, with unknown for a band too sparse to decide: danger when the lower band is
+// positive (whatever the upper band says); unknown when the lower band cannot be read;
+// warning when the upper band is positive; unknown when it cannot be read; safe otherwise.
+DropOffState predict(bool lower_positive, bool lower_readable, bool upper_positive,
+                     bool upper_readable);
+
+// The seed descending-stair and curb classifier (descending-stairs-low-power-stereo.txt,
+// section 4): heights below the camera plane from disparity and the camera tilt
+// (eqs. 1-6), histograms of the lower and upper bands, Algorithms 1 and 2.
+//
+// The bands are the image rows whose flat-floor distance falls in [0, danger_distance_m)
+// (lower) and [danger_distance_m, warning_distance_m) (upper); at the paper's mount they
+// are the lower and upper halves of the image. Buffers are sized at construction:
+// classify() allocates nothing.
+class DropOffClassifier {
+ public:
+  DropOffClassifier(const DropOffParams& params, const RectifiedGeometry& geometry,
+                    const Mount& mount);
+
+  // disparity16 is CV_16S in 1/16 px at the geometry's size; pixels below
+  // min_valid_disparity16 carry no depth; only columns and rows inside roi are read.
+  DropOffResult classify(const cv::Mat& disparity16, const cv::Rect& roi,
+                         int min_valid_disparity16);
+
+  // The histograms of the last classify(), for training and evaluation.
+  const HeightHistogram& lower_histogram() const { return lower_; }
+  const HeightHistogram& upper_histogram() const { return upper_; }
+
+  // First and one-past-last image rows of each band.
+  int lower_first_row() const { return lower_first_; }
+  int lower_end_row() const { return lower_end_; }
+  int upper_first_row() const { return upper_first_; }
+  int upper_end_row() const { return upper_end_; }
+
+  double t_gl_m() const { return t_gl_m_; }
+  double t_gu_m() const { return t_gu_m_; }
+
+ private:
+  DropOffParams params_;
+  RectifiedGeometry geometry_;
+  double t_gl_m_ = 0.0;
+  double t_gu_m_ = 0.0;
+  int upper_first_ = 0, upper_end_ = 0, lower_first_ = 0, lower_end_ = 0;
+  std::vector<float> height_coefficient_;  // per row: height = coefficient * 16 / disparity16
+  std::vector<double> row_floor_distance_m_;
+  std::vector<std::uint32_t> row_valid_;
+  std::vector<std::uint32_t> row_below_;
+  HeightHistogram lower_;
+  HeightHistogram upper_;
+};
+
+}  // namespace stepguard

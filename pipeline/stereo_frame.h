@@ -1,0 +1,20 @@
+#pragma once
+
+#include <cstdint>
+
+#include <opencv2/core.hpp>
+
+namespace stepguard {
+
+// One synchronised stereo pair as a source delivers it: 8-bit greyscale at the recorded
+// resolution, with its capture timestamp. The images are owned by a preallocated queue
+// slot and reused frame after frame.
+struct StereoFrame {
+  std::uint64_t index = 0;     // position in the source's stream (row of the recording)
+  std::int64_t t_ns = 0;       // sensor timestamp of the left image
+  std::int64_t t_mono_ns = 0;  // CLOCK_MONOTONIC when the pair was captured (or replayed)
+  cv::Mat left;
+  cv::Mat right;
+};
+
+}  // namespace stepguard

@@ -1,0 +1,52 @@
+#include "pipeline/stereo_matcher.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace stepguard {
+
+DisparityRange disparity_range_for(const MatcherParams& params, const RectifiedGeometry& geometry) {
+  const double f_t = geometry.fx_px * geometry.baseline_m;
+  const int d_max = static_cast<int>(std::ceil(f_t / params.min_depth_m));
+  const int d_min = std::max(0, static_cast<int>(std::floor(f_t / params.max_depth_m)));
+  DisparityRange range;
+  range.min_disparity_px = d_min;
+  range.num_disparities = std::max(16, (d_max - d_min + 1 + 15) / 16 * 16);
+  if (params.block_size_px > 0) {
+    range.block_size_px = params.block_size_px;
+  } else {
+    const int scaled = static_cast<int>(std::lround(9.0 * geometry.size.width / 320.0));
+    range.block_size_px = std::clamp(scaled | 1, 5, 21);
+  }
+  return range;
+}
+
+StereoMatcher::StereoMatcher(const MatcherParams& params, const RectifiedGeometry& geometry)
+    : range_(disparity_range_for(params, geometry)) {
+  const int half = range_.block_size_px / 2;
+  const int x0 = range_.min_disparity_px + range_.num_disparities - 1 + half;
+  const int width = geometry.size.width - x0 - half;
+  if (width < geometry.size.width / 4) {
+    throw std::invalid_argument(
+        "disparity search " + std::to_string(range_.min_disparity_px) + ".." +
+        std::to_string(range_.min_disparity_px + range_.num_disparities - 1) +
+        " px leaves too few matchable columns at width " + std::to_string(geometry.size.width) +
+        "; raise matcher.min_depth_m");
+  }
+  valid_roi_ = cv::Rect(x0, half, width, geometry.size.height - 2 * half);
+  bm_ = cv::StereoBM::create(range_.num_disparities, range_.block_size_px);
+  bm_->setMinDisparity(range_.min_disparity_px);
+  bm_->setUniquenessRatio(params.uniqueness_ratio);
+  bm_->setTextureThreshold(params.texture_threshold);
+  bm_->setPreFilterCap(params.prefilter_cap);
+  bm_->setSpeckleWindowSize(params.speckle_window_px);
+  bm_->setSpeckleRange(params.speckle_range_px);
+}
+
+void StereoMatcher::compute(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity16) {
+  bm_->compute(left, right, disparity16);
+}
+
+}  // namespace stepguard

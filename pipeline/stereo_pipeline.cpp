@@ -1,0 +1,190 @@
+#include "pipeline/stereo_pipeline.h"
+
+#include <pthread.h>
+
+#include "pipeline/clock.h"
+
+namespace stepguard {
+
+StereoPipeline::StereoPipeline(FrameSource& source, ReportSink& sink, const PipelineParams& params)
+    : source_(source),
+      sink_(sink),
+      rectifier_(std::make_unique<StereoRectifier>(params.calibration, params.rectifier)),
+      matcher_(std::make_unique<StereoMatcher>(params.matcher, rectifier_->geometry())),
+      classifier_(std::make_unique<DropOffClassifier>(params.dropoff, rectifier_->geometry(),
+                                                      params.mount)),
+      captured_(static_cast<std::size_t>(params.runtime.queue_capacity), params.drop_policy,
+                [size = source.frame_size()](StereoFrame& f) {
+                  f.left.create(size, CV_8UC1);
+                  f.right.create(size, CV_8UC1);
+                }),
+      matched_(static_cast<std::size_t>(params.runtime.queue_capacity), params.drop_policy,
+               [size = rectifier_->geometry().size](DisparityFrame& f) {
+                 f.disparity16.create(size, CV_16SC1);
+               }),
+      reported_(static_cast<std::size_t>(params.runtime.queue_capacity), params.drop_policy,
+                [](HazardReport&) {}) {
+  const cv::Size size = rectifier_->geometry().size;
+  rectified_left_.create(size, CV_8UC1);
+  rectified_right_.create(size, CV_8UC1);
+}
+
+StereoPipeline::~StereoPipeline() {
+  stop();
+  for (std::thread& t : threads_) {
+    if (t.joinable()) {
+      t.join();
+    }
+  }
+}
+
+void StereoPipeline::start() {
+  started_ns_ = monotonic_ns();
+  threads_[0] = std::thread(&StereoPipeline::run_stage, this, &StereoPipeline::capture_loop);
+  threads_[1] = std::thread(&StereoPipeline::run_stage, this, &StereoPipeline::match_loop);
+  threads_[2] = std::thread(&StereoPipeline::run_stage, this, &StereoPipeline::perceive_loop);
+  threads_[3] = std::thread(&StereoPipeline::run_stage, this, &StereoPipeline::alert_loop);
+  pthread_setname_np(threads_[0].native_handle(), "sg-capture");
+  pthread_setname_np(threads_[1].native_handle(), "sg-match");
+  pthread_setname_np(threads_[2].native_handle(), "sg-perceive");
+  pthread_setname_np(threads_[3].native_handle(), "sg-alert");
+}
+
+void StereoPipeline::stop() {
+  stop_.store(true);
+  captured_.cancel();
+  matched_.cancel();
+  reported_.cancel();
+}
+
+void StereoPipeline::wait() {
+  for (std::thread& t : threads_) {
+    if (t.joinable()) {
+      t.join();
+    }
+  }
+  stopped_ns_ = monotonic_ns();
+  std::lock_guard lock(error_mutex_);
+  if (error_) {
+    std::rethrow_exception(error_);
+  }
+}
+
+void StereoPipeline::run_stage(void (StereoPipeline::*loop)()) {
+  try {
+    (this->*loop)();
+  } catch (...) {
+    fail(std::current_exception());
+  }
+  finished_threads_.fetch_add(1);
+}
+
+void StereoPipeline::fail(std::exception_ptr error) {
+  {
+    std::lock_guard lock(error_mutex_);
+    if (!error_) {
+      error_ = error;
+    }
+  }
+  stop();
+}
+
+void StereoPipeline::capture_loop() {
+  // A frame that finds no free slot is read into this spare and dropped, so the source
+  // keeps its pace (and a camera its buffers) while the consumer catches up.
+  StereoFrame spare;
+  spare.left.create(source_.frame_size(), CV_8UC1);
+  spare.right.create(source_.frame_size(), CV_8UC1);
+  while (!stop_.load(std::memory_order_relaxed)) {
+    StereoFrame* slot = captured_.acquire();
+    StereoFrame& frame = slot ? *slot : spare;
+    if (!slot && captured_.policy() == DropPolicy::kLossless) {
+      break;  // cancelled while waiting
+    }
+    if (!source_.read(frame)) {
+      if (slot) {
+        captured_.release(slot);
+      }
+      break;
+    }
+    ++frames_captured_;
+    if (slot) {
+      captured_.publish(slot);
+    }
+  }
+  captured_.close();
+}
+
+void StereoPipeline::match_loop() {
+  while (StereoFrame* frame = captured_.receive()) {
+    DisparityFrame* out = matched_.acquire();
+    if (out) {
+      const std::int64_t start = monotonic_ns();
+      rectifier_->rectify(frame->left, frame->right, rectified_left_, rectified_right_);
+      matcher_->compute(rectified_left_, rectified_right_, out->disparity16);
+      out->index = frame->index;
+      out->t_ns = frame->t_ns;
+      out->t_mono_ns = frame->t_mono_ns;
+      out->match_ns = monotonic_ns() - start;
+      match_latency_.record(out->match_ns);
+    }
+    captured_.release(frame);
+    if (out) {
+      matched_.publish(out);
+    }
+  }
+  matched_.close();
+}
+
+void StereoPipeline::perceive_loop() {
+  const int min_valid16 = matcher_->range().min_disparity_px * 16;
+  while (DisparityFrame* frame = matched_.receive()) {
+    HazardReport* report = reported_.acquire();
+    if (report) {
+      const std::int64_t start = monotonic_ns();
+      report->dropoff =
+          classifier_->classify(frame->disparity16, matcher_->valid_roi(), min_valid16);
+      const HeightHistogram& lower = classifier_->lower_histogram();
+      const HeightHistogram& upper = classifier_->upper_histogram();
+      const std::uint32_t pixels = lower.pixels + upper.pixels;
+      report->valid_depth_share =
+          pixels ? static_cast<double>(lower.valid + upper.valid) / pixels : 0.0;
+      report->frame_index = frame->index;
+      report->t_ns = frame->t_ns;
+      report->t_mono_ns = frame->t_mono_ns;
+      report->match_ns = frame->match_ns;
+      report->perceive_ns = monotonic_ns() - start;
+      perceive_latency_.record(report->perceive_ns);
+    }
+    matched_.release(frame);
+    if (report) {
+      reported_.publish(report);
+    }
+  }
+  reported_.close();
+}
+
+void StereoPipeline::alert_loop() {
+  while (HazardReport* report = reported_.receive()) {
+    sink_.on_report(*report);
+    end_to_end_latency_.record(monotonic_ns() - report->t_mono_ns);
+    ++frames_reported_;
+    reported_.release(report);
+  }
+}
+
+PipelineStats StereoPipeline::stats() const {
+  PipelineStats stats;
+  stats.frames_captured = frames_captured_;
+  stats.frames_reported = frames_reported_;
+  stats.dropped_before_match = captured_.dropped();
+  stats.dropped_before_perceive = matched_.dropped();
+  stats.dropped_before_alert = reported_.dropped();
+  stats.match = match_latency_.summarise();
+  stats.perceive = perceive_latency_.summarise();
+  stats.end_to_end = end_to_end_latency_.summarise();
+  stats.wall_s = static_cast<double>(stopped_ns_ - started_ns_) / 1e9;
+  return stats;
+}
+
+}  // namespace stepguard

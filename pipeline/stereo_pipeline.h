@@ -1,0 +1,114 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "pipeline/disparity_frame.h"
+#include "pipeline/dropoff_classifier.h"
+#include "pipeline/dropoff_params.h"
+#include "pipeline/frame_queue.h"
+#include "pipeline/frame_source.h"
+#include "pipeline/hazard_report.h"
+#include "pipeline/latency_recorder.h"
+#include "pipeline/matcher_params.h"
+#include "pipeline/mount.h"
+#include "pipeline/rectifier_params.h"
+#include "pipeline/report_sink.h"
+#include "pipeline/runtime_params.h"
+#include "pipeline/stereo_calibration.h"
+#include "pipeline/stereo_frame.h"
+#include "pipeline/stereo_matcher.h"
+#include "pipeline/stereo_rectifier.h"
+
+namespace stepguard {
+
+// Everything the stages need to be built.
+struct PipelineParams {
+  StereoCalibration calibration;
+  RectifierParams rectifier;
+  MatcherParams matcher;
+  Mount mount;
+  DropOffParams dropoff;
+  RuntimeParams runtime;
+  DropPolicy drop_policy = DropPolicy::kNewestWins;
+};
+
+// Counters and per-stage latencies of a run; complete once the pipeline has stopped.
+struct PipelineStats {
+  std::uint64_t frames_captured = 0;
+  std::uint64_t frames_reported = 0;
+  std::uint64_t dropped_before_match = 0;
+  std::uint64_t dropped_before_perceive = 0;
+  std::uint64_t dropped_before_alert = 0;
+  LatencySummary match;       // rectify + resize + disparity
+  LatencySummary perceive;    // drop-off classification
+  LatencySummary end_to_end;  // capture timestamp to the sink's return
+  double wall_s = 0.0;
+};
+
+// The stage runtime: capture -> match -> perceive -> alert, each on its own thread, joined
+// by FrameQueues. It borrows the source and the sink and owns the algorithms.
+//
+// The board has one core, so the threads isolate latency rather than add throughput: a
+// slow match never delays the alert thread's handling of the report before it.
+class StereoPipeline {
+ public:
+  StereoPipeline(FrameSource& source, ReportSink& sink, const PipelineParams& params);
+  ~StereoPipeline();
+
+  StereoPipeline(const StereoPipeline&) = delete;
+  StereoPipeline& operator=(const StereoPipeline&) = delete;
+
+  void start();
+  // Asks every stage to stop after its current frame (safe from any thread, but not from a
+  // signal handler: signal handling belongs to the daemon).
+  void stop();
+  // Joins the threads; rethrows the first error a stage raised.
+  void wait();
+  // True once the source has ended or a stage has failed, and all threads are done.
+  bool finished() const { return finished_threads_.load() == 4; }
+
+  PipelineStats stats() const;
+
+  const RectifiedGeometry& geometry() const { return rectifier_->geometry(); }
+  const StereoMatcher& matcher() const { return *matcher_; }
+  const DropOffClassifier& classifier() const { return *classifier_; }
+
+ private:
+  void capture_loop();
+  void match_loop();
+  void perceive_loop();
+  void alert_loop();
+  void run_stage(void (StereoPipeline::*loop)());
+  void fail(std::exception_ptr error);
+
+  FrameSource& source_;
+  ReportSink& sink_;
+  std::unique_ptr<StereoRectifier> rectifier_;
+  std::unique_ptr<StereoMatcher> matcher_;
+  std::unique_ptr<DropOffClassifier> classifier_;
+  FrameQueue<StereoFrame> captured_;
+  FrameQueue<DisparityFrame> matched_;
+  FrameQueue<HazardReport> reported_;
+  cv::Mat rectified_left_, rectified_right_;
+
+  std::thread threads_[4];
+  std::atomic<bool> stop_{false};
+  std::atomic<int> finished_threads_{0};
+  std::mutex error_mutex_;
+  std::exception_ptr error_;
+
+  std::uint64_t frames_captured_ = 0;  // written by the capture thread only
+  std::uint64_t frames_reported_ = 0;  // written by the alert thread only
+  LatencyRecorder match_latency_;
+  LatencyRecorder perceive_latency_;
+  LatencyRecorder end_to_end_latency_;
+  std::int64_t started_ns_ = 0;
+  std::int64_t stopped_ns_ = 0;
+};
+
+}  // namespace stepguard
