@@ -1,5 +1,9 @@
 # config/: the parameter declarations, YAML loading and validation, the shipped YAML.
 add_library(stepguard_config STATIC
-  placeholder.cpp
+  config_error.cpp
+  config_loader.cpp
+  config_render.cpp
+  parameter_values.cpp
+  parameters.cpp
 )
 target_link_libraries(stepguard_config PUBLIC stepguard_pipeline yaml-cpp)

@@ -1,0 +1,296 @@
+// The one declaration of every configuration key. A key's default is its field's default
+// member initialiser; everything else about it (type, unit, range, description) is here,
+// and the shipped YAML and the reference documentation are rendered from this table.
+
+#include "config/parameters.h"
+
+#include <array>
+#include <cstddef>
+#include <type_traits>
+
+namespace stepguard {
+
+namespace {
+
+// The type of the field a member pointer designates.
+template <typename C, typename T>
+T member_type_of(T C::*);
+template <auto Field>
+using FieldType = decltype(member_type_of(Field));
+
+// Access to config.*Section.*Field for doubles, ints, bools and strings. The member
+// pointers are template arguments so that every key gets its own plain function pointer
+// and a key bound to a field of the wrong section does not compile.
+template <auto Section, auto Field>
+ParamValue get_plain(const Config& config) {
+  using T = FieldType<Field>;
+  const T& field = (config.*Section).*Field;
+  if constexpr (std::is_same_v<T, int>)
+    return ParamValue{std::in_place_type<std::int64_t>, field};
+  else
+    return ParamValue{std::in_place_type<T>, field};
+}
+
+template <auto Section, auto Field>
+void set_plain(Config& config, const ParamValue& value) {
+  using T = FieldType<Field>;
+  T& field = (config.*Section).*Field;
+  if constexpr (std::is_same_v<T, int>)
+    field = static_cast<int>(std::get<std::int64_t>(value));
+  else
+    field = std::get<T>(value);
+}
+
+// Enums are written by name; Names lists them in enumerator order.
+template <auto Section, auto Field, const auto& Names>
+ParamValue get_enum(const Config& config) {
+  const auto index = static_cast<std::size_t>((config.*Section).*Field);
+  // An enumerator missing from Names reads as a name no choice matches, so validate()
+  // reports it instead of reading past the array.
+  return std::string(index < Names.size() ? Names[index] : std::string_view("?"));
+}
+
+template <auto Section, auto Field, const auto& Names>
+void set_enum(Config& config, const ParamValue& value) {
+  const std::string& name = std::get<std::string>(value);
+  for (std::size_t i = 0; i < Names.size(); ++i) {
+    if (Names[i] == name) {
+      (config.*Section).*Field = static_cast<FieldType<Field>>(i);
+      return;
+    }
+  }
+}
+
+template <auto Section, auto Field>
+constexpr ParameterSpec real(std::string_view key, std::string_view unit, double min, double max,
+                             std::string_view description) {
+  static_assert(std::is_same_v<FieldType<Field>, double>, "a real parameter binds a double");
+  return {key,
+          ParamType::kReal,
+          unit,
+          min,
+          max,
+          {},
+          description,
+          nullptr,
+          &get_plain<Section, Field>,
+          &set_plain<Section, Field>};
+}
+
+template <auto Section, auto Field>
+constexpr ParameterSpec integer(std::string_view key, std::string_view unit, double min, double max,
+                                std::string_view description,
+                                std::string (*rule)(const ParamValue&) = nullptr) {
+  static_assert(std::is_same_v<FieldType<Field>, int>, "an integer parameter binds an int");
+  return {key,
+          ParamType::kInteger,
+          unit,
+          min,
+          max,
+          {},
+          description,
+          rule,
+          &get_plain<Section, Field>,
+          &set_plain<Section, Field>};
+}
+
+template <auto Section, auto Field>
+constexpr ParameterSpec boolean(std::string_view key, std::string_view description) {
+  static_assert(std::is_same_v<FieldType<Field>, bool>, "a boolean parameter binds a bool");
+  return {key,
+          ParamType::kBoolean,
+          "",
+          0.0,
+          0.0,
+          {},
+          description,
+          nullptr,
+          &get_plain<Section, Field>,
+          &set_plain<Section, Field>};
+}
+
+template <auto Section, auto Field>
+constexpr ParameterSpec path(std::string_view key, std::string_view description) {
+  static_assert(std::is_same_v<FieldType<Field>, std::string>, "a path binds a std::string");
+  return {key,
+          ParamType::kPath,
+          "",
+          0.0,
+          0.0,
+          {},
+          description,
+          nullptr,
+          &get_plain<Section, Field>,
+          &set_plain<Section, Field>};
+}
+
+template <auto Section, auto Field, const auto& Names>
+constexpr ParameterSpec enumeration(std::string_view key, std::string_view description) {
+  static_assert(std::is_enum_v<FieldType<Field>>, "an enum parameter binds an enum");
+  return {key,
+          ParamType::kEnum,
+          "",
+          0.0,
+          0.0,
+          std::span<const std::string_view>(Names),
+          description,
+          nullptr,
+          &get_enum<Section, Field, Names>,
+          &set_enum<Section, Field, Names>};
+}
+
+// OpenCV's StereoBM needs an odd window of at least 5; 0 leaves the choice to the
+// pipeline, which picks one for the working resolution.
+std::string block_size_rule(const ParamValue& value) {
+  const std::int64_t size = std::get<std::int64_t>(value);
+  if (size == 0 || (size >= 5 && size % 2 == 1))
+    return {};
+  return "must be 0 (auto) or an odd number of at least 5, got " + std::to_string(size);
+}
+
+constexpr std::array<std::string_view, 1> kSourceTypeNames{"replay"};
+constexpr std::array<std::string_view, 2> kBadFrameNames{"fail", "skip"};
+constexpr std::array<std::string_view, 4> kLogLevelNames{"debug", "info", "warning", "error"};
+
+constexpr std::array kSections{
+    SectionSpec{"source", "Where the frames of `stepguard run` come from."},
+    SectionSpec{"recording", "Reading EuRoC/ASL-layout recordings."},
+    SectionSpec{"mount", "Where the stereo rig sits: height above the floor and downward tilt."},
+    SectionSpec{"rectifier", "The working resolution the pipeline matches and classifies at."},
+    SectionSpec{"matcher", "SAD block matching; the disparity range follows from the depths."},
+    SectionSpec{"dropoff", "The drop-off classifier: floor bands in metres and thresholds."},
+    SectionSpec{"arbiter", "How per-frame states become cues: k of the last n frames, then held."},
+    SectionSpec{"runtime", "How the stage threads are joined."},
+    SectionSpec{"log", "Logging."},
+};
+
+constexpr std::array kParameters{
+    enumeration<&Config::source, &SourceParams::type, kSourceTypeNames>(
+        "source.type", "Kind of frame source (live cameras are not supported yet)"),
+    path<&Config::source, &SourceParams::path>("source.path",
+                                               "Recording folder in EuRoC layout, holding mav0/"),
+    path<&Config::source, &SourceParams::calibration_file>(
+        "source.calibration_file", "Stereo calibration YAML; empty = the recording's sensor.yaml"),
+    boolean<&Config::source, &SourceParams::realtime>("source.realtime",
+                                                      "Pace the replay by the recorded timestamps"),
+    boolean<&Config::source, &SourceParams::loop>("source.loop",
+                                                  "Start the recording again at its end"),
+
+    real<&Config::recording, &RecordingParams::pair_tolerance_ms>(
+        "recording.pair_tolerance_ms", "ms", 0.0, 100.0,
+        "Left and right frames further apart than this are unpaired"),
+    enumeration<&Config::recording, &RecordingParams::on_bad_frame, kBadFrameNames>(
+        "recording.on_bad_frame", "What to do with an unusable frame: stop, or skip and count it"),
+
+    real<&Config::mount, &Mount::camera_height_m>(
+        "mount.camera_height_m", "m", 0.2, 2.5,
+        "Height of the left camera's optical centre above the floor"),
+    real<&Config::mount, &Mount::tilt_deg>("mount.tilt_deg", "deg", 0.0, 90.0,
+                                           "Optical axis below the horizontal, positive down"),
+
+    integer<&Config::rectifier, &RectifierParams::width_px>("rectifier.width_px", "px", 51, 1280,
+                                                            "Working image width"),
+    integer<&Config::rectifier, &RectifierParams::height_px>("rectifier.height_px", "px", 38, 960,
+                                                             "Working image height"),
+
+    integer<&Config::matcher, &MatcherParams::block_size_px>(
+        "matcher.block_size_px", "px", 0, 51,
+        "SAD window at the working resolution: 0 = auto, otherwise odd and at least 5",
+        &block_size_rule),
+    real<&Config::matcher, &MatcherParams::min_depth_m>(
+        "matcher.min_depth_m", "m", 0.1, 10.0,
+        "Nearest depth searched (sets the largest disparity)"),
+    real<&Config::matcher, &MatcherParams::max_depth_m>(
+        "matcher.max_depth_m", "m", 0.5, 50.0,
+        "Farthest depth searched (sets the smallest disparity)"),
+    integer<&Config::matcher, &MatcherParams::uniqueness_ratio>(
+        "matcher.uniqueness_ratio", "%", 0, 100,
+        "Margin of the best SAD over the second best, percent"),
+    integer<&Config::matcher, &MatcherParams::texture_threshold>(
+        "matcher.texture_threshold", "", 0, 10000,
+        "Minimum summed prefiltered texture in the window"),
+    integer<&Config::matcher, &MatcherParams::prefilter_cap>("matcher.prefilter_cap", "", 1, 63,
+                                                             "Clip of the x-Sobel prefilter"),
+    integer<&Config::matcher, &MatcherParams::speckle_window_px>(
+        "matcher.speckle_window_px", "px", 0, 1000, "Speckle filter window (0 disables it)"),
+    integer<&Config::matcher, &MatcherParams::speckle_range_px>(
+        "matcher.speckle_range_px", "px", 0, 64, "Allowed disparity variation inside a speckle"),
+
+    real<&Config::dropoff, &DropOffParams::danger_distance_m>(
+        "dropoff.danger_distance_m", "m", 0.1, 10.0, "Floor nearer than this is the lower band"),
+    real<&Config::dropoff, &DropOffParams::warning_distance_m>(
+        "dropoff.warning_distance_m", "m", 0.1, 10.0,
+        "Floor from danger_distance_m to this is the upper band"),
+    real<&Config::dropoff, &DropOffParams::t_gl_margin_m>(
+        "dropoff.t_gl_margin_m", "m", 0.0, 1.0,
+        "Lower band's ground threshold T_Gl as a margin below the floor"),
+    real<&Config::dropoff, &DropOffParams::t_gu_margin_m>(
+        "dropoff.t_gu_margin_m", "m", 0.0, 1.0,
+        "Upper band's ground threshold T_Gu as a margin below the floor"),
+    real<&Config::dropoff, &DropOffParams::t_rl>("dropoff.t_rl", "share", 0.0, 1.0,
+                                                 "T_Rl: below-ground share raising the lower band"),
+    real<&Config::dropoff, &DropOffParams::t_ru>("dropoff.t_ru", "share", 0.0, 1.0,
+                                                 "T_Ru: below-ground share raising the upper band"),
+    real<&Config::dropoff, &DropOffParams::min_valid_share>(
+        "dropoff.min_valid_share", "share", 0.0, 1.0,
+        "A band with less valid depth than this is unknown"),
+    real<&Config::dropoff, &DropOffParams::histogram_bin_m>(
+        "dropoff.histogram_bin_m", "m", 0.001, 0.1, "Bin width of the height histogram"),
+    real<&Config::dropoff, &DropOffParams::edge_row_share>(
+        "dropoff.edge_row_share", "share", 0.0, 1.0,
+        "A row whose below-ground share reaches this is past the edge"),
+
+    integer<&Config::arbiter, &ArbiterParams::confirm_k>(
+        "arbiter.confirm_k", "frames", 1, 30,
+        "Frames of the window that must agree to raise a cue"),
+    integer<&Config::arbiter, &ArbiterParams::confirm_n>("arbiter.confirm_n", "frames", 1, 30,
+                                                         "Length of the confirmation window"),
+    real<&Config::arbiter, &ArbiterParams::hold_s>(
+        "arbiter.hold_s", "s", 0.0, 10.0,
+        "Minimum time a cue stays on after its last confirmation"),
+    real<&Config::arbiter, &ArbiterParams::fault_after_s>(
+        "arbiter.fault_after_s", "s", 0.0, 30.0,
+        "Unknown depth for this long becomes a \"cannot see\" fault"),
+
+    integer<&Config::runtime, &RuntimeParams::queue_capacity>(
+        "runtime.queue_capacity", "frames", 1, 16, "Frames waiting between two stages"),
+
+    enumeration<&Config::log, &LogParams::level, kLogLevelNames>("log.level",
+                                                                 "Lowest severity logged"),
+};
+
+constexpr std::array kCrossRules{
+    CrossRule{"matcher.max_depth_m", Relation::kGreater, "matcher.min_depth_m"},
+    CrossRule{"dropoff.warning_distance_m", Relation::kGreater, "dropoff.danger_distance_m"},
+    CrossRule{"arbiter.confirm_n", Relation::kGreaterOrEqual, "arbiter.confirm_k"},
+};
+
+}  // namespace
+
+std::span<const ParameterSpec> parameters() {
+  return kParameters;
+}
+std::span<const SectionSpec> sections() {
+  return kSections;
+}
+std::span<const CrossRule> cross_rules() {
+  return kCrossRules;
+}
+
+const ParameterSpec* find_parameter(std::string_view key) {
+  for (const ParameterSpec& spec : kParameters) {
+    if (spec.key == key)
+      return &spec;
+  }
+  return nullptr;
+}
+
+const SectionSpec* find_section(std::string_view name) {
+  for (const SectionSpec& section : kSections) {
+    if (section.name == name)
+      return &section;
+  }
+  return nullptr;
+}
+
+}  // namespace stepguard

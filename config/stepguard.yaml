@@ -1,0 +1,101 @@
+# stepguard configuration: every key with its default.
+#
+# Rendered from the declarations in config/parameters.cpp; regenerate it with
+# `stepguard check-config --print-defaults` rather than editing it by hand.
+# A key left out keeps its default, so a site file needs only the keys it changes;
+# single keys can be overridden with `--set section.key=value`.
+
+# Where the frames of `stepguard run` come from.
+source:
+  # Kind of frame source (live cameras are not supported yet) [one of: replay]
+  type: replay
+  # Recording folder in EuRoC layout, holding mav0/ [path]
+  path: ""
+  # Stereo calibration YAML; empty = the recording's sensor.yaml [path]
+  calibration_file: ""
+  # Pace the replay by the recorded timestamps [true or false]
+  realtime: true
+  # Start the recording again at its end [true or false]
+  loop: false
+
+# Reading EuRoC/ASL-layout recordings.
+recording:
+  # Left and right frames further apart than this are unpaired [ms, 0 .. 100]
+  pair_tolerance_ms: 2.0
+  # What to do with an unusable frame: stop, or skip and count it [one of: fail, skip]
+  on_bad_frame: fail
+
+# Where the stereo rig sits: height above the floor and downward tilt.
+mount:
+  # Height of the left camera's optical centre above the floor [m, 0.2 .. 2.5]
+  camera_height_m: 0.78
+  # Optical axis below the horizontal, positive down [deg, 0 .. 90]
+  tilt_deg: 38.0
+
+# The working resolution the pipeline matches and classifies at.
+rectifier:
+  # Working image width [px, 51 .. 1280]
+  width_px: 320
+  # Working image height [px, 38 .. 960]
+  height_px: 240
+
+# SAD block matching; the disparity range follows from the depths.
+matcher:
+  # SAD window at the working resolution: 0 = auto, otherwise odd and at least 5 [px, 0 .. 51]
+  block_size_px: 0
+  # Nearest depth searched (sets the largest disparity) [m, 0.1 .. 10]
+  min_depth_m: 0.6
+  # Farthest depth searched (sets the smallest disparity) [m, 0.5 .. 50]
+  max_depth_m: 6.0
+  # Margin of the best SAD over the second best, percent [%, 0 .. 100]
+  uniqueness_ratio: 10
+  # Minimum summed prefiltered texture in the window [0 .. 10000]
+  texture_threshold: 10
+  # Clip of the x-Sobel prefilter [1 .. 63]
+  prefilter_cap: 31
+  # Speckle filter window (0 disables it) [px, 0 .. 1000]
+  speckle_window_px: 0
+  # Allowed disparity variation inside a speckle [px, 0 .. 64]
+  speckle_range_px: 2
+
+# The drop-off classifier: floor bands in metres and thresholds.
+dropoff:
+  # Floor nearer than this is the lower band [m, 0.1 .. 10]
+  danger_distance_m: 1.0
+  # Floor from danger_distance_m to this is the upper band [m, 0.1 .. 10]
+  warning_distance_m: 1.69
+  # Lower band's ground threshold T_Gl as a margin below the floor [m, 0 .. 1]
+  t_gl_margin_m: 0.04
+  # Upper band's ground threshold T_Gu as a margin below the floor [m, 0 .. 1]
+  t_gu_margin_m: 0.04
+  # T_Rl: below-ground share raising the lower band [share, 0 .. 1]
+  t_rl: 0.02
+  # T_Ru: below-ground share raising the upper band [share, 0 .. 1]
+  t_ru: 0.02
+  # A band with less valid depth than this is unknown [share, 0 .. 1]
+  min_valid_share: 0.3
+  # Bin width of the height histogram [m, 0.001 .. 0.1]
+  histogram_bin_m: 0.01
+  # A row whose below-ground share reaches this is past the edge [share, 0 .. 1]
+  edge_row_share: 0.25
+
+# How per-frame states become cues: k of the last n frames, then held.
+arbiter:
+  # Frames of the window that must agree to raise a cue [frames, 1 .. 30]
+  confirm_k: 3
+  # Length of the confirmation window [frames, 1 .. 30]
+  confirm_n: 5
+  # Minimum time a cue stays on after its last confirmation [s, 0 .. 10]
+  hold_s: 0.6
+  # Unknown depth for this long becomes a "cannot see" fault [s, 0 .. 30]
+  fault_after_s: 1.0
+
+# How the stage threads are joined.
+runtime:
+  # Frames waiting between two stages [frames, 1 .. 16]
+  queue_capacity: 2
+
+# Logging.
+log:
+  # Lowest severity logged [one of: debug, info, warning, error]
+  level: info

@@ -1,0 +1,135 @@
+#include "alerts/arbiter.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace stepguard {
+namespace {
+
+constexpr std::int64_t kFrameNs = 50'000'000;  // 20 Hz
+
+// Feeds states at 20 Hz and returns the cue after each frame.
+std::vector<Cue> drive(Arbiter& arbiter, const std::vector<DropOffState>& states,
+                       std::int64_t* t_ns) {
+  std::vector<Cue> cues;
+  for (DropOffState s : states) {
+    HazardReport r;
+    r.t_ns = *t_ns;
+    r.t_mono_ns = *t_ns;
+    r.dropoff.state = s;
+    arbiter.update(r, *t_ns + 1'000'000);
+    cues.push_back(arbiter.cue());
+    *t_ns += kFrameNs;
+  }
+  return cues;
+}
+
+constexpr auto S = DropOffState::kSafe;
+constexpr auto W = DropOffState::kWarning;
+constexpr auto D = DropOffState::kDanger;
+constexpr auto U = DropOffState::kUnknown;
+
+TEST(Arbiter, OneNoisyFrameRaisesNothing) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  const auto cues = drive(arbiter, {S, S, S, D, S, S, S, D, S, S}, &t);
+  for (Cue c : cues) {
+    EXPECT_EQ(c, Cue::kNone);
+  }
+}
+
+TEST(Arbiter, DangerRaisesAfterKOfN) {
+  Arbiter arbiter(ArbiterParams{});  // 3 of 5
+  std::int64_t t = 0;
+  const auto cues = drive(arbiter, {S, S, D, D, S, D}, &t);
+  EXPECT_EQ(cues[4], Cue::kNone);
+  EXPECT_EQ(cues[5], Cue::kDanger);
+}
+
+TEST(Arbiter, WarningCountsDangerFramesToo) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  const auto cues = drive(arbiter, {W, D, W}, &t);
+  EXPECT_EQ(cues[2], Cue::kWarning);
+}
+
+TEST(Arbiter, OneCleanFrameDoesNotClearADanger) {
+  ArbiterParams params;
+  params.hold_s = 0.5;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  drive(arbiter, {D, D, D, D}, &t);
+  ASSERT_EQ(arbiter.cue(), Cue::kDanger);
+  const auto cues = drive(arbiter, {S, D, S, S, S}, &t);
+  for (Cue c : cues) {
+    EXPECT_EQ(c, Cue::kDanger);
+  }
+}
+
+TEST(Arbiter, DangerClearsAfterTheHoldTime) {
+  ArbiterParams params;
+  params.hold_s = 0.5;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  drive(arbiter, {D, D, D, D, D}, &t);
+  // Safe from now on: the window stops confirming danger after 3 safe frames (t = +100 ms),
+  // and the cue is released 0.5 s after the last confirmation.
+  const auto cues = drive(arbiter, std::vector<DropOffState>(20, S), &t);
+  int cleared_at = -1;
+  for (int i = 0; i < 20; ++i) {
+    if (cues[static_cast<std::size_t>(i)] == Cue::kNone) {
+      cleared_at = i;
+      break;
+    }
+  }
+  EXPECT_GE(cleared_at, 10);  // not before 0.5 s
+  EXPECT_LE(cleared_at, 13);  // and not much after
+}
+
+TEST(Arbiter, DangerEscalatesAWarningAtOnce) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  drive(arbiter, {W, W, W, W}, &t);
+  ASSERT_EQ(arbiter.cue(), Cue::kWarning);
+  const auto cues = drive(arbiter, {D, D, D}, &t);
+  EXPECT_EQ(cues[2], Cue::kDanger);
+}
+
+TEST(Arbiter, BlindnessBecomesAFaultAndRecovers) {
+  ArbiterParams params;
+  params.fault_after_s = 1.0;
+  params.hold_s = 0.2;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  drive(arbiter, {S, S, S}, &t);
+  const auto blind = drive(arbiter, std::vector<DropOffState>(25, U), &t);
+  EXPECT_EQ(blind[15], Cue::kNone);   // 0.8 s blind: not yet
+  EXPECT_EQ(blind[24], Cue::kFault);  // 1.2 s blind
+  const auto back = drive(arbiter, std::vector<DropOffState>(12, S), &t);
+  EXPECT_EQ(back[1], Cue::kFault);  // one good frame is not recovery
+  EXPECT_EQ(back[11], Cue::kNone);
+}
+
+TEST(Arbiter, EventsCarryFrameAndLatency) {
+  Arbiter arbiter(ArbiterParams{});
+  HazardReport r;
+  r.dropoff.state = D;
+  r.dropoff.distance_m = 0.8;
+  std::optional<CueEvent> event;
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    r.frame_index = i;
+    r.t_ns = static_cast<std::int64_t>(i) * kFrameNs;
+    r.t_mono_ns = 1000 + r.t_ns;
+    event = arbiter.update(r, r.t_mono_ns + 7'000'000);
+  }
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->cue, Cue::kDanger);
+  EXPECT_EQ(event->previous, Cue::kNone);
+  EXPECT_EQ(event->frame_index, 2U);
+  EXPECT_EQ(event->latency_ns, 7'000'000);
+  EXPECT_DOUBLE_EQ(event->distance_m, 0.8);
+}
+
+}  // namespace
+}  // namespace stepguard

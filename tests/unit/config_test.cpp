@@ -1,0 +1,540 @@
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config/config.h"
+#include "config/config_error.h"
+#include "config/config_loader.h"
+#include "config/config_render.h"
+#include "config/parameters.h"
+
+namespace stepguard {
+namespace {
+
+// Every field of Config, named here independently of the parameter table, so that the
+// table can be checked against the structs rather than against itself.
+struct FieldProbe {
+  const char* key;
+  bool (*equal)(const Config& a, const Config& b);
+};
+
+// One line per section reads better than one line per field.
+// clang-format off
+#define STEPGUARD_FIELD(section, field) \
+  FieldProbe{#section "." #field, \
+             [](const Config& a, const Config& b) { return a.section.field == b.section.field; }}
+
+const std::vector<FieldProbe>& field_probes() {
+  static const std::vector<FieldProbe> probes = {
+      STEPGUARD_FIELD(source, type), STEPGUARD_FIELD(source, path),
+      STEPGUARD_FIELD(source, calibration_file), STEPGUARD_FIELD(source, realtime),
+      STEPGUARD_FIELD(source, loop),
+      STEPGUARD_FIELD(recording, pair_tolerance_ms), STEPGUARD_FIELD(recording, on_bad_frame),
+      STEPGUARD_FIELD(mount, camera_height_m), STEPGUARD_FIELD(mount, tilt_deg),
+      STEPGUARD_FIELD(rectifier, width_px), STEPGUARD_FIELD(rectifier, height_px),
+      STEPGUARD_FIELD(matcher, block_size_px), STEPGUARD_FIELD(matcher, min_depth_m),
+      STEPGUARD_FIELD(matcher, max_depth_m), STEPGUARD_FIELD(matcher, uniqueness_ratio),
+      STEPGUARD_FIELD(matcher, texture_threshold), STEPGUARD_FIELD(matcher, prefilter_cap),
+      STEPGUARD_FIELD(matcher, speckle_window_px), STEPGUARD_FIELD(matcher, speckle_range_px),
+      STEPGUARD_FIELD(dropoff, danger_distance_m), STEPGUARD_FIELD(dropoff, warning_distance_m),
+      STEPGUARD_FIELD(dropoff, t_gl_margin_m), STEPGUARD_FIELD(dropoff, t_gu_margin_m),
+      STEPGUARD_FIELD(dropoff, t_rl), STEPGUARD_FIELD(dropoff, t_ru),
+      STEPGUARD_FIELD(dropoff, min_valid_share), STEPGUARD_FIELD(dropoff, histogram_bin_m),
+      STEPGUARD_FIELD(dropoff, edge_row_share),
+      STEPGUARD_FIELD(arbiter, confirm_k), STEPGUARD_FIELD(arbiter, confirm_n),
+      STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, fault_after_s),
+      STEPGUARD_FIELD(runtime, queue_capacity),
+      STEPGUARD_FIELD(log, level),
+  };
+  return probes;
+}
+// clang-format on
+
+#undef STEPGUARD_FIELD
+
+// The number of members of an aggregate, found by initialising it with ever more
+// arguments; it catches a field added to a struct without a declaration or a probe.
+struct AnyValue {
+  template <typename T>
+  operator T() const;  // only ever used unevaluated
+};
+
+template <typename T, typename... Args>
+constexpr std::size_t field_count() {
+  if constexpr (requires { T{Args{}..., AnyValue{}}; })
+    return field_count<T, Args..., AnyValue>();
+  else
+    return sizeof...(Args);
+}
+
+std::vector<std::string> differing_fields(const Config& a, const Config& b) {
+  std::vector<std::string> keys;
+  for (const FieldProbe& probe : field_probes()) {
+    if (!probe.equal(a, b))
+      keys.emplace_back(probe.key);
+  }
+  return keys;
+}
+
+void expect_config_eq(const Config& actual, const Config& expected) {
+  for (const FieldProbe& probe : field_probes())
+    EXPECT_TRUE(probe.equal(actual, expected)) << probe.key;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << "cannot read " << path;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The issues parse_config raises for a text; none (and a test failure) if it loads.
+std::vector<ConfigIssue> issues_of(const std::string& yaml) {
+  try {
+    parse_config(yaml, "site.yaml");
+  } catch (const ConfigError& error) {
+    return error.issues();
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << yaml;
+  return {};
+}
+
+// The one issue of a text, as formatted by ConfigError.
+std::string only_issue(const std::string& yaml) {
+  const std::vector<ConfigIssue> issues = issues_of(yaml);
+  EXPECT_EQ(issues.size(), 1u) << yaml;
+  return issues.empty() ? std::string() : format_issue(issues.front());
+}
+
+std::string override_error(const std::string& assignment) {
+  Config config;
+  try {
+    apply_override(config, assignment);
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(differing_fields(config, Config{}), std::vector<std::string>{});
+    return error.what();
+  }
+  ADD_FAILURE() << "no ConfigError for " << assignment;
+  return {};
+}
+
+// A valid value other than the spec's default.
+ParamValue other_value(const ParameterSpec& spec) {
+  const ParamValue fallback = spec.default_value();
+  switch (spec.type) {
+    case ParamType::kReal:
+      return std::get<double>(fallback) == spec.max ? spec.min : spec.max;
+    case ParamType::kInteger: {
+      const auto max = static_cast<std::int64_t>(spec.max);
+      return std::get<std::int64_t>(fallback) == max ? static_cast<std::int64_t>(spec.min) : max;
+    }
+    case ParamType::kBoolean:
+      return !std::get<bool>(fallback);
+    case ParamType::kEnum:
+      for (std::string_view choice : spec.choices) {
+        if (choice != std::get<std::string>(fallback))
+          return std::string(choice);
+      }
+      return fallback;
+    case ParamType::kPath:
+      return std::string("/some/where");
+  }
+  return fallback;
+}
+
+const std::string kShippedYaml = std::string(STEPGUARD_SOURCE_DIR) + "/config/stepguard.yaml";
+
+TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
+  std::vector<std::string> declared;
+  for (const ParameterSpec& spec : parameters())
+    declared.emplace_back(spec.key);
+  std::vector<std::string> fields;
+  for (const FieldProbe& probe : field_probes())
+    fields.emplace_back(probe.key);
+  EXPECT_EQ(declared, fields);
+
+  EXPECT_EQ(field_count<Config>(), sections().size());
+  const std::vector<std::pair<std::string_view, std::size_t>> counts = {
+      {"source", field_count<SourceParams>()},   {"recording", field_count<RecordingParams>()},
+      {"mount", field_count<Mount>()},           {"rectifier", field_count<RectifierParams>()},
+      {"matcher", field_count<MatcherParams>()}, {"dropoff", field_count<DropOffParams>()},
+      {"arbiter", field_count<ArbiterParams>()}, {"runtime", field_count<RuntimeParams>()},
+      {"log", field_count<LogParams>()},
+  };
+  ASSERT_EQ(counts.size(), sections().size());
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    EXPECT_EQ(sections()[i].name, counts[i].first);
+    std::size_t specs = 0;
+    for (const ParameterSpec& spec : parameters())
+      specs += spec.section() == counts[i].first ? 1u : 0u;
+    EXPECT_EQ(specs, counts[i].second) << counts[i].first;
+  }
+}
+
+TEST(ConfigParameters, EachKeyWritesItsOwnField) {
+  for (const ParameterSpec& spec : parameters()) {
+    if (spec.type == ParamType::kEnum && spec.choices.size() == 1)
+      continue;  // source.type has a single choice: nothing else to write
+    Config config;
+    const ParamValue value = other_value(spec);
+    ASSERT_EQ(check_value(spec, value), "") << spec.key;
+    spec.set(config, value);
+    EXPECT_EQ(spec.get(config), value) << spec.key;
+    EXPECT_EQ(differing_fields(config, Config{}), std::vector<std::string>{std::string(spec.key)});
+  }
+}
+
+TEST(ConfigParameters, EveryNumberHasARangeHoldingItsDefault) {
+  for (const ParameterSpec& spec : parameters()) {
+    EXPECT_FALSE(spec.description.empty()) << spec.key;
+    if (spec.type == ParamType::kReal || spec.type == ParamType::kInteger) {
+      EXPECT_LT(spec.min, spec.max) << spec.key;
+    }
+  }
+  EXPECT_NO_THROW(validate(Config{}, "defaults"));
+}
+
+TEST(ConfigDefaults, ShippedYamlIsTheRenderedDefaults) {
+  EXPECT_EQ(read_text(kShippedYaml), render_default_yaml())
+      << "regenerate config/stepguard.yaml with `stepguard check-config --print-defaults`";
+}
+
+TEST(ConfigDefaults, ShippedYamlLoadsToDefaults) {
+  expect_config_eq(load_config_file(kShippedYaml), Config{});
+}
+
+TEST(ConfigDefaults, ReferenceDocIsRendered) {
+  EXPECT_EQ(read_text(std::string(STEPGUARD_SOURCE_DIR) + "/docs/configuration.md"),
+            render_reference_markdown());
+}
+
+TEST(ConfigDefaults, EmptyFileGivesDefaults) {
+  expect_config_eq(parse_config("", "empty.yaml"), Config{});
+  expect_config_eq(parse_config("# nothing here\n", "empty.yaml"), Config{});
+  expect_config_eq(parse_config("mount:\n  # tilt_deg: 40\n", "empty.yaml"), Config{});
+}
+
+TEST(ConfigDefaults, YamlCommentsEachKeyAndRoundTripsReals) {
+  const std::string yaml = render_default_yaml();
+  EXPECT_NE(yaml.find("\nmount:\n  # Height of the left camera's optical centre above the floor "
+                      "[m, 0.2 .. 2.5]\n  camera_height_m: 0.78\n"),
+            std::string::npos);
+  EXPECT_NE(yaml.find("\n  tilt_deg: 38.0\n"), std::string::npos);
+  const ParameterSpec& tilt = *find_parameter("mount.tilt_deg");
+  EXPECT_EQ(format_value(tilt, 0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(format_value(tilt, 1e-7), "1e-07");
+  for (const ParameterSpec& spec : parameters()) {
+    std::string error;
+    const auto value = parse_value(spec, format_value(spec, spec.default_value()),
+                                   spec.type != ParamType::kPath, &error);
+    if (spec.type != ParamType::kPath) {  // paths are written quoted
+      EXPECT_EQ(value, spec.default_value()) << spec.key << ": " << error;
+    }
+  }
+}
+
+TEST(ConfigLoad, NonDefaultFileLoadsEveryValue) {
+  const Config config = parse_config(R"(source:
+  type: replay
+  path: /data/MH_01_easy
+  calibration_file: "cal/stereo rig.yaml"
+  realtime: false
+  loop: true
+recording: {pair_tolerance_ms: 5.5, on_bad_frame: skip}
+mount:
+  camera_height_m: 1.1
+  tilt_deg: 45
+rectifier: {width_px: 640, height_px: 480}
+matcher:
+  block_size_px: 9
+  min_depth_m: 0.4
+  max_depth_m: 8.5
+  uniqueness_ratio: 15
+  texture_threshold: 20
+  prefilter_cap: 63
+  speckle_window_px: 100
+  speckle_range_px: 4
+dropoff:
+  danger_distance_m: 1.2
+  warning_distance_m: 2.0
+  t_gl_margin_m: 0.05
+  t_gu_margin_m: 0.06
+  t_rl: 0.03
+  t_ru: 0.04
+  min_valid_share: 0.5
+  histogram_bin_m: 0.02
+  edge_row_share: 0.3
+arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, fault_after_s: 2.5}
+runtime: {queue_capacity: 4}
+log: {level: debug}
+)",
+                                     "site.yaml");
+  // clang-format off
+  Config expected;
+  expected.source = {.type = SourceType::kReplay, .path = "/data/MH_01_easy",
+                     .calibration_file = "cal/stereo rig.yaml", .realtime = false, .loop = true};
+  expected.recording = {.pair_tolerance_ms = 5.5, .on_bad_frame = BadFramePolicy::kSkip};
+  expected.mount = {.camera_height_m = 1.1, .tilt_deg = 45.0};
+  expected.rectifier = {.width_px = 640, .height_px = 480};
+  expected.matcher = {.block_size_px = 9, .min_depth_m = 0.4, .max_depth_m = 8.5,
+                      .uniqueness_ratio = 15, .texture_threshold = 20, .prefilter_cap = 63,
+                      .speckle_window_px = 100, .speckle_range_px = 4};
+  expected.dropoff = {.danger_distance_m = 1.2, .warning_distance_m = 2.0, .t_gl_margin_m = 0.05,
+                      .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
+                      .histogram_bin_m = 0.02, .edge_row_share = 0.3};
+  expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .fault_after_s = 2.5};
+  expected.runtime = {.queue_capacity = 4};
+  expected.log = {.level = LogLevel::kDebug};
+  // clang-format on
+  expect_config_eq(config, expected);
+  // Every field but the single-choice source.type moved off its default.
+  EXPECT_EQ(differing_fields(config, Config{}).size(), field_probes().size() - 1);
+}
+
+TEST(ConfigLoad, AbsentKeysKeepDefaults) {
+  const Config config = parse_config("mount:\n  tilt_deg: 30\nlog:\n", "site.yaml");
+  EXPECT_EQ(config.mount.tilt_deg, 30.0);
+  EXPECT_EQ(differing_fields(config, Config{}), std::vector<std::string>{"mount.tilt_deg"});
+}
+
+TEST(ConfigErrors, UnreadableFileIsNamed) {
+  const std::string missing = testing::TempDir() + "stepguard-missing.yaml";
+  try {
+    load_config_file(missing);
+    FAIL() << "loaded a missing file";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(std::string(error.what()), missing + ": cannot read: No such file or directory");
+    ASSERT_EQ(error.issues().size(), 1u);
+    EXPECT_EQ(error.issues()[0].line, 0);
+  }
+  EXPECT_THROW(load_config_file(testing::TempDir()), ConfigError);
+}
+
+TEST(ConfigErrors, SyntaxErrorHasItsPosition) {
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: [35,\nlog:\n  level: info\n"),
+            "site.yaml:4:8: end of sequence flow not found");
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: 35\n   camera_height_m: 1\n"),
+            "site.yaml:3:19: illegal map value");
+}
+
+TEST(ConfigErrors, TopLevelMustBeAMap) {
+  EXPECT_EQ(only_issue("- mount\n- log\n"),
+            "site.yaml:1:1: the top level must be a map of sections, got a list");
+  EXPECT_EQ(only_issue("hello\n"),
+            "site.yaml:1:1: the top level must be a map of sections, got 'hello'");
+}
+
+TEST(ConfigErrors, UnknownSection) {
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: 30\ncamera:\n  x: 1\n"),
+            "site.yaml:3:1: camera: unknown section");
+  EXPECT_EQ(only_issue("mout:\n  tilt_deg: 30\n"),
+            "site.yaml:1:1: mout: unknown section; did you mean 'mount'?");
+  EXPECT_EQ(only_issue("tilt_deg: 30\n"),
+            "site.yaml:1:1: tilt_deg: unknown section; 'tilt_deg' is a key of section 'mount'");
+}
+
+TEST(ConfigErrors, UnknownKeyAtItsOwnMark) {
+  EXPECT_EQ(only_issue("mount:\n  camera_height_m: 0.9\n  tilt_dg: 35\n"),
+            "site.yaml:3:3: mount.tilt_dg: unknown key; did you mean 'tilt_deg'?");
+  EXPECT_EQ(only_issue("mount:\n    colour: red\n"), "site.yaml:2:5: mount.colour: unknown key");
+  EXPECT_EQ(only_issue("matcher:\n  tilt_deg: 35\n"),
+            "site.yaml:2:3: matcher.tilt_deg: unknown key; did you mean 'mount.tilt_deg'?");
+}
+
+TEST(ConfigErrors, SectionMustBeAMap) {
+  EXPECT_EQ(only_issue("mount: 0.78\n"),
+            "site.yaml:1:8: mount: a section must be a map of keys, got '0.78'");
+  EXPECT_EQ(only_issue("log:\n  - debug\n"),
+            "site.yaml:2:3: log: a section must be a map of keys, got a list");
+}
+
+TEST(ConfigErrors, WrongTypes) {
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: steep\n"),
+            "site.yaml:2:13: mount.tilt_deg: expects a real number, got 'steep'");
+  EXPECT_EQ(only_issue("rectifier:\n  width_px: 320.5\n"),
+            "site.yaml:2:13: rectifier.width_px: expects an integer, got '320.5'");
+  EXPECT_EQ(only_issue("source:\n  loop: maybe\n"),
+            "site.yaml:2:9: source.loop: expects true or false, got 'maybe'");
+  EXPECT_EQ(only_issue("source:\n  loop: yes\n"),
+            "site.yaml:2:9: source.loop: expects true or false, got 'yes'");
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: [30, 40]\n"),
+            "site.yaml:2:13: mount.tilt_deg: expects a real number, got a list");
+  EXPECT_EQ(only_issue("source:\n  path: {a: 1}\n"),
+            "site.yaml:2:9: source.path: expects a path, got a map");
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: \"35\"\n"),
+            "site.yaml:2:13: mount.tilt_deg: expects a real number, got the string \"35\"");
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: .inf\n"),
+            "site.yaml:2:13: mount.tilt_deg: expects a real number, got '.inf'");
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg:\n  camera_height_m: 1\n"),
+            "site.yaml:2:3: mount.tilt_deg: has no value");
+}
+
+TEST(ConfigErrors, OutOfRangeGivesRangeAndUnit) {
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: 120\n"),
+            "site.yaml:2:13: mount.tilt_deg: 120 is out of range 0 .. 90 deg");
+  EXPECT_EQ(only_issue("runtime:\n  queue_capacity: 0\n"),
+            "site.yaml:2:19: runtime.queue_capacity: 0 is out of range 1 .. 16 frames");
+  EXPECT_EQ(only_issue("matcher:\n  texture_threshold: 20000\n"),
+            "site.yaml:2:22: matcher.texture_threshold: 20000 is out of range 0 .. 10000");
+  EXPECT_EQ(only_issue("runtime:\n  queue_capacity: 99999999999999999999\n"),
+            "site.yaml:2:19: runtime.queue_capacity: 99999999999999999999 is out of range 1 .. "
+            "16 frames");
+}
+
+TEST(ConfigErrors, UnknownEnumNameListsTheAllowed) {
+  EXPECT_EQ(only_issue("log:\n  level: verbose\n"),
+            "site.yaml:2:10: log.level: unknown value 'verbose'; expected one of: debug, info, "
+            "warning, error");
+  EXPECT_EQ(only_issue("recording:\n  on_bad_frame: ignore\n"),
+            "site.yaml:2:17: recording.on_bad_frame: unknown value 'ignore'; expected one of: "
+            "fail, skip");
+}
+
+TEST(ConfigErrors, BlockSizeMustBeZeroOrOddFromFive) {
+  EXPECT_EQ(only_issue("matcher:\n  block_size_px: 8\n"),
+            "site.yaml:2:18: matcher.block_size_px: must be 0 (auto) or an odd number of at "
+            "least 5, got 8");
+  EXPECT_EQ(issues_of("matcher:\n  block_size_px: 3\n").size(), 1u);
+  EXPECT_EQ(parse_config("matcher:\n  block_size_px: 5\n", "site.yaml").matcher.block_size_px, 5);
+}
+
+TEST(ConfigErrors, CrossRulesNameTheLaterKey) {
+  EXPECT_EQ(only_issue("dropoff:\n  danger_distance_m: 1.5\n  warning_distance_m: 1.2\n"),
+            "site.yaml:3:3: dropoff.warning_distance_m: must be greater than "
+            "dropoff.danger_distance_m (1.5 m), got 1.2 m");
+  // Only the earlier key is in the file: the issue points at it.
+  EXPECT_EQ(only_issue("dropoff:\n  danger_distance_m: 1.69\n"),
+            "site.yaml:2:3: dropoff.warning_distance_m: must be greater than "
+            "dropoff.danger_distance_m (1.69 m), got 1.69 m");
+  EXPECT_EQ(only_issue("arbiter:\n  confirm_k: 6\n"),
+            "site.yaml:2:3: arbiter.confirm_n: must be at least arbiter.confirm_k (6 frames), "
+            "got 5 frames");
+  EXPECT_EQ(only_issue("matcher:\n  max_depth_m: 0.5\n"),
+            "site.yaml:2:3: matcher.max_depth_m: must be greater than matcher.min_depth_m (0.6 "
+            "m), got 0.5 m");
+  EXPECT_EQ(parse_config("arbiter:\n  confirm_k: 5\n", "site.yaml").arbiter.confirm_k, 5);
+  // A refused value is not also reported as a conflict with its default's neighbour.
+  EXPECT_EQ(only_issue("dropoff:\n  danger_distance_m: 20\n"),
+            "site.yaml:2:22: dropoff.danger_distance_m: 20 is out of range 0.1 .. 10 m");
+}
+
+TEST(ConfigErrors, DuplicateKeysAndSections) {
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: 30\n  tilt_deg: 40\n"),
+            "site.yaml:3:3: mount.tilt_deg: duplicate key (first at line 2)");
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: 30\nlog:\n  level: info\nmount:\n  tilt_deg: 40\n"),
+            "site.yaml:5:1: mount: duplicate section (first at line 1)");
+}
+
+TEST(ConfigErrors, SecondDocumentIsRefused) {
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: 30\n---\nlog:\n  level: info\n"),
+            "site.yaml:4:1: a second YAML document starts here; the configuration is one");
+}
+
+TEST(ConfigErrors, AllIssuesOfAFileAreCollected) {
+  try {
+    parse_config("mount:\n  tilt_deg: 120\n  tilt_dg: 1\nlog:\n  level: loud\n", "site.yaml");
+    FAIL() << "loaded a broken file";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "site.yaml:2:13: mount.tilt_deg: 120 is out of range 0 .. 90 deg\n"
+              "site.yaml:3:3: mount.tilt_dg: unknown key; did you mean 'tilt_deg'?\n"
+              "site.yaml:5:10: log.level: unknown value 'loud'; expected one of: debug, info, "
+              "warning, error");
+    EXPECT_EQ(error.issues().size(), 3u);
+  }
+}
+
+TEST(ConfigErrors, IssueFormat) {
+  EXPECT_EQ(format_issue({"a.yaml", 2, 7, "mount.tilt_deg", "bad"}),
+            "a.yaml:2:7: mount.tilt_deg: bad");
+  EXPECT_EQ(format_issue({"a.yaml", 0, 0, "", "cannot read"}), "a.yaml: cannot read");
+  EXPECT_EQ(format_issue({"command line", 0, 0, "log.level", "bad"}),
+            "command line: log.level: bad");
+}
+
+TEST(ConfigOverride, SetsOneValue) {
+  Config config;
+  apply_override(config, "mount.tilt_deg=35");
+  EXPECT_EQ(config.mount.tilt_deg, 35.0);
+  apply_override(config, "source.path=/data/with space");
+  apply_override(config, "log.level=debug");
+  apply_override(config, "source.loop=true");
+  EXPECT_EQ(config.source.path, "/data/with space");
+  EXPECT_EQ(config.log.level, LogLevel::kDebug);
+  EXPECT_TRUE(config.source.loop);
+  EXPECT_EQ(
+      differing_fields(config, Config{}),
+      (std::vector<std::string>{"source.path", "source.loop", "mount.tilt_deg", "log.level"}));
+}
+
+TEST(ConfigOverride, ErrorsNameTheCommandLine) {
+  EXPECT_EQ(override_error("mount.tilt_deg=steep"),
+            "command line: mount.tilt_deg: expects a real number, got 'steep'");
+  EXPECT_EQ(override_error("mount.tilt_deg=95"),
+            "command line: mount.tilt_deg: 95 is out of range 0 .. 90 deg");
+  EXPECT_EQ(override_error("mount.tilt_deg="),
+            "command line: mount.tilt_deg: expects a real number, got nothing");
+  EXPECT_EQ(override_error("mount.tilt_dg=3"),
+            "command line: mount.tilt_dg: unknown key; did you mean 'mount.tilt_deg'?");
+  EXPECT_EQ(override_error("tilt_deg=3"),
+            "command line: tilt_deg: unknown key; did you mean 'mount.tilt_deg'?");
+  EXPECT_EQ(override_error("mount.tilt_deg"),
+            "command line: mount.tilt_deg: expected KEY=VALUE, e.g. mount.tilt_deg=35");
+  EXPECT_EQ(override_error("matcher.block_size_px=6"),
+            "command line: matcher.block_size_px: must be 0 (auto) or an odd number of at least "
+            "5, got 6");
+}
+
+TEST(ConfigOverride, CrossRulesAreCheckedByValidate) {
+  Config config;
+  apply_override(config, "dropoff.danger_distance_m=2");
+  try {
+    validate(config, "command line");
+    FAIL() << "validated warning_distance_m below danger_distance_m";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "command line: dropoff.warning_distance_m: must be greater than "
+              "dropoff.danger_distance_m (2 m), got 1.69 m");
+  }
+  apply_override(config, "dropoff.warning_distance_m=3");
+  EXPECT_NO_THROW(validate(config, "command line"));
+}
+
+TEST(ConfigOverride, AllOverrideIssuesAreCollected) {
+  Config config;
+  const std::vector<std::string> assignments = {"mount.tilt_deg=100", "log.level=loud",
+                                                "arbiter.confirm_k=9", "runtime.queue_capacity=3"};
+  try {
+    apply_overrides(config, assignments);
+    FAIL() << "applied broken overrides";
+  } catch (const ConfigError& error) {
+    ASSERT_EQ(error.issues().size(), 3u) << error.what();
+    EXPECT_EQ(error.issues()[0].key, "mount.tilt_deg");
+    EXPECT_EQ(error.issues()[1].key, "log.level");
+    EXPECT_EQ(error.issues()[2].key, "arbiter.confirm_n");
+  }
+  EXPECT_EQ(config.runtime.queue_capacity, 3);
+}
+
+TEST(ConfigValidate, ChecksAConfigBuiltInCode) {
+  Config config;
+  config.rectifier.width_px = 10;
+  config.matcher.block_size_px = 4;
+  try {
+    validate(config, "code");
+    FAIL() << "validated an out-of-range width";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "code: rectifier.width_px: 10 is out of range 51 .. 1280 px\n"
+              "code: matcher.block_size_px: must be 0 (auto) or an odd number of at least 5, "
+              "got 4");
+  }
+}
+
+}  // namespace
+}  // namespace stepguard

@@ -1,0 +1,135 @@
+#include "pipeline/dropoff_classifier.h"
+
+#include <gtest/gtest.h>
+
+#include "synthetic_disparity.h"
+
+namespace stepguard {
+namespace {
+
+class DropOffClassifierTest : public ::testing::Test {
+ protected:
+  RectifiedGeometry geometry_ = testing::seed_geometry();
+  Mount mount_;
+  DropOffParams params_;
+  cv::Rect all_{0, 0, 320, 240};
+
+  DropOffResult classify(const cv::Mat& disparity) {
+    DropOffClassifier classifier(params_, geometry_, mount_);
+    return classifier.classify(disparity, all_, 1);
+  }
+};
+
+TEST(DropOffAlgorithm1, ShareBelowReadsTheCumulativeHistogram) {
+  HeightHistogram h;
+  h.counts.assign(200, 0);
+  h.counts[78] = 90;   // 0.78-0.79 m: the floor
+  h.counts[95] = 10;   // 0.95 m: a step down
+  h.valid = 100;
+  EXPECT_DOUBLE_EQ(share_below(h, 0.82, 0.01), 0.10);
+  EXPECT_DOUBLE_EQ(share_below(h, 0.70, 0.01), 1.00);
+  EXPECT_DOUBLE_EQ(share_below(h, 1.00, 0.01), 0.00);
+  EXPECT_TRUE(sub_predict(h, 0.82, 0.05, 0.01));
+  EXPECT_FALSE(sub_predict(h, 0.82, 0.10, 0.01));  // R > T_R, strictly
+  HeightHistogram empty;
+  empty.counts.assign(10, 0);
+  EXPECT_EQ(share_below(empty, 0.5, 0.01), 0.0);
+}
+
+TEST(DropOffAlgorithm2, LowerBandDecidesDangerWhateverTheUpperSays) {
+  EXPECT_EQ(predict(true, true, false, true), DropOffState::kDanger);
+  EXPECT_EQ(predict(true, true, true, true), DropOffState::kDanger);
+  EXPECT_EQ(predict(true, true, false, false), DropOffState::kDanger);
+  EXPECT_EQ(predict(false, true, true, true), DropOffState::kWarning);
+  EXPECT_EQ(predict(false, true, false, true), DropOffState::kSafe);
+  // Too little depth is unknown, never safe.
+  EXPECT_EQ(predict(false, false, false, true), DropOffState::kUnknown);
+  EXPECT_EQ(predict(false, true, false, false), DropOffState::kUnknown);
+}
+
+TEST_F(DropOffClassifierTest, BandsAreTheImageHalvesAtTheSeedMount) {
+  DropOffClassifier classifier(params_, geometry_, mount_);
+  EXPECT_EQ(classifier.lower_end_row(), 240);
+  EXPECT_NEAR(classifier.lower_first_row(), 120, 2);
+  EXPECT_EQ(classifier.upper_end_row(), classifier.lower_first_row());
+  EXPECT_LE(classifier.upper_first_row(), 3);  // the top rows see just beyond 1.69 m
+  EXPECT_DOUBLE_EQ(classifier.t_gl_m(), 0.82);
+}
+
+TEST_F(DropOffClassifierTest, FlatFloorIsSafe) {
+  const DropOffResult r = classify(testing::floor_disparity(geometry_, mount_, -1.0, 0.0));
+  EXPECT_EQ(r.state, DropOffState::kSafe);
+  EXPECT_LT(r.lower_ratio, 0.01);
+  EXPECT_LT(r.upper_ratio, 0.01);
+  EXPECT_NEAR(r.lower_valid_share, 1.0, 1e-9);
+}
+
+TEST_F(DropOffClassifierTest, NearDropIsDangerWithItsDistance) {
+  const DropOffResult r = classify(testing::floor_disparity(geometry_, mount_, 0.80, 0.17));
+  EXPECT_EQ(r.state, DropOffState::kDanger);
+  EXPECT_GT(r.lower_ratio, 0.3);
+  EXPECT_NEAR(r.distance_m, 0.80, 0.02);
+  EXPECT_EQ(r.side, Side::kCentre);
+}
+
+TEST_F(DropOffClassifierTest, FarDropIsWarning) {
+  const DropOffResult r = classify(testing::floor_disparity(geometry_, mount_, 1.30, 0.12));
+  EXPECT_EQ(r.state, DropOffState::kWarning);
+  EXPECT_LT(r.lower_ratio, 0.01);
+  EXPECT_NEAR(r.distance_m, 1.30, 0.02);
+}
+
+TEST_F(DropOffClassifierTest, DropBeyondTheWarningBandIsSafe) {
+  EXPECT_EQ(classify(testing::floor_disparity(geometry_, mount_, 2.5, 0.17)).state,
+            DropOffState::kSafe);
+}
+
+TEST_F(DropOffClassifierTest, DropShallowerThanTheGroundMarginIsSafe) {
+  // 3 cm is below the 4 cm margin (T_Gl = h + 0.04); 6 cm is above it.
+  EXPECT_EQ(classify(testing::floor_disparity(geometry_, mount_, 0.8, 0.03)).state,
+            DropOffState::kSafe);
+  EXPECT_EQ(classify(testing::floor_disparity(geometry_, mount_, 0.8, 0.06)).state,
+            DropOffState::kDanger);
+}
+
+TEST_F(DropOffClassifierTest, SparseDepthIsUnknownNotSafe) {
+  cv::Mat d = testing::floor_disparity(geometry_, mount_, -1.0, 0.0);
+  // Keep depth on one row in five: 20% valid, under the 30% minimum.
+  for (int v = 0; v < d.rows; ++v) {
+    if (v % 5 != 0) {
+      d.row(v).setTo(cv::Scalar(-16));
+    }
+  }
+  const DropOffResult r = classify(d);
+  EXPECT_EQ(r.state, DropOffState::kUnknown);
+  EXPECT_NEAR(r.lower_valid_share, 0.2, 0.02);
+}
+
+TEST_F(DropOffClassifierTest, OnlyTheRoiIsRead) {
+  cv::Mat d = testing::floor_disparity(geometry_, mount_, 0.8, 0.17);
+  // The left half says "floor"; a ROI over it sees no drop.
+  testing::floor_disparity(geometry_, mount_, -1.0, 0.0)(cv::Rect(0, 0, 160, 240))
+      .copyTo(d(cv::Rect(0, 0, 160, 240)));
+  DropOffClassifier classifier(params_, geometry_, mount_);
+  EXPECT_EQ(classifier.classify(d, cv::Rect(0, 0, 160, 240), 1).state, DropOffState::kSafe);
+  const DropOffResult right = classifier.classify(d, all_, 1);
+  EXPECT_EQ(right.state, DropOffState::kDanger);
+  EXPECT_EQ(right.side, Side::kRight);
+}
+
+TEST_F(DropOffClassifierTest, ThresholdsFollowTheMountHeight) {
+  mount_.camera_height_m = 1.10;
+  // A body-worn camera higher up: the flat floor stays safe and a drop is still danger.
+  EXPECT_EQ(classify(testing::floor_disparity(geometry_, mount_, -1.0, 0.0)).state,
+            DropOffState::kSafe);
+  EXPECT_EQ(classify(testing::floor_disparity(geometry_, mount_, 0.95, 0.17)).state,
+            DropOffState::kDanger);
+}
+
+TEST_F(DropOffClassifierTest, MountThatCannotSeeTheBandsIsRefused) {
+  mount_.tilt_deg = 5.0;  // looks far ahead: no floor nearer than 1 m in view
+  EXPECT_THROW(DropOffClassifier(params_, geometry_, mount_), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepguard
