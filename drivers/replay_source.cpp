@@ -99,19 +99,23 @@ bool ReplaySource::load(const EurocImageRow& row, cv::Mat& image, std::uint64_t 
     file_buffer_.resize(bytes);
     in.seekg(0);
     in.read(reinterpret_cast<char*>(file_buffer_.data()), static_cast<std::streamsize>(bytes));
+    // OpenCV 4.6's imdecode into a given Mat reports success on a file it cannot decode,
+    // so decode into a fresh image and copy it into the frame's buffer. PNG decoding
+    // allocates inside libpng in any case; a camera source fills its slots without this.
+    cv::Mat decoded;
     try {
-      // Decodes into the frame's own buffer when the size matches: no new image per frame.
-      cv::imdecode(file_buffer_, cv::IMREAD_GRAYSCALE, &image);
+      decoded = cv::imdecode(file_buffer_, cv::IMREAD_GRAYSCALE);
     } catch (const cv::Exception&) {
-      image.release();
+      decoded.release();
     }
-    if (!in || image.empty()) {
+    if (!in || decoded.empty()) {
       problem = "cannot decode the image";
-    } else if (image.size() != size_) {
-      problem = "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+    } else if (decoded.size() != size_) {
+      problem = "image is " + std::to_string(decoded.cols) + "x" + std::to_string(decoded.rows) +
                 ", the recording's first is " + std::to_string(size_.width) + "x" +
                 std::to_string(size_.height);
-      image.create(size_, CV_8UC1);
+    } else {
+      decoded.copyTo(image);
     }
   }
   if (problem.empty()) {

@@ -43,6 +43,9 @@ class FrameQueue {
   // dropped, and is counted) or the queue was closed while waiting (lossless).
   T* acquire() {
     T* slot = nullptr;
+    if (cancelled_.load(std::memory_order_acquire)) {
+      return nullptr;
+    }
     if (policy_ == DropPolicy::kNewestWins) {
       if (!free_.try_dequeue(slot)) {
         dropped_.fetch_add(1, std::memory_order_relaxed);
