@@ -44,9 +44,9 @@ matcher:
   # SAD window at the working resolution: 0 = auto, otherwise odd and at least 5 [px, 0 .. 51]
   block_size_px: 0
   # Nearest depth searched (sets the largest disparity) [m, 0.1 .. 10]
-  min_depth_m: 0.6
+  min_depth_m: 0.8
   # Farthest depth searched (sets the smallest disparity) [m, 0.5 .. 50]
-  max_depth_m: 6.0
+  max_depth_m: 5.0
   # Margin of the best SAD over the second best, percent [%, 0 .. 100]
   uniqueness_ratio: 10
   # Minimum summed prefiltered texture in the window [0 .. 10000]

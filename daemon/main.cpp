@@ -89,11 +89,13 @@ int main_with_exceptions(int argc, char** argv) {
 
   // check-config
   std::string check_file;
-  bool print_defaults = false;
+  bool print_defaults = false, print_reference = false;
   CLI::App* check = app.add_subcommand("check-config", "validate a configuration file and exit");
   check->add_option("file", check_file, "configuration file");
   check->add_flag("--print-defaults", print_defaults,
                   "print the default configuration (the shipped stepguard.yaml)");
+  check->add_flag("--print-reference", print_reference,
+                  "print the parameter reference (docs/configuration.md)");
 
   // bench
   std::string bench_recording;
@@ -119,8 +121,9 @@ int main_with_exceptions(int argc, char** argv) {
   }
 
   if (check->parsed()) {
-    if (print_defaults) {
-      std::fputs(render_default_yaml().c_str(), stdout);
+    if (print_defaults || print_reference) {
+      std::fputs((print_defaults ? render_default_yaml() : render_reference_markdown()).c_str(),
+                 stdout);
       return 0;
     }
     if (check_file.empty()) {

@@ -1,6 +1,7 @@
 # pipeline/: frame and hazard types, the algorithms and the stage runtime. Knows nothing of
 # devices, files, YAML or systemd.
 add_library(stepguard_pipeline STATIC
+  area_reducer.cpp
   dropoff_classifier.cpp
   ground_geometry.cpp
   hazard_report.cpp

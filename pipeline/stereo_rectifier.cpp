@@ -21,21 +21,26 @@ bool already_rectified(const StereoCalibration& c) {
          std::abs(c.left.K(0, 0) - c.left.K(1, 1)) < tolerance;
 }
 
+// The working size, once it is known to be a reduction of the recorded one.
+cv::Size working_size(const StereoCalibration& calibration, const RectifierParams& params) {
+  const cv::Size input = calibration.image_size;
+  if (input.width <= 0 || input.height <= 0) {
+    throw std::invalid_argument("stereo calibration has no image size");
+  }
+  if (params.width_px > input.width || params.height_px > input.height) {
+    throw std::invalid_argument("working resolution " + std::to_string(params.width_px) + "x" +
+                                std::to_string(params.height_px) + " is larger than the recorded " +
+                                std::to_string(input.width) + "x" + std::to_string(input.height));
+  }
+  return {params.width_px, params.height_px};
+}
+
 }  // namespace
 
 StereoRectifier::StereoRectifier(const StereoCalibration& calibration,
                                  const RectifierParams& params)
-    : input_size_(calibration.image_size) {
-  if (input_size_.width <= 0 || input_size_.height <= 0) {
-    throw std::invalid_argument("stereo calibration has no image size");
-  }
-  if (params.width_px > input_size_.width || params.height_px > input_size_.height) {
-    throw std::invalid_argument("working resolution " + std::to_string(params.width_px) + "x" +
-                                std::to_string(params.height_px) + " is larger than the recorded " +
-                                std::to_string(input_size_.width) + "x" +
-                                std::to_string(input_size_.height));
-  }
-
+    : input_size_(calibration.image_size),
+      reducer_(calibration.image_size, working_size(calibration, params)) {
   cv::Matx33d K = calibration.left.K;
   double baseline_m = std::abs(calibration.T[0]);
   remap_ = !already_rectified(calibration);
@@ -85,8 +90,8 @@ void StereoRectifier::rectify(const cv::Mat& left, const cv::Mat& right, cv::Mat
     r->copyTo(right_out);
     return;
   }
-  cv::resize(*l, left_out, geometry_.size, 0.0, 0.0, cv::INTER_AREA);
-  cv::resize(*r, right_out, geometry_.size, 0.0, 0.0, cv::INTER_AREA);
+  reducer_.reduce(*l, left_out);
+  reducer_.reduce(*r, right_out);
 }
 
 }  // namespace stepguard

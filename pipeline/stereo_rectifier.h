@@ -2,6 +2,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "pipeline/area_reducer.h"
 #include "pipeline/rectified_geometry.h"
 #include "pipeline/rectifier_params.h"
 #include "pipeline/stereo_calibration.h"
@@ -35,6 +36,7 @@ class StereoRectifier {
   bool remap_ = false;
   cv::Mat map_left_x_, map_left_y_, map_right_x_, map_right_y_;
   cv::Mat rectified_left_, rectified_right_;
+  AreaReducer reducer_;
 };
 
 }  // namespace stepguard

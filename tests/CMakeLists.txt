@@ -10,3 +10,33 @@ target_compile_definitions(stepguard_unit_tests PRIVATE
   STEPGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STEPGUARD_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 gtest_discover_tests(stepguard_unit_tests DISCOVERY_TIMEOUT 60)
+
+# Integration tests: generated walks replayed through the whole pipeline. The walks are
+# rendered once into build/generated and kept, shared by the release and sanitizer builds.
+add_executable(stepguard_integration_tests
+  integration/walk_fixture.cpp
+  integration/walk_test.cpp
+)
+target_link_libraries(stepguard_integration_tests PRIVATE stepguard_daemon stepguard_scenegen
+                                                          GTest::gtest_main)
+target_compile_definitions(stepguard_integration_tests PRIVATE
+  STEPGUARD_GENERATED_DIR="${PROJECT_SOURCE_DIR}/build/generated")
+gtest_discover_tests(stepguard_integration_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 900 LABELS integration)
+
+# Steady-state allocation counting replaces the allocator's entry points, which the
+# sanitizers' own allocators also do: release builds only.
+if(NOT STEPGUARD_SANITIZE)
+  add_executable(stepguard_alloc_tests
+    alloc/allocation_counter.cpp
+    alloc/steady_state_test.cpp
+    integration/walk_fixture.cpp
+  )
+  target_include_directories(stepguard_alloc_tests PRIVATE integration)
+  target_link_libraries(stepguard_alloc_tests PRIVATE stepguard_daemon stepguard_scenegen
+                                                      GTest::gtest_main)
+  target_compile_definitions(stepguard_alloc_tests PRIVATE
+    STEPGUARD_GENERATED_DIR="${PROJECT_SOURCE_DIR}/build/generated")
+  gtest_discover_tests(stepguard_alloc_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900 LABELS integration)
+endif()

@@ -415,7 +415,7 @@ TEST(ConfigErrors, CrossRulesNameTheLaterKey) {
             "site.yaml:2:3: arbiter.confirm_n: must be at least arbiter.confirm_k (6 frames), "
             "got 5 frames");
   EXPECT_EQ(only_issue("matcher:\n  max_depth_m: 0.5\n"),
-            "site.yaml:2:3: matcher.max_depth_m: must be greater than matcher.min_depth_m (0.6 "
+            "site.yaml:2:3: matcher.max_depth_m: must be greater than matcher.min_depth_m (0.8 "
             "m), got 0.5 m");
   EXPECT_EQ(parse_config("arbiter:\n  confirm_k: 5\n", "site.yaml").arbiter.confirm_k, 5);
   // A refused value is not also reported as a conflict with its default's neighbour.

@@ -23,8 +23,8 @@ class DropOffClassifierTest : public ::testing::Test {
 TEST(DropOffAlgorithm1, ShareBelowReadsTheCumulativeHistogram) {
   HeightHistogram h;
   h.counts.assign(200, 0);
-  h.counts[78] = 90;   // 0.78-0.79 m: the floor
-  h.counts[95] = 10;   // 0.95 m: a step down
+  h.counts[78] = 90;  // 0.78-0.79 m: the floor
+  h.counts[95] = 10;  // 0.95 m: a step down
   h.valid = 100;
   EXPECT_DOUBLE_EQ(share_below(h, 0.82, 0.01), 0.10);
   EXPECT_DOUBLE_EQ(share_below(h, 0.70, 0.01), 1.00);

@@ -1,6 +1,16 @@
 # tools/scenegen: renders synthetic stereo walks in the EuRoC layout, with labels.
 add_library(stepguard_scenegen STATIC
-  placeholder.cpp
+  labels.cpp
+  presets.cpp
+  render.cpp
+  scene.cpp
+  scene_yaml.cpp
+  sequence.cpp
+  terrain.cpp
+  texture.cpp
 )
 target_link_libraries(stepguard_scenegen PUBLIC ${OpenCV_LIBS} yaml-cpp)
 target_include_directories(stepguard_scenegen SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+add_executable(stepguard-scenegen main.cpp)
+target_link_libraries(stepguard-scenegen PRIVATE stepguard_scenegen CLI11::CLI11)

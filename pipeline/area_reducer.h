@@ -1,0 +1,40 @@
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace stepguard {
+
+// Reduces an 8-bit image by pixel-area averaging (each output pixel is the mean of the
+// input area it covers, as cv::resize with INTER_AREA computes it): the paper's way of
+// making its lower resolutions (section 5.2). The weights are computed once for a pair of
+// sizes; reduce() then allocates nothing, which cv::resize does not promise (it builds
+// its tables on every call).
+class AreaReducer {
+ public:
+  AreaReducer(cv::Size input, cv::Size output);
+
+  // in: CV_8UC1 of the input size; out is (re)created at the output size.
+  void reduce(const cv::Mat& in, cv::Mat& out);
+
+ private:
+  // One output coordinate's input span: weights for input[first], input[first + 1], ...
+  struct Taps {
+    int first = 0;
+    int count = 0;
+    int offset = 0;  // into weights_
+  };
+  static std::vector<Taps> taps_for(int in, int out, std::vector<float>& weights);
+
+  cv::Size input_;
+  cv::Size output_;
+  // The weights come first: the taps are built into them in the constructor's initialiser.
+  std::vector<float> column_weights_;
+  std::vector<float> row_weights_;
+  std::vector<Taps> columns_;
+  std::vector<Taps> rows_;
+  std::vector<float> row_sum_;  // one input-width row of vertically weighted sums
+};
+
+}  // namespace stepguard

@@ -1,0 +1,175 @@
+// "No heap allocation per frame in steady state": counts every allocation the matching,
+// perception and alert stages make once warmed up, alone and inside the threaded runtime.
+//
+// Two allocations are outside the project's reach and are measured rather than hidden:
+// OpenCV 4.6's StereoBM::compute builds its per-stripe buffers (BufferBM) on every call, a
+// fixed number of blocks of a fixed size that glibc recycles; the project's own matcher
+// (the performance issue) removes them. Decoding PNG recordings allocates inside libpng;
+// the source here hands over frames already in memory, as a camera's mmap buffers would.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+
+#include "alerts/arbiter.h"
+#include "allocation_counter.h"
+#include "daemon/alert_stage.h"
+#include "daemon/service.h"
+#include "drivers/replay_source.h"
+#include "pipeline/clock.h"
+#include "pipeline/stereo_pipeline.h"
+#include "walk_fixture.h"
+
+namespace stepguard::testing {
+namespace {
+
+constexpr int kFrames = 60;
+
+struct Walk {
+  std::vector<cv::Mat> left, right;
+  StereoCalibration calibration;
+};
+
+Walk load_walk(const std::string& preset) {
+  const auto dir = generated_walk(preset, 640, 480);
+  Walk walk;
+  SourceParams source;
+  source.path = dir.string();
+  walk.calibration = calibration_for(source);
+  ReplaySource replay(dir.string(), RecordingParams{}, ReplayOptions{false, false, kFrames});
+  StereoFrame frame;
+  while (replay.read(frame)) {
+    walk.left.push_back(frame.left.clone());
+    walk.right.push_back(frame.right.clone());
+  }
+  return walk;
+}
+
+// Frames from memory, copied into the pipeline's slots, counting allocations from the
+// warm-up frame to the last.
+class MemorySource : public FrameSource {
+ public:
+  MemorySource(const Walk& walk, int warm_up, int frames)
+      : walk_(walk), warm_up_(warm_up), frames_(frames) {}
+
+  bool read(StereoFrame& frame) override {
+    if (next_ == frames_) {
+      counted_ = stop_counting_allocations();
+      return false;
+    }
+    if (next_ == warm_up_) {
+      start_counting_allocations();
+    }
+    const auto i = static_cast<std::size_t>(next_) % walk_.left.size();
+    walk_.left[i].copyTo(frame.left);
+    walk_.right[i].copyTo(frame.right);
+    frame.index = static_cast<std::uint64_t>(next_);
+    frame.t_ns = 1'000'000'000LL + next_ * 50'000'000LL;
+    frame.t_mono_ns = monotonic_ns();
+    ++next_;
+    return true;
+  }
+  cv::Size frame_size() const override { return walk_.left.front().size(); }
+  std::uint64_t counted() const { return counted_; }
+
+ private:
+  const Walk& walk_;
+  int warm_up_, frames_, next_ = 0;
+  std::uint64_t counted_ = 0;
+};
+
+// What one StereoBM::compute call allocates once warmed up, on a textured pair.
+std::uint64_t stereo_bm_allocations_per_call(const RectifiedGeometry& geometry,
+                                             const MatcherParams& params) {
+  StereoMatcher matcher(params, geometry);
+  cv::Mat left(geometry.size, CV_8UC1), right, disparity;
+  cv::randu(left, 0, 255);
+  right = left.clone();
+  matcher.compute(left, right, disparity);
+  start_counting_allocations();
+  matcher.compute(left, right, disparity);
+  return stop_counting_allocations();
+}
+
+TEST(SteadyState, EachStageAllocatesNothingPerFrame) {
+  const Walk walk = load_walk("stairs-down");
+  Config config;
+  const PipelineParams params = pipeline_params(config, walk.calibration);
+  for (const auto& [width, height] : {std::pair{320, 240}, std::pair{102, 76}}) {
+    RectifierParams rectifier_params{width, height};
+    StereoRectifier rectifier(walk.calibration, rectifier_params);
+    StereoMatcher matcher(params.matcher, rectifier.geometry());
+    DropOffClassifier classifier(params.dropoff, rectifier.geometry(), params.mount);
+    Arbiter arbiter(config.arbiter);
+    cv::Mat l, r, disparity;
+    const auto one_frame = [&](std::size_t i, std::uint64_t counts[4]) {
+      start_counting_allocations();
+      rectifier.rectify(walk.left[i], walk.right[i], l, r);
+      counts[0] += stop_counting_allocations();
+      start_counting_allocations();
+      matcher.compute(l, r, disparity);
+      counts[1] += stop_counting_allocations();
+      start_counting_allocations();
+      HazardReport report;
+      report.dropoff = classifier.classify(disparity, matcher.valid_roi(),
+                                           matcher.range().min_disparity_px * 16);
+      counts[2] += stop_counting_allocations();
+      start_counting_allocations();
+      report.t_ns = static_cast<std::int64_t>(i) * 50'000'000;
+      arbiter.update(report, report.t_ns);
+      counts[3] += stop_counting_allocations();
+    };
+    std::uint64_t warm[4] = {}, steady[4] = {};
+    for (std::size_t i = 0; i < 3; ++i) {
+      one_frame(i, warm);
+    }
+    for (std::size_t i = 3; i < walk.left.size(); ++i) {
+      one_frame(i, steady);
+    }
+    std::printf(
+        "%dx%d allocations: warm-up (3 frames) rectify %llu match %llu classify %llu "
+        "arbiter %llu; steady (%zu frames) rectify %llu match %llu classify %llu "
+        "arbiter %llu\n",
+        width, height, static_cast<unsigned long long>(warm[0]),
+        static_cast<unsigned long long>(warm[1]), static_cast<unsigned long long>(warm[2]),
+        static_cast<unsigned long long>(warm[3]), walk.left.size() - 3,
+        static_cast<unsigned long long>(steady[0]), static_cast<unsigned long long>(steady[1]),
+        static_cast<unsigned long long>(steady[2]), static_cast<unsigned long long>(steady[3]));
+    EXPECT_EQ(steady[0], 0U) << "rectify allocates per frame";
+    // StereoBM: the same count on every call, never growing.
+    EXPECT_EQ(steady[1], stereo_bm_allocations_per_call(rectifier.geometry(), params.matcher) *
+                             (walk.left.size() - 3))
+        << "match allocates more than StereoBM's own per-call buffers";
+    EXPECT_EQ(steady[2], 0U) << "classify allocates per frame";
+    EXPECT_EQ(steady[3], 0U) << "arbiter allocates per frame";
+  }
+}
+
+TEST(SteadyState, ThreadedRuntimeAllocatesNothingPerFrame) {
+  const Walk walk = load_walk("flat-floor");  // no cue changes: no log lines to format
+  Config config;
+  config.source.realtime = false;
+  Logger logger(LogLevel::kError);
+  std::FILE* json = std::fopen("/dev/null", "w");
+  ASSERT_NE(json, nullptr);
+  AlertStage alerts(config.arbiter, logger, nullptr, json);
+  MemorySource source(walk, 10, 10 + 3 * kFrames);
+  StereoPipeline pipeline(source, alerts, pipeline_params(config, walk.calibration));
+  pipeline.start();
+  pipeline.wait();
+  std::fclose(json);
+  const std::uint64_t bm = stereo_bm_allocations_per_call(pipeline.geometry(), config.matcher);
+  std::printf(
+      "threaded runtime: %llu allocations over %d steady frames (%.2f per frame; "
+      "StereoBM alone makes %llu per call)\n",
+      static_cast<unsigned long long>(source.counted()), 3 * kFrames,
+      static_cast<double>(source.counted()) / (3 * kFrames), static_cast<unsigned long long>(bm));
+  EXPECT_EQ(pipeline.stats().frames_reported, static_cast<std::uint64_t>(10 + 3 * kFrames));
+  // Everything but StereoBM's own buffers: capture copies, queues, rectification,
+  // classification, the arbiter and the JSON line allocate nothing.
+  EXPECT_LE(source.counted(), bm * 3 * kFrames);
+}
+
+}  // namespace
+}  // namespace stepguard::testing

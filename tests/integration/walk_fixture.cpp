@@ -1,0 +1,84 @@
+#include "walk_fixture.h"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+#include "daemon/service.h"
+#include "drivers/replay_source.h"
+#include "pipeline/stereo_pipeline.h"
+#include "tools/scenegen/presets.h"
+#include "tools/scenegen/sequence.h"
+
+namespace stepguard::testing {
+
+namespace fs = std::filesystem;
+
+fs::path generated_walk(const std::string& preset, int width, int height) {
+  const fs::path dir = fs::path(STEPGUARD_GENERATED_DIR) /
+                       (preset + "-" + std::to_string(width) + "x" + std::to_string(height));
+  if (fs::exists(dir / "labels.csv")) {
+    return dir;
+  }
+  scenegen::Scene scene = scenegen::preset(preset);
+  scenegen::set_resolution(scene, width, height);
+  // Rendered under a name of this process's own and renamed when complete, so a killed run
+  // leaves no half-written walk and two test processes never write into one folder.
+  const fs::path partial = dir.string() + ".partial-" + std::to_string(::getpid());
+  fs::remove_all(partial);
+  scenegen::write_sequence(scene, partial.string());
+  std::error_code error;
+  fs::rename(partial, dir, error);
+  if (error) {
+    fs::remove_all(partial);
+    if (!fs::exists(dir / "labels.csv")) {
+      throw std::runtime_error(dir.string() +
+                               ": cannot store the rendered walk: " + error.message());
+    }
+  }
+  return dir;
+}
+
+std::vector<Label> read_labels(const fs::path& walk) {
+  std::ifstream in(walk / "labels.csv");
+  if (!in) {
+    throw std::runtime_error((walk / "labels.csv").string() + ": cannot open");
+  }
+  std::vector<Label> labels;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') {
+      continue;
+    }
+    std::stringstream row(line);
+    std::string t, frame, state, distance;
+    std::getline(row, t, ',');
+    std::getline(row, frame, ',');
+    std::getline(row, state, ',');
+    std::getline(row, distance, ',');
+    Label label;
+    label.t_ns = std::stoll(t);
+    label.state = state == "danger"    ? DropOffState::kDanger
+                  : state == "warning" ? DropOffState::kWarning
+                                       : DropOffState::kSafe;
+    label.edge_distance_m = std::stod(distance);
+    labels.push_back(label);
+  }
+  return labels;
+}
+
+std::vector<HazardReport> replay_walk(const fs::path& walk, const Config& config) {
+  Config c = config;
+  c.source.path = walk.string();
+  c.source.realtime = false;
+  ReplaySource source(c.source.path, c.recording, ReplayOptions{false, false, 0});
+  CollectingSink sink;
+  StereoPipeline pipeline(source, sink, pipeline_params(c, calibration_for(c.source)));
+  pipeline.start();
+  pipeline.wait();
+  return sink.reports;
+}
+
+}  // namespace stepguard::testing

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "config/config.h"
+#include "pipeline/hazard_report.h"
+#include "pipeline/report_sink.h"
+
+namespace stepguard::testing {
+
+// One row of a generated walk's labels.csv.
+struct Label {
+  std::int64_t t_ns = 0;
+  DropOffState state = DropOffState::kSafe;
+  double edge_distance_m = -1.0;
+};
+
+// Renders a scene generator preset into a folder under the build tree once per test run
+// (and keeps it for the next run: a preset and its size name it).
+std::filesystem::path generated_walk(const std::string& preset, int width, int height);
+
+// Reads labels.csv of a generated walk.
+std::vector<Label> read_labels(const std::filesystem::path& walk);
+
+// Keeps every report, for scoring after the run.
+class CollectingSink : public ReportSink {
+ public:
+  void on_report(const HazardReport& report) override { reports.push_back(report); }
+  std::vector<HazardReport> reports;
+};
+
+// Runs the pipeline (lossless, as fast as possible) over a walk with a config.
+std::vector<HazardReport> replay_walk(const std::filesystem::path& walk, const Config& config);
+
+}  // namespace stepguard::testing

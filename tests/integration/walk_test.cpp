@@ -1,0 +1,151 @@
+// Replays generated walks through the whole pipeline and scores the warnings against the
+// walks' labels (descending-stairs-low-power-stereo.txt, section 5.1 measures).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "alerts/arbiter.h"
+#include "walk_fixture.h"
+
+namespace stepguard::testing {
+namespace {
+
+struct Score {
+  int danger = 0, danger_hit = 0;  // danger-labelled frames, and those predicted danger
+  int safe = 0, safe_false_danger = 0, safe_unknown = 0;
+  int warning = 0, warning_hit = 0;
+  int frames = 0, correct = 0;
+
+  void add(DropOffState label, DropOffState predicted) {
+    ++frames;
+    correct += label == predicted;
+    if (label == DropOffState::kDanger) {
+      ++danger;
+      danger_hit += predicted == DropOffState::kDanger;
+    } else if (label == DropOffState::kSafe) {
+      ++safe;
+      safe_false_danger += predicted == DropOffState::kDanger;
+      safe_unknown += predicted == DropOffState::kUnknown;
+    } else {
+      ++warning;
+      warning_hit += predicted == DropOffState::kWarning;
+    }
+  }
+  void add(const Score& o) {
+    danger += o.danger, danger_hit += o.danger_hit, safe += o.safe;
+    safe_false_danger += o.safe_false_danger, safe_unknown += o.safe_unknown;
+    warning += o.warning, warning_hit += o.warning_hit, frames += o.frames, correct += o.correct;
+  }
+  static double share(int a, int b) { return b ? static_cast<double>(a) / b : 0.0; }
+  double danger_recall() const { return share(danger_hit, danger); }
+  double safe_false_danger_rate() const { return share(safe_false_danger, safe); }
+};
+
+void print(const char* name, const Score& s) {
+  std::printf("%-22s %6d %7d/%-5d %7.3f %8d/%-5d %7.3f %7d/%-5d %7.3f %7.3f\n", name, s.frames,
+              s.danger_hit, s.danger, s.danger_recall(), s.safe_false_danger, s.safe,
+              s.safe_false_danger_rate(), s.warning_hit, s.warning,
+              Score::share(s.warning_hit, s.warning), Score::share(s.correct, s.frames));
+}
+
+Score score_walk(const std::string& preset, int width, int height, const Config& config) {
+  const auto walk = generated_walk(preset, 640, 480);
+  std::map<std::int64_t, DropOffState> labels;
+  for (const Label& l : read_labels(walk)) {
+    labels[l.t_ns] = l.state;
+  }
+  Config c = config;
+  c.rectifier.width_px = width;
+  c.rectifier.height_px = height;
+  Score score;
+  for (const HazardReport& r : replay_walk(walk, c)) {
+    const auto it = labels.find(r.t_ns);
+    EXPECT_NE(it, labels.end()) << "frame " << r.frame_index << " has no label";
+    if (it != labels.end()) {
+      score.add(it->second, r.dropoff.state);
+    }
+  }
+  return score;
+}
+
+const std::vector<std::string>& scored_presets() {
+  static const std::vector<std::string> presets{
+      "flat-floor",  "curb-4cm",          "curb-12cm",          "curb-18cm",
+      "stairs-down", "angled-curb-30deg", "low-texture-stairs", "noisy-stairs"};
+  return presets;
+}
+
+TEST(Walks, DangerRecallAndFalseDangerAt320x240) {
+  std::printf("%-22s %6s %13s %7s %14s %7s %13s %7s %7s\n", "walk (320x240)", "frames",
+              "danger hit", "recall", "safe->danger", "rate", "warning hit", "share", "acc");
+  Score total;
+  for (const std::string& preset : scored_presets()) {
+    const Score s = score_walk(preset, 320, 240, Config{});
+    print(preset.c_str(), s);
+    total.add(s);
+  }
+  print("all", total);
+  EXPECT_GE(total.danger_recall(), 0.95);
+  EXPECT_LE(total.safe_false_danger_rate(), 0.02);
+  EXPECT_GT(total.danger, 100);
+  EXPECT_GT(total.safe, 100);
+}
+
+Cue cue_for(DropOffState state) {
+  switch (state) {
+    case DropOffState::kDanger:
+      return Cue::kDanger;
+    case DropOffState::kWarning:
+      return Cue::kWarning;
+    default:
+      return Cue::kNone;
+  }
+}
+
+TEST(Walks, DemoWalkCuesFollowEveryLabelledChangeWithinASecond) {
+  const auto walk = generated_walk("demo-walk", 640, 480);
+  const std::vector<Label> labels = read_labels(walk);
+  const std::vector<HazardReport> reports = replay_walk(walk, Config{});
+  ASSERT_EQ(reports.size(), labels.size());
+  Arbiter arbiter(Config{}.arbiter);
+  std::vector<std::pair<std::int64_t, Cue>> changes;
+  for (const HazardReport& r : reports) {
+    if (const auto event = arbiter.update(r, r.t_mono_ns)) {
+      changes.emplace_back(event->t_ns, event->cue);
+      std::printf("cue %-8s at %6.2f s (frame %llu)\n", std::string(to_string(event->cue)).c_str(),
+                  static_cast<double>(event->t_ns - labels.front().t_ns) / 1e9,
+                  static_cast<unsigned long long>(event->frame_index));
+    }
+  }
+  int labelled_changes = 0;
+  for (std::size_t i = 1; i < labels.size(); ++i) {
+    if (labels[i].state == labels[i - 1].state) {
+      continue;
+    }
+    ++labelled_changes;
+    const Cue wanted = cue_for(labels[i].state);
+    const std::int64_t t = labels[i].t_ns;
+    bool found = false;
+    double nearest_s = 1e9;
+    for (const auto& [t_cue, cue] : changes) {
+      if (cue == wanted) {
+        const double dt = static_cast<double>(t_cue - t) / 1e9;
+        nearest_s = std::abs(dt) < std::abs(nearest_s) ? dt : nearest_s;
+        found = found || std::abs(dt) <= 1.0;
+      }
+    }
+    std::printf("label %-8s at %6.2f s: cue %+.2f s\n",
+                std::string(to_string(labels[i].state)).c_str(),
+                static_cast<double>(t - labels.front().t_ns) / 1e9, nearest_s);
+    EXPECT_TRUE(found) << "no '" << to_string(wanted)
+                       << "' cue within 1 s of the labelled change at "
+                       << static_cast<double>(t - labels.front().t_ns) / 1e9 << " s";
+  }
+  EXPECT_GE(labelled_changes, 5);
+}
+
+}  // namespace
+}  // namespace stepguard::testing

@@ -1,0 +1,186 @@
+#include "tools/scenegen/render.h"
+
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <numbers>
+
+#include <opencv2/imgproc.hpp>
+
+namespace stepguard::scenegen {
+
+namespace {
+
+constexpr double kTreadShade = 0.55;  // treads face the light a little more than risers
+constexpr double kRiserShade = 0.42;
+constexpr double kTextureGain = 0.25;  // texture std as a share of the mean brightness
+constexpr double kNoSurface = 0.7;     // a ray that meets nothing (above the horizon)
+constexpr double kOverexposed = 4.0;   // far beyond white: stays 255 through blur and noise
+
+// The texture depends on the seed only; renderers of one scene share it.
+std::shared_ptr<const Texture> texture_for_seed(std::uint64_t seed) {
+  static std::mutex mutex;
+  static std::map<std::uint64_t, std::shared_ptr<const Texture>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(seed);
+  if (it != cache.end()) {
+    return it->second;
+  }
+  if (cache.size() >= 4) {
+    cache.clear();
+  }
+  auto texture = std::make_shared<const Texture>(seed);
+  cache.emplace(seed, texture);
+  return texture;
+}
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+bool inside(const Region& region, double a, double b) {
+  return a >= region.x0 && a <= region.x1 && b >= region.y0 && b <= region.y1;
+}
+
+}  // namespace
+
+Renderer::Renderer(const Scene& scene)
+    : scene_(scene),
+      terrain_(scene.edges),
+      texture_(texture_for_seed(scene.seed)),
+      sin_tilt_(std::sin(scene.rig.tilt_deg * std::numbers::pi / 180.0)),
+      cos_tilt_(std::cos(scene.rig.tilt_deg * std::numbers::pi / 180.0)) {
+  validate(scene_);
+}
+
+CameraPose Renderer::pose_at(double x_m, double z_m) const {
+  return {{x_m, terrain_.height_at(x_m, z_m) + scene_.rig.camera_height_m, z_m}};
+}
+
+Vec3 Renderer::ray_dir(double u, double v) const {
+  // Camera axes in the world: x = (1, 0, 0), image down y = (0, -cos, -sin), optical axis
+  // z = (0, -sin, cos). The direction's optical-axis component is 1, so t is the depth.
+  const double xn = (u - scene_.rig.cx()) / scene_.rig.focal_px;
+  const double yn = (v - scene_.rig.cy()) / scene_.rig.focal_px;
+  return {xn, -yn * cos_tilt_ - sin_tilt_, -yn * sin_tilt_ + cos_tilt_};
+}
+
+Hit Renderer::cast_pixel(const CameraPose& pose, double u, double v, bool right_camera) const {
+  Vec3 origin = pose.position;
+  if (right_camera) {
+    origin.x += scene_.rig.baseline_m;
+  }
+  return terrain_.cast(origin, ray_dir(u, v));
+}
+
+double Renderer::radiance(const Hit& hit, double u_frac, double v_frac) const {
+  if (hit.surface == Surface::kNone) {
+    return kNoSurface;
+  }
+  const RenderOptions& options = scene_.render;
+  for (const Region& region : options.overexposed) {
+    if (region.space == RegionSpace::kWorld ? inside(region, hit.point.x, hit.point.z)
+                                            : inside(region, u_frac, v_frac)) {
+      return kOverexposed;
+    }
+  }
+  double contrast = options.texture_contrast;
+  for (const Region& region : options.low_texture) {
+    if (region.space == RegionSpace::kWorld ? inside(region, hit.point.x, hit.point.z)
+                                            : inside(region, u_frac, v_frac)) {
+      contrast *= region.factor;
+    }
+  }
+  // Treads are textured over world (x, z), risers over (along the edge, y); the offsets
+  // keep a riser from repeating the tread that meets it.
+  if (hit.surface == Surface::kTread) {
+    return kTreadShade * (1.0 + kTextureGain * contrast * texture_->at(hit.point.x, hit.point.z));
+  }
+  return kRiserShade *
+         (1.0 + kTextureGain * contrast * texture_->at(hit.riser_u + 37.1, hit.point.y + 11.3));
+}
+
+void Renderer::render_rows(const CameraPose& pose, int row_begin, int row_end, cv::Mat& left,
+                           cv::Mat& right, cv::Mat& disparity) const {
+  const Rig& rig = scene_.rig;
+  const int n = scene_.render.supersample;
+  const double step = 1.0 / n;
+  const double weight = 1.0 / (n * n);
+  const double fb = rig.focal_px * rig.baseline_m;
+  const Terrain::Origin origin_left = terrain_.origin(pose.position);
+  const Terrain::Origin origin_right =
+      terrain_.origin({pose.position.x + rig.baseline_m, pose.position.y, pose.position.z});
+  const double inv_w = 1.0 / rig.width;
+  const double inv_h = 1.0 / rig.height;
+  for (int v = row_begin; v < row_end; ++v) {
+    float* out_left = left.ptr<float>(v);
+    float* out_right = right.ptr<float>(v);
+    float* out_disp = disparity.ptr<float>(v);
+    for (int u = 0; u < rig.width; ++u) {
+      double sum_left = 0.0;
+      double sum_right = 0.0;
+      for (int j = 0; j < n; ++j) {
+        const double sv = v - 0.5 + (j + 0.5) * step;
+        for (int i = 0; i < n; ++i) {
+          const double su = u - 0.5 + (i + 0.5) * step;
+          const Vec3 dir = ray_dir(su, sv);
+          const double uf = (su + 0.5) * inv_w;
+          const double vf = (sv + 0.5) * inv_h;
+          sum_left += radiance(terrain_.cast_from(origin_left, dir), uf, vf);
+          sum_right += radiance(terrain_.cast_from(origin_right, dir), uf, vf);
+        }
+      }
+      out_left[u] = static_cast<float>(sum_left * weight);
+      out_right[u] = static_cast<float>(sum_right * weight);
+      const Hit centre = terrain_.cast_from(origin_left, ray_dir(u, v));
+      out_disp[u] = centre.surface == Surface::kNone ? 0.0f : static_cast<float>(fb / centre.t);
+    }
+  }
+}
+
+cv::Mat Renderer::finish(const cv::Mat& radiance, std::uint64_t noise_seed) const {
+  const RenderOptions& options = scene_.render;
+  cv::Mat blurred = radiance;
+  // Optics blur the scene before the sensor clips it, and noise comes after the optics.
+  if (options.blur_sigma_px > 0.0) {
+    cv::GaussianBlur(radiance, blurred, cv::Size(0, 0), options.blur_sigma_px, 0.0,
+                     cv::BORDER_REFLECT);
+  }
+  cv::Mat grey;
+  blurred.convertTo(grey, CV_32F, 255.0);
+  if (options.noise_sigma > 0.0) {
+    cv::Mat noise(grey.size(), CV_32F);
+    cv::RNG rng(noise_seed);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, options.noise_sigma);
+    grey += noise;
+  }
+  cv::Mat out;
+  grey.convertTo(out, CV_8U);  // rounds and saturates: over-exposure reads 255
+  return out;
+}
+
+StereoPair Renderer::render(const CameraPose& pose, std::uint64_t frame) const {
+  const Rig& rig = scene_.rig;
+  cv::Mat left(rig.height, rig.width, CV_32F);
+  cv::Mat right(rig.height, rig.width, CV_32F);
+  StereoPair pair;
+  pair.disparity.create(rig.height, rig.width, CV_32F);
+  // Rows are independent and each is computed the same way whatever the split, so the
+  // output does not depend on the number of threads.
+  cv::parallel_for_(cv::Range(0, rig.height), [&](const cv::Range& range) {
+    render_rows(pose, range.start, range.end, left, right, pair.disparity);
+  });
+  const std::uint64_t base = splitmix64(scene_.seed ^ splitmix64(frame));
+  pair.left = finish(left, splitmix64(base ^ 0x1EF7ull));
+  pair.right = finish(right, splitmix64(base ^ 0x5167ull));
+  return pair;
+}
+
+StereoPair render_pair(const Scene& scene, const CameraPose& pose, std::uint64_t frame) {
+  return Renderer(scene).render(pose, frame);
+}
+
+}  // namespace stepguard::scenegen

@@ -1,0 +1,65 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "tools/scenegen/scene.h"
+#include "tools/scenegen/terrain.h"
+#include "tools/scenegen/texture.h"
+
+namespace stepguard::scenegen {
+
+// Where the left camera's optical centre is, in the world frame. The orientation is the
+// rig's: optical axis along +z pitched down by tilt_deg, image x along world +x.
+struct CameraPose {
+  Vec3 position;
+};
+
+// One rendered rectified pair: 8-bit grey left and right images and the left image's
+// ground-truth disparity (CV_32F, f * B / Z at the pixel centre, 0 where no surface).
+struct StereoPair {
+  cv::Mat left;
+  cv::Mat right;
+  cv::Mat disparity;
+};
+
+// Renders a scene's terrain through its rig by ray casting. Building one generates the
+// texture tile (some tens of milliseconds); rendering is const and may run concurrently.
+class Renderer {
+ public:
+  explicit Renderer(const Scene& scene);
+
+  // The pose of a rig whose camera's foot point is (x_m, z_m): camera_height_m above the
+  // floor there, so the rig drops with the floor when the walker crosses a curb.
+  CameraPose pose_at(double x_m, double z_m) const;
+
+  // Renders both images. frame selects the pixel-noise stream (with the scene's seed), so
+  // a sequence is the same on every run.
+  StereoPair render(const CameraPose& pose, std::uint64_t frame = 0) const;
+
+  // The ray through pixel (u, v) (pixel centres at integers) of the left or right camera.
+  Hit cast_pixel(const CameraPose& pose, double u, double v, bool right_camera = false) const;
+
+  const Terrain& terrain() const { return terrain_; }
+  const Scene& scene() const { return scene_; }
+
+ private:
+  Vec3 ray_dir(double u, double v) const;
+  double radiance(const Hit& hit, double u_frac, double v_frac) const;
+  void render_rows(const CameraPose& pose, int row_begin, int row_end, cv::Mat& left,
+                   cv::Mat& right, cv::Mat& disparity) const;
+  cv::Mat finish(const cv::Mat& radiance, std::uint64_t noise_seed) const;
+
+  Scene scene_;
+  Terrain terrain_;
+  std::shared_ptr<const Texture> texture_;
+  double sin_tilt_;
+  double cos_tilt_;
+};
+
+// Convenience for a single pair: builds a Renderer and renders the pose.
+StereoPair render_pair(const Scene& scene, const CameraPose& pose, std::uint64_t frame = 0);
+
+}  // namespace stepguard::scenegen

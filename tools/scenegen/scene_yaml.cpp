@@ -1,0 +1,423 @@
+#include "tools/scenegen/scene_yaml.h"
+
+#include <charconv>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+
+#include <yaml-cpp/yaml.h>
+
+#include "tools/scenegen/presets.h"
+
+namespace stepguard::scenegen {
+
+namespace {
+
+// Shortest text that reads back to the same double, so a regenerated scene is identical.
+std::string number(double v) {
+  char buf[64];
+  const auto result = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, result.ptr);
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const {
+    const YAML::Mark mark = node.Mark();
+    std::ostringstream out;
+    out << source_;
+    if (mark.line >= 0) {
+      out << ':' << mark.line + 1 << ':' << mark.column + 1;
+    }
+    out << ": " << what;
+    throw SceneError(out.str());
+  }
+
+  void expect_map(const YAML::Node& node, const std::string& where) const {
+    if (!node.IsMap()) {
+      fail(node, where + ": expected a mapping");
+    }
+  }
+
+  void check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed,
+                  const std::string& where) const {
+    expect_map(map, where);
+    for (const auto& item : map) {
+      const std::string key = item.first.Scalar();
+      bool known = false;
+      for (const char* name : allowed) {
+        known = known || key == name;
+      }
+      if (!known) {
+        fail(item.first, "unknown key '" + key + "' in " + where);
+      }
+    }
+  }
+
+  template <typename T>
+  void read(const YAML::Node& map, const char* key, T& out, const std::string& where) const {
+    const YAML::Node node = map[key];
+    if (!node) {
+      return;
+    }
+    try {
+      out = node.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(node, where + "." + key + ": expected " + kind<T>());
+    }
+  }
+
+  void read_pair(const YAML::Node& map, const char* key, double& lo, double& hi,
+                 const std::string& where) const {
+    const YAML::Node node = map[key];
+    if (!node) {
+      fail(map, where + ": missing '" + key + "'");
+    }
+    if (!node.IsSequence() || node.size() != 2) {
+      fail(node, where + "." + key + ": expected [min, max]");
+    }
+    try {
+      lo = node[0].as<double>();
+      hi = node[1].as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node, where + "." + key + ": expected two numbers");
+    }
+  }
+
+ private:
+  template <typename T>
+  static std::string kind() {
+    if constexpr (std::is_same_v<T, bool>) {
+      return "true or false";
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      return "a string";
+    } else if constexpr (std::is_integral_v<T>) {
+      return "an integer";
+    } else {
+      return "a number";
+    }
+  }
+
+  std::string source_;
+};
+
+Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& where) {
+  r.check_keys(node, {"type", "z_m", "yaw_deg", "drop_m", "riser_m", "tread_m", "steps", "profile"},
+               where);
+  std::string type = "curb";
+  r.read(node, "type", type, where);
+  Edge edge;
+  if (type == "curb") {
+    edge.kind = EdgeKind::kCurb;
+  } else if (type == "stairs") {
+    edge.kind = EdgeKind::kStairs;
+  } else if (type == "profile") {
+    edge.kind = EdgeKind::kProfile;
+  } else {
+    r.fail(node["type"], where + ".type: expected curb, stairs or profile, not '" + type + "'");
+  }
+  r.read(node, "z_m", edge.z_m, where);
+  r.read(node, "yaw_deg", edge.yaw_deg, where);
+  r.read(node, "drop_m", edge.drop_m, where);
+  r.read(node, "riser_m", edge.riser_m, where);
+  r.read(node, "tread_m", edge.tread_m, where);
+  r.read(node, "steps", edge.steps, where);
+  if (const YAML::Node profile = node["profile"]) {
+    if (!profile.IsSequence()) {
+      r.fail(profile, where + ".profile: expected a list of [s_m, dh_m]");
+    }
+    for (const YAML::Node& step : profile) {
+      if (!step.IsSequence() || step.size() != 2) {
+        r.fail(step, where + ".profile: expected [s_m, dh_m]");
+      }
+      try {
+        edge.profile.push_back({step[0].as<double>(), step[1].as<double>()});
+      } catch (const YAML::Exception&) {
+        r.fail(step, where + ".profile: expected two numbers");
+      }
+    }
+  }
+  return edge;
+}
+
+std::vector<Region> read_regions(const Reader& r, const YAML::Node& list, bool with_factor,
+                                 const std::string& where) {
+  std::vector<Region> regions;
+  if (!list) {
+    return regions;
+  }
+  if (!list.IsSequence()) {
+    r.fail(list, where + ": expected a list");
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node node = list[i];
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    if (with_factor) {
+      r.check_keys(node, {"space", "x", "z", "u", "v", "factor"}, at);
+    } else {
+      r.check_keys(node, {"space", "x", "z", "u", "v"}, at);
+    }
+    Region region;
+    std::string space = "world";
+    r.read(node, "space", space, at);
+    if (space == "world") {
+      region.space = RegionSpace::kWorld;
+      r.read_pair(node, "x", region.x0, region.x1, at);
+      r.read_pair(node, "z", region.y0, region.y1, at);
+    } else if (space == "image") {
+      region.space = RegionSpace::kImage;
+      r.read_pair(node, "u", region.x0, region.x1, at);
+      r.read_pair(node, "v", region.y0, region.y1, at);
+    } else {
+      r.fail(node["space"], at + ".space: expected world or image, not '" + space + "'");
+    }
+    r.read(node, "factor", region.factor, at);
+    regions.push_back(region);
+  }
+  return regions;
+}
+
+Scene read_scene(const Reader& r, const YAML::Node& root) {
+  r.check_keys(root,
+               {"preset", "name", "description", "seed", "rig", "edges", "walk", "render", "labels",
+                "output"},
+               "the scene");
+  Scene scene;
+  if (const YAML::Node base = root["preset"]) {
+    try {
+      scene = preset(base.as<std::string>());
+    } catch (const std::exception& e) {
+      r.fail(base, e.what());
+    }
+  }
+  r.read(root, "name", scene.name, "scene");
+  r.read(root, "description", scene.description, "scene");
+  r.read(root, "seed", scene.seed, "scene");
+
+  if (const YAML::Node rig = root["rig"]) {
+    r.check_keys(
+        rig,
+        {"width", "height", "focal_px", "baseline_m", "camera_height_m", "tilt_deg", "rate_hz"},
+        "rig");
+    r.read(rig, "width", scene.rig.width, "rig");
+    r.read(rig, "height", scene.rig.height, "rig");
+    r.read(rig, "focal_px", scene.rig.focal_px, "rig");
+    r.read(rig, "baseline_m", scene.rig.baseline_m, "rig");
+    r.read(rig, "camera_height_m", scene.rig.camera_height_m, "rig");
+    r.read(rig, "tilt_deg", scene.rig.tilt_deg, "rig");
+    r.read(rig, "rate_hz", scene.rig.rate_hz, "rig");
+  }
+  if (const YAML::Node edges = root["edges"]) {
+    if (!edges.IsSequence()) {
+      r.fail(edges, "edges: expected a list");
+    }
+    scene.edges.clear();
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      scene.edges.push_back(read_edge(r, edges[i], "edges[" + std::to_string(i) + "]"));
+    }
+  }
+  if (const YAML::Node walk = root["walk"]) {
+    r.check_keys(walk, {"start_z_m", "x_m", "speed_mps", "duration_s", "stop_at_z_m", "stand_s"},
+                 "walk");
+    r.read(walk, "start_z_m", scene.walk.start_z_m, "walk");
+    r.read(walk, "x_m", scene.walk.x_m, "walk");
+    r.read(walk, "speed_mps", scene.walk.speed_mps, "walk");
+    r.read(walk, "duration_s", scene.walk.duration_s, "walk");
+    if (const YAML::Node stop = walk["stop_at_z_m"]) {
+      if (stop.IsNull()) {
+        scene.walk.stop_at_z_m.reset();
+      } else {
+        double z = 0.0;
+        r.read(walk, "stop_at_z_m", z, "walk");
+        scene.walk.stop_at_z_m = z;
+      }
+    }
+    r.read(walk, "stand_s", scene.walk.stand_s, "walk");
+  }
+  if (const YAML::Node render = root["render"]) {
+    r.check_keys(render,
+                 {"supersample", "noise_sigma", "blur_sigma_px", "texture_contrast", "low_texture",
+                  "overexposed"},
+                 "render");
+    r.read(render, "supersample", scene.render.supersample, "render");
+    r.read(render, "noise_sigma", scene.render.noise_sigma, "render");
+    r.read(render, "blur_sigma_px", scene.render.blur_sigma_px, "render");
+    r.read(render, "texture_contrast", scene.render.texture_contrast, "render");
+    if (render["low_texture"]) {
+      scene.render.low_texture = read_regions(r, render["low_texture"], true, "render.low_texture");
+    }
+    if (render["overexposed"]) {
+      scene.render.overexposed =
+          read_regions(r, render["overexposed"], false, "render.overexposed");
+    }
+  }
+  if (const YAML::Node labels = root["labels"]) {
+    r.check_keys(labels, {"danger_m", "warning_m", "half_width_m"}, "labels");
+    r.read(labels, "danger_m", scene.bands.danger_m, "labels");
+    r.read(labels, "warning_m", scene.bands.warning_m, "labels");
+    r.read(labels, "half_width_m", scene.bands.half_width_m, "labels");
+  }
+  if (const YAML::Node output = root["output"]) {
+    r.check_keys(output, {"right_offset_ns", "omit_right_frames", "ground_truth", "max_frames"},
+                 "output");
+    r.read(output, "right_offset_ns", scene.output.right_offset_ns, "output");
+    r.read(output, "omit_right_frames", scene.output.omit_right_frames, "output");
+    r.read(output, "ground_truth", scene.output.ground_truth, "output");
+    r.read(output, "max_frames", scene.output.max_frames, "output");
+  }
+  return scene;
+}
+
+void emit_regions(YAML::Emitter& e, const std::vector<Region>& regions, bool with_factor) {
+  if (regions.empty()) {
+    e << YAML::Flow;  // "[]" on the key's line
+  }
+  e << YAML::BeginSeq;
+  for (const Region& region : regions) {
+    const bool world = region.space == RegionSpace::kWorld;
+    e << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "space" << YAML::Value << (world ? "world" : "image");
+    e << YAML::Key << (world ? "x" : "u") << YAML::Value << YAML::Flow << YAML::BeginSeq
+      << number(region.x0) << number(region.x1) << YAML::EndSeq;
+    e << YAML::Key << (world ? "z" : "v") << YAML::Value << YAML::Flow << YAML::BeginSeq
+      << number(region.y0) << number(region.y1) << YAML::EndSeq;
+    if (with_factor) {
+      e << YAML::Key << "factor" << YAML::Value << number(region.factor);
+    }
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+}
+
+}  // namespace
+
+Scene parse_scene_yaml(const std::string& text, const std::string& source) {
+  const Reader reader(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw SceneError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root || root.IsNull()) {
+    throw SceneError(source + ": the scene file is empty");
+  }
+  Scene scene = read_scene(reader, root);
+  try {
+    validate(scene);
+  } catch (const SceneError& e) {
+    throw SceneError(source + ": " + e.what());
+  }
+  return scene;
+}
+
+Scene load_scene_yaml(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw SceneError(path + ": cannot open the scene file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene_yaml(text.str(), path);
+}
+
+std::string scene_to_yaml(const Scene& scene) {
+  YAML::Emitter e;
+  e << YAML::Comment("stepguard-scenegen scene: stepguard-scenegen --scene THIS --out DIR");
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << scene.name;
+  e << YAML::Key << "description" << YAML::Value << scene.description;
+  e << YAML::Key << "seed" << YAML::Value << scene.seed;
+
+  const Rig& rig = scene.rig;
+  e << YAML::Key << "rig" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "width" << YAML::Value << rig.width;
+  e << YAML::Key << "height" << YAML::Value << rig.height;
+  e << YAML::Key << "focal_px" << YAML::Value << number(rig.focal_px);
+  e << YAML::Key << "baseline_m" << YAML::Value << number(rig.baseline_m);
+  e << YAML::Key << "camera_height_m" << YAML::Value << number(rig.camera_height_m);
+  e << YAML::Key << "tilt_deg" << YAML::Value << number(rig.tilt_deg);
+  e << YAML::Key << "rate_hz" << YAML::Value << number(rig.rate_hz);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "edges" << YAML::Value;
+  if (scene.edges.empty()) {
+    e << YAML::Flow;
+  }
+  e << YAML::BeginSeq;
+  for (const Edge& edge : scene.edges) {
+    e << YAML::Flow << YAML::BeginMap;
+    if (edge.kind == EdgeKind::kCurb) {
+      e << YAML::Key << "type" << YAML::Value << "curb";
+      e << YAML::Key << "z_m" << YAML::Value << number(edge.z_m);
+      e << YAML::Key << "drop_m" << YAML::Value << number(edge.drop_m);
+    } else if (edge.kind == EdgeKind::kStairs) {
+      e << YAML::Key << "type" << YAML::Value << "stairs";
+      e << YAML::Key << "z_m" << YAML::Value << number(edge.z_m);
+      e << YAML::Key << "riser_m" << YAML::Value << number(edge.riser_m);
+      e << YAML::Key << "tread_m" << YAML::Value << number(edge.tread_m);
+      e << YAML::Key << "steps" << YAML::Value << edge.steps;
+    } else {
+      e << YAML::Key << "type" << YAML::Value << "profile";
+      e << YAML::Key << "z_m" << YAML::Value << number(edge.z_m);
+      e << YAML::Key << "profile" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (const ProfileStep& step : edge.profile) {
+        e << YAML::Flow << YAML::BeginSeq << number(step.s_m) << number(step.dh_m) << YAML::EndSeq;
+      }
+      e << YAML::EndSeq;
+    }
+    e << YAML::Key << "yaw_deg" << YAML::Value << number(edge.yaw_deg);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+
+  const Walk& walk = scene.walk;
+  e << YAML::Key << "walk" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "start_z_m" << YAML::Value << number(walk.start_z_m);
+  e << YAML::Key << "x_m" << YAML::Value << number(walk.x_m);
+  e << YAML::Key << "speed_mps" << YAML::Value << number(walk.speed_mps);
+  e << YAML::Key << "duration_s" << YAML::Value << number(walk.duration_s);
+  e << YAML::Key << "stop_at_z_m" << YAML::Value;
+  if (walk.stop_at_z_m) {
+    e << number(*walk.stop_at_z_m);
+  } else {
+    e << YAML::Null;
+  }
+  e << YAML::Key << "stand_s" << YAML::Value << number(walk.stand_s);
+  e << YAML::EndMap;
+
+  const RenderOptions& render = scene.render;
+  e << YAML::Key << "render" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "supersample" << YAML::Value << render.supersample;
+  e << YAML::Key << "noise_sigma" << YAML::Value << number(render.noise_sigma);
+  e << YAML::Key << "blur_sigma_px" << YAML::Value << number(render.blur_sigma_px);
+  e << YAML::Key << "texture_contrast" << YAML::Value << number(render.texture_contrast);
+  e << YAML::Key << "low_texture" << YAML::Value;
+  emit_regions(e, render.low_texture, true);
+  e << YAML::Key << "overexposed" << YAML::Value;
+  emit_regions(e, render.overexposed, false);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "labels" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "danger_m" << YAML::Value << number(scene.bands.danger_m);
+  e << YAML::Key << "warning_m" << YAML::Value << number(scene.bands.warning_m);
+  e << YAML::Key << "half_width_m" << YAML::Value << number(scene.bands.half_width_m);
+  e << YAML::EndMap;
+
+  const OutputOptions& output = scene.output;
+  e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "right_offset_ns" << YAML::Value << output.right_offset_ns;
+  e << YAML::Key << "omit_right_frames" << YAML::Value << YAML::Flow << output.omit_right_frames;
+  e << YAML::Key << "ground_truth" << YAML::Value << output.ground_truth;
+  e << YAML::Key << "max_frames" << YAML::Value << output.max_frames;
+  e << YAML::EndMap;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace stepguard::scenegen

@@ -1,0 +1,187 @@
+#include "tools/scenegen/sequence.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "tools/scenegen/labels.h"
+#include "tools/scenegen/render.h"
+#include "tools/scenegen/scene_yaml.h"
+
+namespace stepguard::scenegen {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string number(double v) {
+  char buf[64];
+  const auto result = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, result.ptr);
+}
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  const auto result = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, decimals);
+  return std::string(buf, result.ptr);
+}
+
+void make_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    throw OutputError("cannot create directory " + dir.string() + ": " + ec.message());
+  }
+}
+
+std::ofstream open_out(const fs::path& path) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    throw OutputError("cannot write " + path.string());
+  }
+  return out;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out = open_out(path);
+  out << text;
+  if (!out.flush()) {
+    throw OutputError("cannot write " + path.string());
+  }
+}
+
+void write_png(const fs::path& path, const cv::Mat& image) {
+  // Fast compression: the noise-like texture barely compresses and the time is better
+  // spent rendering.
+  const std::vector<int> params{cv::IMWRITE_PNG_COMPRESSION, 1};
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path.string(), image, params);
+  } catch (const cv::Exception& e) {
+    throw OutputError("cannot write " + path.string() + ": " + e.what());
+  }
+  if (!ok) {
+    throw OutputError("cannot write " + path.string());
+  }
+}
+
+cv::Mat disparity_png(const cv::Mat& disparity) {
+  cv::Mat out;
+  disparity.convertTo(out, CV_16U, 256.0);  // rounds; 0 stays "no surface"
+  return out;
+}
+
+}  // namespace
+
+std::string sensor_yaml(const Scene& scene, int camera) {
+  const Rig& rig = scene.rig;
+  const double tx = camera == 0 ? 0.0 : rig.baseline_m;
+  std::ostringstream out;
+  out << "# General sensor definitions.\n"
+      << "sensor_type: camera\n"
+      << "comment: stepguard-scenegen synthetic cam" << camera
+      << (camera == 0 ? " (left)" : " (right)") << ", ideal rectified pinhole\n\n"
+      << "# Sensor extrinsics wrt. the body-frame (the body frame is cam0's).\n"
+      << "T_BS:\n"
+      << "  cols: 4\n"
+      << "  rows: 4\n"
+      << "  data: [1.0, 0.0, 0.0, " << number(tx) << ",\n"
+      << "         0.0, 1.0, 0.0, 0.0,\n"
+      << "         0.0, 0.0, 1.0, 0.0,\n"
+      << "         0.0, 0.0, 0.0, 1.0]\n\n"
+      << "# Camera specific definitions.\n"
+      << "rate_hz: " << number(rig.rate_hz) << "\n"
+      << "resolution: [" << rig.width << ", " << rig.height << "]\n"
+      << "camera_model: pinhole\n"
+      << "intrinsics: [" << number(rig.focal_px) << ", " << number(rig.focal_px) << ", "
+      << number(rig.cx()) << ", " << number(rig.cy()) << "] #fu, fv, cu, cv\n"
+      << "distortion_model: radial-tangential\n"
+      << "distortion_coefficients: [0.0, 0.0, 0.0, 0.0]\n";
+  return out.str();
+}
+
+SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(scene);
+  const Renderer renderer(scene);
+  const std::vector<FrameTruth> truth = walk_truth(scene, renderer.terrain());
+
+  const fs::path root(out_dir);
+  const fs::path cam0 = root / "mav0" / "cam0";
+  const fs::path cam1 = root / "mav0" / "cam1";
+  const fs::path gt = root / "ground_truth" / "disparity";
+  make_dir(cam0 / "data");
+  make_dir(cam1 / "data");
+  if (scene.output.ground_truth) {
+    make_dir(gt);
+  }
+  write_text(cam0 / "sensor.yaml", sensor_yaml(scene, 0));
+  write_text(cam1 / "sensor.yaml", sensor_yaml(scene, 1));
+  write_text(root / "scene.yaml", scene_to_yaml(scene));
+
+  std::ofstream csv0 = open_out(cam0 / "data.csv");
+  std::ofstream csv1 = open_out(cam1 / "data.csv");
+  std::ofstream labels = open_out(root / "labels.csv");
+  csv0 << "#timestamp [ns],filename\n";
+  csv1 << "#timestamp [ns],filename\n";
+  labels << "#timestamp [ns],frame,label,edge_distance_m\n";
+
+  const std::vector<int>& omitted = scene.output.omit_right_frames;
+  SequenceSummary summary;
+  for (const FrameTruth& frame : truth) {
+    const StereoPair pair = renderer.render(renderer.pose_at(frame.foot_x_m, frame.foot_z_m),
+                                            static_cast<std::uint64_t>(frame.index));
+    const std::string t0 = std::to_string(frame.t_ns);
+    write_png(cam0 / "data" / (t0 + ".png"), pair.left);
+    csv0 << t0 << ',' << t0 << ".png\n";
+    if (std::find(omitted.begin(), omitted.end(), frame.index) == omitted.end()) {
+      const std::string t1 = std::to_string(frame.t_ns + scene.output.right_offset_ns);
+      write_png(cam1 / "data" / (t1 + ".png"), pair.right);
+      csv1 << t1 << ',' << t1 << ".png\n";
+      ++summary.right_frames;
+    }
+    if (scene.output.ground_truth) {
+      write_png(gt / (t0 + ".png"), disparity_png(pair.disparity));
+    }
+    labels << t0 << ',' << frame.index << ',' << to_string(frame.label) << ','
+           << (frame.edge_distance_m ? fixed(*frame.edge_distance_m, 4) : std::string("-1"))
+           << '\n';
+    ++summary.frames;
+    switch (frame.label) {
+      case Label::kSafe:
+        ++summary.safe;
+        break;
+      case Label::kWarning:
+        ++summary.warning;
+        break;
+      case Label::kDanger:
+        ++summary.danger;
+        break;
+    }
+  }
+  for (std::ofstream* out : {&csv0, &csv1, &labels}) {
+    if (!out->flush()) {
+      throw OutputError("cannot write the CSV files in " + out_dir);
+    }
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+std::string summary_line(const Scene& scene, const SequenceSummary& summary,
+                         const std::string& out_dir) {
+  std::ostringstream out;
+  out << scene.name << ": " << summary.frames << " frames (" << summary.right_frames
+      << " right), safe " << summary.safe << ", warning " << summary.warning << ", danger "
+      << summary.danger << " -> " << out_dir << " (" << fixed(summary.seconds, 1) << " s)";
+  return out.str();
+}
+
+}  // namespace stepguard::scenegen
