@@ -30,6 +30,9 @@ fs::path generated_walk(const std::string& preset, int width, int height) {
   fs::remove_all(partial);
   scenegen::write_sequence(scene, partial.string());
   std::error_code error;
+  if (fs::exists(dir) && !fs::exists(dir / "labels.csv")) {
+    fs::remove_all(dir, error);  // what an interrupted run of an older layout left
+  }
   fs::rename(partial, dir, error);
   if (error) {
     fs::remove_all(partial);
