@@ -40,3 +40,9 @@ if(NOT STEPGUARD_SANITIZE)
   gtest_discover_tests(stepguard_alloc_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 900 LABELS integration)
 endif()
+
+# The binary as a user runs it.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:stepguard>
+                          $<TARGET_FILE:stepguard-scenegen> ${PROJECT_SOURCE_DIR}
+                          ${CMAKE_CURRENT_BINARY_DIR}/cli)
+set_tests_properties(cli PROPERTIES TIMEOUT 300 LABELS integration)

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# End-to-end checks of the stepguard binary as a user runs it: verbs, exit codes, error
+# messages, the per-frame JSON log and clean shutdown on SIGINT/SIGTERM.
+#   cli_test.sh STEPGUARD SCENEGEN SOURCE_DIR WORK_DIR
+set -uo pipefail
+stepguard=$1 scenegen=$2 source_dir=$3 work=$4
+mkdir -p "$work"
+passed=0 failed=0
+check() {  # check NAME COMMAND...: the command must succeed
+  local name=$1; shift
+  if "$@"; then passed=$((passed + 1)); echo "ok   $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
+}
+
+walk=$work/curb-12cm-320x240-100
+if [ ! -f "$walk/labels.csv" ]; then
+  "$scenegen" --preset curb-12cm --width 320 --height 240 --frames 100 --out "$walk.partial" >/dev/null &&
+    rm -rf "$walk" && mv "$walk.partial" "$walk"
+fi
+
+for verb in run replay check-config bench; do
+  check "$verb --help" bash -c "'$stepguard' $verb --help | grep -q Usage"
+done
+
+check "shipped config is valid" "$stepguard" check-config "$source_dir/config/stepguard.yaml"
+check "shipped config is the declared defaults" \
+  bash -c "diff <('$stepguard' check-config --print-defaults) '$source_dir/config/stepguard.yaml'"
+
+printf 'mount:\n  tilt_deg: 120\n  hieght_m: 1\n' > "$work/bad.yaml"
+"$stepguard" check-config "$work/bad.yaml" 2> "$work/bad.err"
+check "bad config exits 2" test $? -eq 2
+check "bad config names file:line:column and key" grep -q "bad.yaml:2:13: mount.tilt_deg" "$work/bad.err"
+check "unknown key is named" grep -q "bad.yaml:3:3: mount.hieght_m" "$work/bad.err"
+
+"$stepguard" replay --fast --json "$work/frames.jsonl" -q "$walk" 2> "$work/replay.err"
+check "replay --fast exits 0" test $? -eq 0
+frames=$(grep -vc '^#' "$walk/labels.csv")
+check "one JSON line per frame" test "$(wc -l < "$work/frames.jsonl")" -eq "$frames"
+check "JSON lines carry the fields" grep -q '"t_ns":1600000000000000000,"frame":0,"state":"safe"' "$work/frames.jsonl"
+check "JSON reports danger near the curb" grep -q '"state":"danger"' "$work/frames.jsonl"
+check "JSON has latency" grep -q '"latency_ms":' "$work/frames.jsonl"
+
+"$stepguard" replay --fast "$walk" > "$work/cues.txt" 2>/dev/null
+check "console shows the danger cue" grep -q "DANGER" "$work/cues.txt"
+
+"$stepguard" replay --fast --set mount.tilt_deg=95 "$walk" 2> "$work/override.err"
+check "bad --set exits 2" test $? -eq 2
+check "bad --set is named" grep -q "command line: mount.tilt_deg" "$work/override.err"
+
+"$stepguard" replay --fast "$work/nowhere" 2>/dev/null
+check "missing recording is an error" test $? -ne 0
+
+broken=$work/broken
+rm -rf "$broken" && cp -r "$walk" "$broken"
+victim=$(sed -n 12p "$broken/mav0/cam1/data.csv" | cut -d, -f2)
+echo "garbage" > "$broken/mav0/cam1/data/$victim"
+"$stepguard" replay --fast -q "$broken" 2> "$work/broken.err"
+check "broken image fails the replay" test $? -eq 1
+check "broken image names file, row and frame" \
+  grep -q "cam1/data/$victim (.*cam1/data.csv row 12, frame 10): cannot decode" "$work/broken.err"
+"$stepguard" replay --fast -q --set recording.on_bad_frame=skip --json "$work/skip.jsonl" \
+  "$broken" 2> "$work/skip.err"
+check "skip policy goes on" test $? -eq 0
+check "skip policy loses only that frame" test "$(wc -l < "$work/skip.jsonl")" -eq $((frames - 1))
+
+for signal in INT TERM; do
+  "$stepguard" replay --loop -q "$walk" 2> "$work/signal.err" &
+  pid=$!
+  sleep 1.5
+  kill -s $signal $pid
+  start=$(date +%s%N)
+  wait $pid
+  status=$?
+  elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+  check "SIG$signal exits 0" test $status -eq 0
+  check "SIG$signal stops within a second (${elapsed_ms} ms)" test $elapsed_ms -lt 1000
+  check "SIG$signal is logged" grep -q "stopping on signal" "$work/signal.err"
+done
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
