@@ -29,15 +29,17 @@ ReplaySource::ReplaySource(const std::string& recording_dir, const RecordingPara
       options_(options),
       warn_(std::move(warn)),
       left_(read_euroc_image_index(recording_dir + "/mav0/cam0")),
-      right_(read_euroc_image_index(recording_dir + "/mav0/cam1")) {
-  for (const EurocImageIndex* index : {&left_, &right_}) {
-    if (!index->problems.empty() && params_.on_bad_frame == BadFramePolicy::kFail) {
-      throw RecordingError(index->problems.front());
+      right_(read_euroc_image_index(recording_dir + "/mav0/cam1")),
+      imu_(read_euroc_imu(recording_dir + "/mav0")) {
+  for (const std::vector<std::string>* problems :
+       {&left_.problems, &right_.problems, &imu_.problems}) {
+    if (!problems->empty() && params_.on_bad_frame == BadFramePolicy::kFail) {
+      throw RecordingError(problems->front());
     }
-    for (const std::string& problem : index->problems) {
+    for (const std::string& problem : *problems) {
       this->warn(problem + " (row skipped)");
     }
-    stats_.rejected_rows += index->problems.size();
+    stats_.rejected_rows += problems->size();
   }
   const auto tolerance_ns = static_cast<std::int64_t>(params_.pair_tolerance_ms * 1e6);
   const StereoPairing pairing =

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "drivers/euroc_imu.h"
 #include "drivers/euroc_index.h"
 #include "drivers/recording_params.h"
 #include "pipeline/frame_source.h"
@@ -46,6 +47,8 @@ class ReplaySource : public FrameSource {
   cv::Size frame_size() const override { return size_; }
 
   const ReplayStats& stats() const { return stats_; }
+  // The recording's IMU stream (mav0/imu0), when it has one: for the ground tracker.
+  const EurocImu& imu() const { return imu_; }
   // Sensor timestamps of the pairs, in delivery order.
   std::vector<std::int64_t> pair_timestamps() const;
 
@@ -58,6 +61,7 @@ class ReplaySource : public FrameSource {
   WarningCallback warn_;
   EurocImageIndex left_;
   EurocImageIndex right_;
+  EurocImu imu_;
   std::vector<StereoPairing::Pair> pairs_;
   cv::Size size_;
   std::vector<unsigned char> file_buffer_;
