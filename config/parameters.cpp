@@ -254,6 +254,9 @@ constexpr std::array kParameters{
 
     integer<&Config::runtime, &RuntimeParams::queue_capacity>(
         "runtime.queue_capacity", "frames", 1, 16, "Frames waiting between two stages"),
+    integer<&Config::runtime, &RuntimeParams::opencv_threads>(
+        "runtime.opencv_threads", "threads", 1, 16,
+        "Threads OpenCV may use inside one stage (the board has one core)"),
 
     enumeration<&Config::log, &LogParams::level, kLogLevelNames>("log.level",
                                                                  "Lowest severity logged"),

@@ -94,6 +94,8 @@ arbiter:
 runtime:
   # Frames waiting between two stages [frames, 1 .. 16]
   queue_capacity: 2
+  # Threads OpenCV may use inside one stage (the board has one core) [threads, 1 .. 16]
+  opencv_threads: 1
 
 # Logging.
 log:

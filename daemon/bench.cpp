@@ -39,6 +39,7 @@ int bench_one(const Config& config, const BenchRequest& request, int width, int 
   c.rectifier.width_px = width;
   c.rectifier.height_px = height;
   Logger logger(LogLevel::kError);
+  apply_process_settings(c);
   const StereoCalibration calibration = calibration_for(c.source);
   const PassResult fast = run_pass(c, calibration, false, request.fast_frames, logger);
   PassResult paced;

@@ -39,7 +39,14 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   return params;
 }
 
+void apply_process_settings(const Config& config) {
+  // OpenCV's parallel_for_ would spread StereoBM over every core of a development machine;
+  // the board has one, and timings must mean the same thing on both.
+  cv::setNumThreads(config.runtime.opencv_threads);
+}
+
 PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger) {
+  apply_process_settings(config);
   if (config.source.path.empty()) {
     throw std::invalid_argument("source.path: no recording to replay (set it in the config)");
   }

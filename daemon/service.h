@@ -22,6 +22,9 @@ struct RunOutputs {
 // exists, so they are taken here and never interrupt a stage.
 PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger);
 
+// Process-wide settings a config makes (OpenCV's thread count).
+void apply_process_settings(const Config& config);
+
 // Blocks SIGINT, SIGTERM and SIGHUP in the calling thread and those it creates.
 void block_stop_signals();
 

@@ -7,6 +7,7 @@ namespace stepguard {
 // possible instead waits for the slower stage, so that every frame is scored.
 struct RuntimeParams {
   int queue_capacity = 2;  // frames waiting between two stages (the pool holds two more)
+  int opencv_threads = 1;  // threads OpenCV may use inside a stage: 1 on a one-core board
 };
 
 }  // namespace stepguard

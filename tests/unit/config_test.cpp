@@ -48,6 +48,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(arbiter, confirm_k), STEPGUARD_FIELD(arbiter, confirm_n),
       STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, fault_after_s),
       STEPGUARD_FIELD(runtime, queue_capacity),
+      STEPGUARD_FIELD(runtime, opencv_threads),
       STEPGUARD_FIELD(log, level),
   };
   return probes;
@@ -270,7 +271,7 @@ dropoff:
   histogram_bin_m: 0.02
   edge_row_share: 0.3
 arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, fault_after_s: 2.5}
-runtime: {queue_capacity: 4}
+runtime: {queue_capacity: 4, opencv_threads: 2}
 log: {level: debug}
 )",
                                      "site.yaml");
@@ -288,7 +289,7 @@ log: {level: debug}
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
   expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .fault_after_s = 2.5};
-  expected.runtime = {.queue_capacity = 4};
+  expected.runtime = {.queue_capacity = 4, .opencv_threads = 2};
   expected.log = {.level = LogLevel::kDebug};
   // clang-format on
   expect_config_eq(config, expected);
