@@ -86,10 +86,7 @@ CameraSensor read_sensor(const std::string& file) {
       cv::Matx33d(intrinsics[0], 0, intrinsics[2], 0, intrinsics[1], intrinsics[3], 0, 0, 1);
   const YAML::Node coefficients = root["distortion_coefficients"];
   const std::size_t n = coefficients.IsSequence() ? coefficients.size() : 4;
-  const auto d = numbers(file, root, "distortion_coefficients", n == 5 ? 5 : 4);
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    sensor.model.D[static_cast<int>(i)] = d[i];
-  }
+  sensor.model.D = numbers(file, root, "distortion_coefficients", n == 5 ? 5 : 4);
   const auto resolution = numbers(file, root, "resolution", 2);
   sensor.resolution = cv::Size(static_cast<int>(resolution[0]), static_cast<int>(resolution[1]));
   const YAML::Node t_bs = root["T_BS"];
@@ -152,20 +149,22 @@ StereoCalibration read_calibration_file(const std::string& path) {
   read_matrix("D2", D2);
   read_matrix("R", R);
   read_matrix("T", T);
+  const auto distortion_count_ok = [](const cv::Mat& d) {
+    const std::size_t n = d.total();
+    return n == 4 || n == 5 || n == 8 || n == 12 || n == 14;
+  };
   if (K1.size() != cv::Size(3, 3) || K2.size() != cv::Size(3, 3) || R.size() != cv::Size(3, 3) ||
-      T.total() != 3 || D1.total() < 4 || D1.total() > 5 || D2.total() < 4 || D2.total() > 5) {
-    throw RecordingError(path + ": K1, K2, R must be 3x3, T 3x1, D1 and D2 4 or 5 coefficients");
+      T.total() != 3 || !distortion_count_ok(D1) || !distortion_count_ok(D2)) {
+    throw RecordingError(path +
+                         ": K1, K2 and R must be 3x3, T 3x1, D1 and D2 4, 5, 8, 12 or 14 "
+                         "coefficients");
   }
   c.left.K = cv::Matx33d(K1);
   c.right.K = cv::Matx33d(K2);
   c.R = cv::Matx33d(R);
   c.T = cv::Vec3d(T.reshape(1, 3));
-  for (int i = 0; i < static_cast<int>(D1.total()); ++i) {
-    c.left.D[i] = D1.at<double>(i);
-  }
-  for (int i = 0; i < static_cast<int>(D2.total()); ++i) {
-    c.right.D[i] = D2.at<double>(i);
-  }
+  c.left.D.assign(D1.begin<double>(), D1.end<double>());
+  c.right.D.assign(D2.begin<double>(), D2.end<double>());
   const int width = static_cast<int>(fs["image_width"]);
   const int height = static_cast<int>(fs["image_height"]);
   if (width <= 0 || height <= 0) {

@@ -1,14 +1,17 @@
 #pragma once
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace stepguard {
 
-// One camera of OpenCV's pinhole model: K and the radial-tangential distortion
-// (k1, k2, p1, p2, k3), at the resolution the images were recorded at.
+// One camera of OpenCV's pinhole model: K and the distortion coefficients in OpenCV's
+// order (k1, k2, p1, p2[, k3[, k4, k5, k6[, s1..s4[, tx, ty]]]]: 4, 5, 8, 12 or 14 of
+// them, so rational-model calibrations keep every term), at the recorded resolution.
 struct CameraModel {
   cv::Matx33d K = cv::Matx33d::eye();
-  cv::Vec<double, 5> D = cv::Vec<double, 5>::all(0.0);
+  std::vector<double> D = std::vector<double>(5, 0.0);
 };
 
 // A calibrated stereo pair in OpenCV's convention: a point X0 in the left (cam0) frame is
