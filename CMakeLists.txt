@@ -36,6 +36,14 @@ find_path(READERWRITERQUEUE_INCLUDE_DIR readerwriterqueue/readerwriterqueue.h RE
 # #include "pipeline/dropoff_classifier.h".
 include_directories(${PROJECT_SOURCE_DIR})
 
+# Under ThreadSanitizer, OpenCV's (uninstrumented) TBB pool is switched off in every
+# executable; see tests/support/serial_opencv.cpp.
+if(STEPGUARD_SANITIZE STREQUAL "thread")
+  add_library(stepguard_serial_opencv OBJECT tests/support/serial_opencv.cpp)
+  target_include_directories(stepguard_serial_opencv SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  link_libraries(stepguard_serial_opencv)
+endif()
+
 add_subdirectory(pipeline)
 add_subdirectory(drivers)
 add_subdirectory(alerts)

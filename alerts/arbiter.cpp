@@ -46,44 +46,79 @@ Arbiter::Arbiter(const ArbiterParams& params) : params_(params) {
 std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t now_mono_ns) {
   const auto n = static_cast<std::size_t>(params_.confirm_n);
   const DropOffState state = report.dropoff.state;
+  last_frame_index_ = report.frame_index;
+  last_t_ns_ = report.t_ns;
   window_[frames_seen_ % n] = state;
-  if (frames_seen_ == 0) {
-    first_t_ns_ = report.t_ns;
-  }
   ++frames_seen_;
-  if (state != DropOffState::kUnknown) {
-    last_known_ns_ = report.t_ns;
-  }
 
-  int danger = 0, warning_or_worse = 0, known = 0;
+  int danger = 0, warning_or_worse = 0, readable = 0;
   for (std::size_t i = 0; i < std::min(frames_seen_, n); ++i) {
     danger += window_[i] == DropOffState::kDanger;
     warning_or_worse += window_[i] == DropOffState::kDanger || window_[i] == DropOffState::kWarning;
-    known += window_[i] != DropOffState::kUnknown;
+    readable += window_[i] != DropOffState::kUnknown;
   }
-  // Hold and fault times run on the sensor clock, so a replay decides the same whatever its
-  // speed.
-  const std::int64_t blind_ns = report.t_ns - (last_known_ns_ >= 0 ? last_known_ns_ : first_t_ns_);
   const int k = params_.confirm_k;
+  // Unknown frames do not vote: a hazard is confirmed by k frames of the window, or, while
+  // fewer than k frames could be read (depth drops out near real edges, and the window is
+  // short at start), by a majority of at least two of those that could.
+  const auto confirmed = [&](int votes) {
+    return votes >= k || (readable < k && votes >= 2 && 2 * votes > readable);
+  };
+  // The window is blind while fewer than k of its frames could be read; hold and fault
+  // times run on the sensor clock, so a replay decides the same whatever its speed.
+  if (readable >= k) {
+    blind_since_ns_ = -1;
+  } else if (blind_since_ns_ < 0) {
+    blind_since_ns_ = report.t_ns;
+  }
+
   Cue wanted = cue_;
-  if (danger >= k) {
+  bool evidence = true;
+  if (confirmed(danger)) {
     wanted = Cue::kDanger;
-  } else if (warning_or_worse >= k) {
+  } else if (confirmed(warning_or_worse)) {
     wanted = Cue::kWarning;
-  } else if (static_cast<double>(blind_ns) >= params_.fault_after_s * 1e9) {
-    wanted = Cue::kFault;
-  } else if (known >= k) {
+  } else if (readable >= k) {
     wanted = Cue::kNone;
+  } else if (static_cast<double>(report.t_ns - blind_since_ns_) >= params_.fault_after_s * 1e9) {
+    wanted = Cue::kFault;
+  } else {
+    evidence = false;  // too few readable frames to say anything yet: keep the cue
   }
 
   if (wanted == cue_) {
-    confirmed_ns_ = report.t_ns;
+    if (evidence) {
+      confirmed_ns_ = report.t_ns;
+    }
     return std::nullopt;
   }
   const bool raise = urgency(wanted) > urgency(cue_);
-  if (!raise && static_cast<double>(report.t_ns - confirmed_ns_) < params_.hold_s * 1e9) {
+  if (!raise && !released_ &&
+      static_cast<double>(report.t_ns - confirmed_ns_) < params_.hold_s * 1e9) {
     return std::nullopt;
   }
+  released_ = false;
+  return change(wanted, report, now_mono_ns);
+}
+
+std::optional<CueEvent> Arbiter::frames_stopped(std::int64_t silent_ns, std::int64_t now_mono_ns) {
+  if (cue_ == Cue::kFault || static_cast<double>(silent_ns) < params_.fault_after_s * 1e9) {
+    return std::nullopt;
+  }
+  // Nothing to see is never a safe floor. What came before the silence no longer counts:
+  // recovery needs a fresh window, and nothing holds the fault once it is read.
+  frames_seen_ = 0;
+  blind_since_ns_ = -1;
+  released_ = true;
+  HazardReport none;
+  none.frame_index = last_frame_index_;
+  none.t_ns = last_t_ns_;
+  none.t_mono_ns = now_mono_ns - silent_ns;
+  none.dropoff.state = DropOffState::kUnknown;
+  return change(Cue::kFault, none, now_mono_ns);
+}
+
+CueEvent Arbiter::change(Cue wanted, const HazardReport& report, std::int64_t now_mono_ns) {
   CueEvent event;
   event.previous = cue_;
   event.cue = wanted;

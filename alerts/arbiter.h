@@ -13,9 +13,12 @@ namespace stepguard {
 // Decides from per-frame drop-off states what the user is told, and when that changes.
 //
 // A cue is raised once confirm_k of the last confirm_n frames call for it or for something
-// more urgent, so one noisy frame neither raises a danger nor, because a raised cue is held
-// for hold_s after it was last confirmed, clears one. Frames without readable depth
-// (unknown) for fault_after_s raise a fault, which a confirmed known state clears.
+// more urgent; frames without readable depth (unknown) do not vote, so when depth drops out
+// a majority of at least two readable frames confirms too. One noisy frame neither raises a
+// danger nor, because a cue is held for hold_s after it was last confirmed by evidence,
+// clears one. A window with fewer than confirm_k readable frames for fault_after_s raises
+// a fault ("cannot see"), and so does a pipeline that stops delivering frames; a fault
+// clears once confirm_k readable frames say what lies ahead.
 //
 // Pure logic over the time passed in: tests drive the clock.
 class Arbiter {
@@ -25,18 +28,26 @@ class Arbiter {
   // Feeds one frame's report, decided at now_mono_ns; returns the new cue when it changed.
   std::optional<CueEvent> update(const HazardReport& report, std::int64_t now_mono_ns);
 
+  // No report has arrived for silent_ns (a stalled stage, a camera gone): raises the fault
+  // once the silence reaches fault_after_s.
+  std::optional<CueEvent> frames_stopped(std::int64_t silent_ns, std::int64_t now_mono_ns);
+
   Cue cue() const { return cue_; }
 
  private:
   static constexpr std::size_t kMaxWindow = 32;
 
+  CueEvent change(Cue wanted, const HazardReport& report, std::int64_t now_mono_ns);
+
   ArbiterParams params_;
   std::array<DropOffState, kMaxWindow> window_{};
   std::size_t frames_seen_ = 0;
   Cue cue_ = Cue::kNone;
-  std::int64_t confirmed_ns_ = 0;    // when the current cue was last confirmed
-  std::int64_t last_known_ns_ = -1;  // sensor time of the last frame with readable depth
-  std::int64_t first_t_ns_ = 0;
+  std::int64_t confirmed_ns_ = 0;     // sensor time the current cue was last confirmed
+  std::int64_t blind_since_ns_ = -1;  // sensor time the window became blind, -1 when not
+  bool released_ = false;             // a stall fault: released without a hold time
+  std::uint64_t last_frame_index_ = 0;
+  std::int64_t last_t_ns_ = 0;
 };
 
 }  // namespace stepguard

@@ -232,7 +232,7 @@ constexpr std::array kParameters{
     real<&Config::dropoff, &DropOffParams::t_ru>("dropoff.t_ru", "share", 0.0, 1.0,
                                                  "T_Ru: below-ground share raising the upper band"),
     real<&Config::dropoff, &DropOffParams::min_valid_share>(
-        "dropoff.min_valid_share", "share", 0.0, 1.0,
+        "dropoff.min_valid_share", "share", 0.01, 1.0,
         "A band with less valid depth than this is unknown"),
     real<&Config::dropoff, &DropOffParams::histogram_bin_m>(
         "dropoff.histogram_bin_m", "m", 0.001, 0.1, "Bin width of the height histogram"),
@@ -249,7 +249,7 @@ constexpr std::array kParameters{
         "arbiter.hold_s", "s", 0.0, 10.0,
         "Minimum time a cue stays on after its last confirmation"),
     real<&Config::arbiter, &ArbiterParams::fault_after_s>(
-        "arbiter.fault_after_s", "s", 0.0, 30.0,
+        "arbiter.fault_after_s", "s", 0.1, 30.0,
         "Unknown depth for this long becomes a \"cannot see\" fault"),
 
     integer<&Config::runtime, &RuntimeParams::queue_capacity>(

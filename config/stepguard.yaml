@@ -72,7 +72,7 @@ dropoff:
   t_rl: 0.02
   # T_Ru: below-ground share raising the upper band [share, 0 .. 1]
   t_ru: 0.02
-  # A band with less valid depth than this is unknown [share, 0 .. 1]
+  # A band with less valid depth than this is unknown [share, 0.01 .. 1]
   min_valid_share: 0.3
   # Bin width of the height histogram [m, 0.001 .. 0.1]
   histogram_bin_m: 0.01
@@ -87,7 +87,7 @@ arbiter:
   confirm_n: 5
   # Minimum time a cue stays on after its last confirmation [s, 0 .. 10]
   hold_s: 0.6
-  # Unknown depth for this long becomes a "cannot see" fault [s, 0 .. 30]
+  # Unknown depth for this long becomes a "cannot see" fault [s, 0.1 .. 30]
   fault_after_s: 1.0
 
 # How the stage threads are joined.

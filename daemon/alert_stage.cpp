@@ -27,10 +27,21 @@ const char* cue_phrase(Cue cue) {
 
 AlertStage::AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console,
                        std::FILE* json)
-    : arbiter_(params), logger_(logger), console_(console), json_(json) {}
+    : arbiter_(params),
+      logger_(logger),
+      console_(console),
+      json_(json),
+      last_report_mono_ns_(monotonic_ns()) {}
+
+void AlertStage::on_idle(std::int64_t now_mono_ns) {
+  if (const auto event = arbiter_.frames_stopped(now_mono_ns - last_report_mono_ns_, now_mono_ns)) {
+    announce(*event);
+  }
+}
 
 void AlertStage::on_report(const HazardReport& report) {
   const std::int64_t now = monotonic_ns();
+  last_report_mono_ns_ = now;
   if (first_t_ns_ < 0) {
     first_t_ns_ = report.t_ns;
   }
@@ -58,7 +69,7 @@ void AlertStage::on_report(const HazardReport& report) {
 
 void AlertStage::announce(const CueEvent& event) {
   ++cue_changes_;
-  const double t_s = static_cast<double>(event.t_ns - first_t_ns_) / 1e9;
+  const double t_s = first_t_ns_ < 0 ? 0.0 : static_cast<double>(event.t_ns - first_t_ns_) / 1e9;
   const double latency_ms = static_cast<double>(event.latency_ns) / 1e6;
   char distance[32] = "";
   if (event.distance_m >= 0.0 && (event.cue == Cue::kWarning || event.cue == Cue::kDanger)) {

@@ -18,6 +18,7 @@ class AlertStage : public ReportSink {
   AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console, std::FILE* json);
 
   void on_report(const HazardReport& report) override;
+  void on_idle(std::int64_t now_mono_ns) override;
 
   const Arbiter& arbiter() const { return arbiter_; }
   std::uint64_t cue_changes() const { return cue_changes_; }
@@ -30,6 +31,7 @@ class AlertStage : public ReportSink {
   std::FILE* console_;
   std::FILE* json_;
   std::int64_t first_t_ns_ = -1;
+  std::int64_t last_report_mono_ns_;  // when the last report (or the stage) came
   std::uint64_t cue_changes_ = 0;
 };
 

@@ -1,7 +1,7 @@
 #include "drivers/replay_source.h"
 
+#include <algorithm>
 #include <fstream>
-#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -73,6 +73,14 @@ ReplaySource::ReplaySource(const std::string& recording_dir, const RecordingPara
   first_t_ns_ = first.t_ns;
 }
 
+void ReplaySource::cancel() {
+  {
+    std::lock_guard lock(cancel_mutex_);
+    cancelled_ = true;
+  }
+  cancel_wake_.notify_all();
+}
+
 void ReplaySource::warn(const std::string& message) {
   if (warn_) {
     warn_(message);
@@ -97,7 +105,8 @@ bool ReplaySource::load(const EurocImageRow& row, cv::Mat& image, std::uint64_t 
   if (!in) {
     problem = "missing or unreadable file";
   } else {
-    const auto bytes = static_cast<std::size_t>(in.tellg());
+    const std::streamoff end = in.tellg();
+    const auto bytes = static_cast<std::size_t>(std::max<std::streamoff>(0, end));
     file_buffer_.resize(bytes);
     in.seekg(0);
     in.read(reinterpret_cast<char*>(file_buffer_.data()), static_cast<std::streamsize>(bytes));
@@ -110,7 +119,7 @@ bool ReplaySource::load(const EurocImageRow& row, cv::Mat& image, std::uint64_t 
     } catch (const cv::Exception&) {
       decoded.release();
     }
-    if (!in || decoded.empty()) {
+    if (!in || end <= 0 || decoded.empty()) {
       problem = "cannot decode the image";
     } else if (decoded.size() != size_) {
       problem = "image is " + std::to_string(decoded.cols) + "x" + std::to_string(decoded.rows) +
@@ -161,8 +170,15 @@ bool ReplaySource::read(StereoFrame& frame) {
       }
       const std::int64_t due = start_mono_ns_ + (t_ns - first_t_ns_);
       const std::int64_t now = monotonic_ns();
-      if (due > now) {
-        std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
+      std::unique_lock lock(cancel_mutex_);
+      // steady_clock is CLOCK_MONOTONIC on Linux, the clock `due` is on.
+      cancel_wake_.wait_for(lock, std::chrono::nanoseconds(std::max<std::int64_t>(0, due - now)),
+                            [this] { return cancelled_; });
+    }
+    {
+      std::lock_guard lock(cancel_mutex_);
+      if (cancelled_) {
+        return false;
       }
     }
     if (!load(left, frame.left, index) || !load(right, frame.right, index)) {

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,6 +47,7 @@ class ReplaySource : public FrameSource {
 
   bool read(StereoFrame& frame) override;
   cv::Size frame_size() const override { return size_; }
+  void cancel() override;
 
   const ReplayStats& stats() const { return stats_; }
   // The recording's IMU stream (mav0/imu0), when it has one: for the ground tracker.
@@ -70,6 +73,9 @@ class ReplaySource : public FrameSource {
   std::int64_t start_mono_ns_ = 0;
   std::int64_t loop_offset_ns_ = 0;
   ReplayStats stats_;
+  std::mutex cancel_mutex_;
+  std::condition_variable cancel_wake_;
+  bool cancelled_ = false;  // guarded by cancel_mutex_
 };
 
 }  // namespace stepguard

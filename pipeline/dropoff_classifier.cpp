@@ -47,16 +47,13 @@ bool sub_predict(const HeightHistogram& histogram, double t_g_m, double t_r, dou
 
 DropOffState predict(bool lower_positive, bool lower_readable, bool upper_positive,
                      bool upper_readable) {
-  if (lower_readable && lower_positive) {
+  if (lower_positive) {
     return DropOffState::kDanger;
   }
-  if (!lower_readable) {
-    return DropOffState::kUnknown;
-  }
-  if (upper_readable && upper_positive) {
+  if (upper_positive) {
     return DropOffState::kWarning;
   }
-  if (!upper_readable) {
+  if (!lower_readable || !upper_readable) {
     return DropOffState::kUnknown;
   }
   return DropOffState::kSafe;
@@ -162,19 +159,37 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
   }
 
   DropOffResult result;
-  result.lower_ratio = share_below(lower_, t_gl_m_, params_.histogram_bin_m);
-  result.upper_ratio = share_below(upper_, t_gu_m_, params_.histogram_bin_m);
-  result.lower_valid_share = lower_.pixels ? static_cast<double>(lower_.valid) / lower_.pixels : 0;
-  result.upper_valid_share = upper_.pixels ? static_cast<double>(upper_.valid) / upper_.pixels : 0;
-  const bool lower_positive = result.lower_ratio > params_.t_rl;
-  const bool upper_positive = result.upper_ratio > params_.t_ru;
-  result.state = predict(lower_positive, result.lower_valid_share >= params_.min_valid_share,
-                         upper_positive, result.upper_valid_share >= params_.min_valid_share);
+  // Algorithm 1's ratio, from the exact count of pixels deeper than T_G (the histograms
+  // hold the same pixels binned, for threshold training).
+  const auto share = [](std::uint32_t part, std::uint32_t whole) {
+    return whole ? static_cast<double>(part) / whole : 0.0;
+  };
+  result.lower_ratio = share(lower_below, lower_.valid);
+  result.upper_ratio = share(upper_below, upper_.valid);
+  result.lower_valid_share = share(lower_.valid, lower_.pixels);
+  result.upper_valid_share = share(upper_.valid, upper_.pixels);
+  const bool lower_readable =
+      lower_.valid > 0 && result.lower_valid_share >= params_.min_valid_share;
+  const bool upper_readable =
+      upper_.valid > 0 && result.upper_valid_share >= params_.min_valid_share;
+  // A band is positive when enough of its depth is below the floor, or, when depth is sparse
+  // (drops often leave little texture or fall beyond the matcher's range), when the pixels
+  // seen below the floor alone exceed T_R of the whole band: evidence of a drop is never
+  // discarded for want of the rest.
+  const bool lower_positive = (lower_readable && result.lower_ratio > params_.t_rl) ||
+                              share(lower_below, lower_.pixels) > params_.t_rl;
+  const bool upper_positive = (upper_readable && result.upper_ratio > params_.t_ru) ||
+                              share(upper_below, upper_.pixels) > params_.t_ru;
+  result.state = predict(lower_positive, lower_readable, upper_positive, upper_readable);
 
-  // Where the edge is: the nearest row (from the bottom) that is mostly below the floor.
+  // Where the edge is: the nearest row (from the bottom) of the deciding band that is mostly
+  // below the floor.
   if (result.state == DropOffState::kDanger || result.state == DropOffState::kWarning) {
+    const bool danger = result.state == DropOffState::kDanger;
+    const int band_begin = std::max(row_begin, danger ? lower_first_ : upper_first_);
+    const int band_end = std::min(row_end, danger ? lower_end_ : upper_end_);
     const auto min_row_valid = static_cast<std::uint32_t>(area.width / 4);
-    for (int v = row_end - 1; v >= row_begin; --v) {
+    for (int v = band_end - 1; v >= band_begin; --v) {
       const auto i = static_cast<std::size_t>(v);
       if (row_valid_[i] > min_row_valid &&
           row_below_[i] >= params_.edge_row_share * row_valid_[i]) {
@@ -182,7 +197,6 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
         break;
       }
     }
-    const bool danger = result.state == DropOffState::kDanger;
     const std::uint32_t below = danger ? lower_below : upper_below;
     if (below > 0) {
       result.side =

@@ -29,9 +29,9 @@ double share_below(const HeightHistogram& histogram, double t_g_m, double bin_m)
 // deeper than t_g_m.
 bool sub_predict(const HeightHistogram& histogram, double t_g_m, double t_r, double bin_m);
 
-// Algorithm 2, with unknown for a band too sparse to decide: danger when the lower band is
-// positive (whatever the upper band says); unknown when the lower band cannot be read;
-// warning when the upper band is positive; unknown when it cannot be read; safe otherwise.
+// Algorithm 2, with unknown for a view too sparse to decide: danger when the lower band is
+// positive, whatever the upper band says; warning when the upper band is; unknown when
+// either band cannot be read (a safe floor must be seen, not assumed); safe otherwise.
 DropOffState predict(bool lower_positive, bool lower_readable, bool upper_positive,
                      bool upper_readable);
 

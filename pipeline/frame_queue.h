@@ -75,9 +75,15 @@ class FrameQueue {
   }
 
   // Consumer: the next frame to process (the newest with kNewestWins), waiting for it; nullptr
-  // once the queue is closed and drained, or cancelled.
-  T* receive() {
+  // once the queue is closed and drained, or cancelled, or (when idle is given) after
+  // idle_timeout without a frame, with *idle set.
+  T* receive(std::chrono::nanoseconds idle_timeout = std::chrono::nanoseconds::max(),
+             bool* idle = nullptr) {
     T* slot = nullptr;
+    std::chrono::nanoseconds waited{0};
+    if (idle != nullptr) {
+      *idle = false;
+    }
     for (;;) {
       if (cancelled_.load(std::memory_order_acquire)) {
         return nullptr;
@@ -88,6 +94,11 @@ class FrameQueue {
         break;
       }
       if (closed) {
+        return nullptr;
+      }
+      waited += kPoll;
+      if (idle != nullptr && waited >= idle_timeout) {
+        *idle = true;
         return nullptr;
       }
     }
@@ -102,7 +113,8 @@ class FrameQueue {
     return slot;
   }
 
-  // Consumer: gives a processed slot back to the producer.
+  // Consumer only: gives a processed slot back to the producer. (The free ring has one
+  // producer, the consumer; a producer never returns a slot itself.)
   void release(T* slot) { free_.try_enqueue(slot); }
 
   // Frames dropped so far by either side.

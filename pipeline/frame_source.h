@@ -18,6 +18,10 @@ class FrameSource {
 
   // Size of the images read() delivers.
   virtual cv::Size frame_size() const = 0;
+
+  // Makes a read() blocked in another thread, and every later one, return false soon.
+  // Called from the thread that stops the pipeline.
+  virtual void cancel() {}
 };
 
 }  // namespace stepguard

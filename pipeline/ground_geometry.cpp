@@ -40,6 +40,9 @@ double floor_distance_for_row(double v_px, const RectifiedGeometry& geometry, co
   if (angle <= 0.0) {
     return std::numeric_limits<double>::infinity();
   }
+  if (angle >= std::numbers::pi / 2.0) {
+    return 0.0;  // straight down or behind: the floor under the camera
+  }
   return mount.camera_height_m / std::tan(angle);
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+
 #include "pipeline/hazard_report.h"
 
 namespace stepguard {
@@ -11,6 +13,10 @@ class ReportSink {
   virtual ~ReportSink() = default;
 
   virtual void on_report(const HazardReport& report) = 0;
+
+  // Called on the alert thread when no report has come for a while (about every 100 ms
+  // of silence), so a stalled pipeline can still be told to the user.
+  virtual void on_idle(std::int64_t /*now_mono_ns*/) {}
 };
 
 }  // namespace stepguard

@@ -52,6 +52,7 @@ void StereoPipeline::start() {
 
 void StereoPipeline::stop() {
   stop_.store(true);
+  source_.cancel();
   captured_.cancel();
   matched_.cancel();
   reported_.cancel();
@@ -102,9 +103,8 @@ void StereoPipeline::capture_loop() {
       break;  // cancelled while waiting
     }
     if (!source_.read(frame)) {
-      if (slot) {
-        captured_.release(slot);
-      }
+      // The unused slot stays with this thread: only the consumer may hand slots back to
+      // the free ring (it is single-producer), and no frame will need it any more.
       break;
     }
     ++frames_captured_;
@@ -165,7 +165,16 @@ void StereoPipeline::perceive_loop() {
 }
 
 void StereoPipeline::alert_loop() {
-  while (HazardReport* report = reported_.receive()) {
+  for (;;) {
+    bool idle = false;
+    HazardReport* report = reported_.receive(std::chrono::milliseconds(100), &idle);
+    if (report == nullptr) {
+      if (!idle) {
+        break;
+      }
+      sink_.on_idle(monotonic_ns());
+      continue;
+    }
     sink_.on_report(*report);
     end_to_end_latency_.record(monotonic_ns() - report->t_mono_ns);
     ++frames_reported_;

@@ -58,6 +58,23 @@ StereoRectifier::StereoRectifier(const StereoCalibration& calibration,
     baseline_m = std::abs(P2.at<double>(0, 3) / P2.at<double>(0, 0));
   }
 
+  // A calibration that cannot give depth must fail here, loudly: a zero baseline or focal
+  // length would make every height zero, and every frame a safe floor.
+  if (!(K(0, 0) > 0.0 && K(1, 1) > 0.0)) {
+    throw std::invalid_argument("stereo calibration: focal lengths must be positive");
+  }
+  if (!(baseline_m >= 0.01)) {
+    throw std::invalid_argument("stereo calibration: baseline " + std::to_string(baseline_m) +
+                                " m is below 1 cm; depth would be meaningless");
+  }
+  if (calibration.T[0] >= 0.0 || std::abs(calibration.T[0]) < 0.9 * cv::norm(calibration.T)) {
+    throw std::invalid_argument(
+        "stereo calibration: T = (" + std::to_string(calibration.T[0]) + ", " +
+        std::to_string(calibration.T[1]) + ", " + std::to_string(calibration.T[2]) +
+        ") is not a horizontal rig with the right camera on the right (T_x must be negative "
+        "and dominant); are cam0 and cam1 swapped?");
+  }
+
   // Pixel-area reduction maps pixel centres as x_out = (x_in + 0.5) * s - 0.5.
   const double sx = static_cast<double>(params.width_px) / input_size_.width;
   const double sy = static_cast<double>(params.height_px) / input_size_.height;

@@ -7,7 +7,14 @@
 #include <cstdio>
 #include <map>
 
+#include <thread>
+
 #include "alerts/arbiter.h"
+#include "daemon/alert_stage.h"
+#include "daemon/service.h"
+#include "drivers/replay_source.h"
+#include "pipeline/clock.h"
+#include "pipeline/stereo_pipeline.h"
 #include "walk_fixture.h"
 
 namespace stepguard::testing {
@@ -145,6 +152,68 @@ TEST(Walks, DemoWalkCuesFollowEveryLabelledChangeWithinASecond) {
                        << static_cast<double>(t - labels.front().t_ns) / 1e9 << " s";
   }
   EXPECT_GE(labelled_changes, 5);
+}
+
+}  // namespace
+}  // namespace stepguard::testing
+
+namespace stepguard::testing {
+namespace {
+
+// Delivers a walk's first frames, then goes silent for longer than fault_after_s (a camera
+// gone, a stalled stage), then delivers frames again.
+class StallingSource : public FrameSource {
+ public:
+  StallingSource(const std::filesystem::path& walk, int before, int after)
+      : replay_(walk.string(), RecordingParams{}, ReplayOptions{false, false, 0}),
+        before_(before),
+        after_(after) {}
+
+  bool read(StereoFrame& frame) override {
+    if (delivered_ == before_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    }
+    if (delivered_ == before_ + after_ || !replay_.read(frame)) {
+      return false;
+    }
+    // Paced like a camera at 20 Hz, so the arbiter's sensor clock and the wall agree.
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    frame.t_mono_ns = monotonic_ns();
+    ++delivered_;
+    return true;
+  }
+  cv::Size frame_size() const override { return replay_.frame_size(); }
+
+ private:
+  ReplaySource replay_;
+  int before_, after_, delivered_ = 0;
+};
+
+TEST(Walks, APipelineThatStopsDeliveringIsAFaultAndRecovers) {
+  const auto walk = generated_walk("flat-floor", 640, 480);
+  Config config;
+  config.source.path = walk.string();
+  config.source.realtime = true;
+  char* text = nullptr;
+  std::size_t size = 0;
+  std::FILE* console = open_memstream(&text, &size);
+  ASSERT_NE(console, nullptr);
+  Logger logger(LogLevel::kError);
+  {
+    AlertStage alerts(config.arbiter, logger, console, nullptr);
+    StallingSource source(walk, 20, 30);
+    StereoPipeline pipeline(source, alerts,
+                            pipeline_params(config, calibration_for(config.source)));
+    pipeline.start();
+    pipeline.wait();
+  }
+  std::fclose(console);
+  const std::string lines(text, size);
+  std::free(text);
+  std::printf("%s", lines.c_str());
+  const auto fault = lines.find("FAULT");
+  ASSERT_NE(fault, std::string::npos) << "a silent pipeline was not told to the user";
+  EXPECT_NE(lines.find("clear", fault), std::string::npos) << "no recovery after the stall";
 }
 
 }  // namespace

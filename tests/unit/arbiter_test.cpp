@@ -111,22 +111,77 @@ TEST(Arbiter, BlindnessBecomesAFaultAndRecovers) {
   EXPECT_EQ(back[11], Cue::kNone);
 }
 
+TEST(Arbiter, DangerAmidDepthDropoutsIsStillRaised) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  // Only two frames in five can be read near the edge, and both see the drop.
+  const auto cues = drive(arbiter, {D, U, U, D, U, U, D, U, U, D}, &t);
+  EXPECT_EQ(cues.back(), Cue::kDanger);
+}
+
+TEST(Arbiter, AMostlyBlindDeviceFaultsEvenWithOccasionalReadableFrames) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  drive(arbiter, {S, S, S, S, S}, &t);
+  std::vector<DropOffState> mostly_blind;
+  for (int i = 0; i < 100; ++i) {
+    mostly_blind.push_back(i % 4 == 0 ? S : U);  // 75% unknown for 5 s
+  }
+  const auto cues = drive(arbiter, mostly_blind, &t);
+  EXPECT_EQ(cues.back(), Cue::kFault);
+}
+
+TEST(Arbiter, FramesThatStopComingRaiseAFaultAndRecoveryNeedsAFreshWindow) {
+  ArbiterParams params;
+  params.fault_after_s = 1.0;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  drive(arbiter, {D, D, D, D}, &t);
+  ASSERT_EQ(arbiter.cue(), Cue::kDanger);
+  EXPECT_FALSE(arbiter.frames_stopped(900'000'000, 0).has_value());
+  const auto fault = arbiter.frames_stopped(1'100'000'000, 0);
+  ASSERT_TRUE(fault.has_value());
+  EXPECT_EQ(fault->cue, Cue::kFault);
+  EXPECT_EQ(fault->previous, Cue::kDanger);
+  EXPECT_FALSE(arbiter.frames_stopped(2'000'000'000, 0).has_value());  // told once
+  // Frames come back: the old danger frames no longer count; three safe ones clear it.
+  const auto cues = drive(arbiter, {S, S, S}, &t);
+  EXPECT_EQ(cues[1], Cue::kFault);
+  EXPECT_EQ(cues[2], Cue::kNone);
+}
+
+TEST(Arbiter, FlappingInputDoesNotFlapTheCue) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  std::vector<DropOffState> flapping;
+  for (int i = 0; i < 60; ++i) {
+    flapping.push_back(i % 2 == 0 ? S : W);
+  }
+  const auto cues = drive(arbiter, flapping, &t);
+  int changes = 0;
+  for (std::size_t i = 1; i < cues.size(); ++i) {
+    changes += cues[i] != cues[i - 1];
+  }
+  EXPECT_LE(changes, 1);
+}
+
 TEST(Arbiter, EventsCarryFrameAndLatency) {
   Arbiter arbiter(ArbiterParams{});
   HazardReport r;
   r.dropoff.state = D;
   r.dropoff.distance_m = 0.8;
   std::optional<CueEvent> event;
-  for (std::uint64_t i = 0; i < 3; ++i) {
+  for (std::uint64_t i = 0; i < 5 && !event; ++i) {
     r.frame_index = i;
     r.t_ns = static_cast<std::int64_t>(i) * kFrameNs;
     r.t_mono_ns = 1000 + r.t_ns;
+    r.dropoff.state = i == 0 ? S : D;
     event = arbiter.update(r, r.t_mono_ns + 7'000'000);
   }
   ASSERT_TRUE(event.has_value());
   EXPECT_EQ(event->cue, Cue::kDanger);
   EXPECT_EQ(event->previous, Cue::kNone);
-  EXPECT_EQ(event->frame_index, 2U);
+  EXPECT_EQ(event->frame_index, 3U);  // the third danger frame: 3 of the window
   EXPECT_EQ(event->latency_ns, 7'000'000);
   EXPECT_DOUBLE_EQ(event->distance_m, 0.8);
 }

@@ -128,6 +128,23 @@ TEST(Calibration, WorkingResolutionScalesTheCamera) {
   EXPECT_THROW(StereoRectifier(c, RectifierParams{1280, 960}), std::invalid_argument);
 }
 
+TEST(Calibration, CalibrationsThatCannotGiveDepthAreRefused) {
+  StereoCalibration c;
+  c.image_size = cv::Size(640, 480);
+  c.left.K = c.right.K = cv::Matx33d(500, 0, 319.5, 0, 500, 239.5, 0, 0, 1);
+  c.T = cv::Vec3d(-0.12, 0, 0);
+  EXPECT_NO_THROW(StereoRectifier(c, RectifierParams{320, 240}));
+  c.T = cv::Vec3d(0.0, 0, 0);  // no baseline: every height would be zero
+  EXPECT_THROW(StereoRectifier(c, RectifierParams{320, 240}), std::invalid_argument);
+  c.T = cv::Vec3d(0.12, 0, 0);  // cameras swapped
+  EXPECT_THROW(StereoRectifier(c, RectifierParams{320, 240}), std::invalid_argument);
+  c.T = cv::Vec3d(-0.01, 0.12, 0);  // a vertical rig
+  EXPECT_THROW(StereoRectifier(c, RectifierParams{320, 240}), std::invalid_argument);
+  c.T = cv::Vec3d(-0.12, 0, 0);
+  c.left.K(0, 0) = 0.0;
+  EXPECT_THROW(StereoRectifier(c, RectifierParams{320, 240}), std::invalid_argument);
+}
+
 TEST(Calibration, EurocSensorFilesGiveTheBaseline) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("stepguard-euroc-" + std::to_string(::getpid()));

@@ -40,7 +40,9 @@ TEST(DropOffAlgorithm2, LowerBandDecidesDangerWhateverTheUpperSays) {
   EXPECT_EQ(predict(true, true, false, true), DropOffState::kDanger);
   EXPECT_EQ(predict(true, true, true, true), DropOffState::kDanger);
   EXPECT_EQ(predict(true, true, false, false), DropOffState::kDanger);
+  EXPECT_EQ(predict(true, false, false, false), DropOffState::kDanger);
   EXPECT_EQ(predict(false, true, true, true), DropOffState::kWarning);
+  EXPECT_EQ(predict(false, false, true, true), DropOffState::kWarning);
   EXPECT_EQ(predict(false, true, false, true), DropOffState::kSafe);
   // Too little depth is unknown, never safe.
   EXPECT_EQ(predict(false, false, false, true), DropOffState::kUnknown);
@@ -103,6 +105,36 @@ TEST_F(DropOffClassifierTest, SparseDepthIsUnknownNotSafe) {
   const DropOffResult r = classify(d);
   EXPECT_EQ(r.state, DropOffState::kUnknown);
   EXPECT_NEAR(r.lower_valid_share, 0.2, 0.02);
+}
+
+TEST_F(DropOffClassifierTest, SparseDepthThatIsAllBelowTheFloorIsStillDanger) {
+  cv::Mat d = testing::floor_disparity(geometry_, mount_, 0.70, 0.30);
+  // Past a deep drop little matches: keep one row in five, 20% of the view.
+  for (int v = 0; v < d.rows; ++v) {
+    if (v % 5 != 0) {
+      d.row(v).setTo(cv::Scalar(-16));
+    }
+  }
+  const DropOffResult r = classify(d);
+  EXPECT_LT(r.lower_valid_share, params_.min_valid_share);
+  EXPECT_EQ(r.state, DropOffState::kDanger);
+}
+
+TEST_F(DropOffClassifierTest, WarningStandsWhenTheLowerBandIsUnreadable) {
+  cv::Mat d = testing::floor_disparity(geometry_, mount_, 1.30, 0.17);
+  DropOffClassifier classifier(params_, geometry_, mount_);
+  d.rowRange(classifier.lower_first_row(), d.rows).setTo(cv::Scalar(-16));
+  EXPECT_EQ(classifier.classify(d, all_, 1).state, DropOffState::kWarning);
+}
+
+TEST_F(DropOffClassifierTest, WarningDistanceComesFromTheUpperBand) {
+  cv::Mat d = testing::floor_disparity(geometry_, mount_, 1.30, 0.12);
+  // A noisy row low in the lower band: a third of it "below the floor", yet far too few
+  // pixels to make that band positive.
+  d.row(230).colRange(0, 100).setTo(cv::Scalar(16 * 20));
+  const DropOffResult r = classify(d);
+  ASSERT_EQ(r.state, DropOffState::kWarning);
+  EXPECT_NEAR(r.distance_m, 1.30, 0.02);
 }
 
 TEST_F(DropOffClassifierTest, OnlyTheRoiIsRead) {

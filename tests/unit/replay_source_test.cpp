@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -160,6 +161,30 @@ TEST_F(ReplaySourceTest, NonMonotonicTimestampNamesTheRow) {
   ReplaySource source = open(BadFramePolicy::kSkip, &warnings);
   EXPECT_EQ(source.stats().pairs, 3U);
   EXPECT_EQ(source.stats().rejected_rows, 1U);
+}
+
+TEST_F(ReplaySourceTest, CancelWakesAPacedReadWaitingForAFarFrame) {
+  write(2);
+  // The second frame is an hour after the first.
+  std::ofstream(dir_ / "mav0" / "cam0" / "data.csv", std::ios::out | std::ios::trunc)
+      << "#timestamp [ns],filename\n"
+      << t0_ << "," << t0_ << ".png\n"
+      << t0_ + 3'600'000'000'000LL << "," << t0_ + 50'000'000LL << ".png\n";
+  std::ofstream(dir_ / "mav0" / "cam1" / "data.csv", std::ios::out | std::ios::trunc)
+      << "#timestamp [ns],filename\n"
+      << t0_ << "," << t0_ << ".png\n"
+      << t0_ + 3'600'000'000'000LL << "," << t0_ + 50'000'000LL << ".png\n";
+  ReplaySource source(dir_.string(), RecordingParams{}, ReplayOptions{true, false, 0});
+  StereoFrame frame;
+  ASSERT_TRUE(source.read(frame));
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    source.cancel();
+  });
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_FALSE(source.read(frame));
+  stopper.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
 }
 
 TEST_F(ReplaySourceTest, MissingIndexIsAnError) {
