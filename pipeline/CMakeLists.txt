@@ -2,6 +2,8 @@
 # devices, files, YAML or systemd.
 add_library(stepguard_pipeline STATIC
   area_reducer.cpp
+  classification_metrics.cpp
+  disparity_metrics.cpp
   dropoff_classifier.cpp
   ground_geometry.cpp
   hazard_report.cpp
