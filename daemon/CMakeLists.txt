@@ -2,6 +2,7 @@
 add_library(stepguard_daemon STATIC
   alert_stage.cpp
   bench.cpp
+  eval.cpp
   logger.cpp
   service.cpp
 )

@@ -12,6 +12,7 @@
 #include "config/config_loader.h"
 #include "config/config_render.h"
 #include "daemon/bench.h"
+#include "daemon/eval.h"
 #include "daemon/logger.h"
 #include "daemon/service.h"
 
@@ -114,6 +115,21 @@ int main_with_exceptions(int argc, char** argv) {
   bench->add_option("--paced-frames", bench_request.paced_frames,
                     "frames of the paced pass (0 = skip it)");
 
+  // eval
+  EvalRequest eval_request;
+  CLI::App* eval = app.add_subcommand(
+      "eval", "score the drop-off warnings of labelled recordings with the paper's measures");
+  add_common(*eval, common, false);
+  eval->add_option("recordings", eval_request.sequences,
+                   "labelled recordings (labels.csv beside mav0/), one scene each")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  eval->add_option("--json", eval_request.json_path,
+                   "write the results as JSON to FILE ('-' = stdout)");
+  int eval_width = 0, eval_height = 0;
+  eval->add_option("--width", eval_width, "working width, px");
+  eval->add_option("--height", eval_height, "working height, px");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -133,6 +149,17 @@ int main_with_exceptions(int argc, char** argv) {
     load_config_file(check_file);
     std::printf("%s: valid\n", check_file.c_str());
     return 0;
+  }
+
+  if (eval->parsed()) {
+    Config config = load(common, false);
+    if (eval_width > 0) {
+      apply_override(config, "rectifier.width_px=" + std::to_string(eval_width));
+    }
+    if (eval_height > 0) {
+      apply_override(config, "rectifier.height_px=" + std::to_string(eval_height));
+    }
+    return run_eval(config, eval_request);
   }
 
   block_stop_signals();

@@ -2,6 +2,7 @@
 add_library(stepguard_drivers STATIC
   calibration_io.cpp
   euroc_imu.cpp
+  labels_csv.cpp
   euroc_index.cpp
   replay_source.cpp
 )

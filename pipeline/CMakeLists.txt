@@ -11,6 +11,7 @@ add_library(stepguard_pipeline STATIC
   stereo_matcher.cpp
   stereo_pairing.cpp
   stereo_pipeline.cpp
+  stereo_stages.cpp
   stereo_rectifier.cpp
 )
 target_link_libraries(stepguard_pipeline PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)

@@ -9,25 +9,18 @@ namespace stepguard {
 StereoPipeline::StereoPipeline(FrameSource& source, ReportSink& sink, const PipelineParams& params)
     : source_(source),
       sink_(sink),
-      rectifier_(std::make_unique<StereoRectifier>(params.calibration, params.rectifier)),
-      matcher_(std::make_unique<StereoMatcher>(params.matcher, rectifier_->geometry())),
-      classifier_(std::make_unique<DropOffClassifier>(params.dropoff, rectifier_->geometry(),
-                                                      params.mount)),
+      stages_(params.calibration, params.rectifier, params.matcher, params.mount, params.dropoff),
       captured_(static_cast<std::size_t>(params.runtime.queue_capacity), params.drop_policy,
                 [size = source.frame_size()](StereoFrame& f) {
                   f.left.create(size, CV_8UC1);
                   f.right.create(size, CV_8UC1);
                 }),
       matched_(static_cast<std::size_t>(params.runtime.queue_capacity), params.drop_policy,
-               [size = rectifier_->geometry().size](DisparityFrame& f) {
+               [size = stages_.geometry().size](DisparityFrame& f) {
                  f.disparity16.create(size, CV_16SC1);
                }),
       reported_(static_cast<std::size_t>(params.runtime.queue_capacity), params.drop_policy,
-                [](HazardReport&) {}) {
-  const cv::Size size = rectifier_->geometry().size;
-  rectified_left_.create(size, CV_8UC1);
-  rectified_right_.create(size, CV_8UC1);
-}
+                [](HazardReport&) {}) {}
 
 StereoPipeline::~StereoPipeline() {
   stop();
@@ -119,13 +112,7 @@ void StereoPipeline::match_loop() {
   while (StereoFrame* frame = captured_.receive()) {
     DisparityFrame* out = matched_.acquire();
     if (out) {
-      const std::int64_t start = monotonic_ns();
-      rectifier_->rectify(frame->left, frame->right, rectified_left_, rectified_right_);
-      matcher_->compute(rectified_left_, rectified_right_, out->disparity16);
-      out->index = frame->index;
-      out->t_ns = frame->t_ns;
-      out->t_mono_ns = frame->t_mono_ns;
-      out->match_ns = monotonic_ns() - start;
+      stages_.match(*frame, *out);
       match_latency_.record(out->match_ns);
     }
     captured_.release(frame);
@@ -137,23 +124,10 @@ void StereoPipeline::match_loop() {
 }
 
 void StereoPipeline::perceive_loop() {
-  const int min_valid16 = matcher_->range().min_disparity_px * 16;
   while (DisparityFrame* frame = matched_.receive()) {
     HazardReport* report = reported_.acquire();
     if (report) {
-      const std::int64_t start = monotonic_ns();
-      report->dropoff =
-          classifier_->classify(frame->disparity16, matcher_->valid_roi(), min_valid16);
-      const HeightHistogram& lower = classifier_->lower_histogram();
-      const HeightHistogram& upper = classifier_->upper_histogram();
-      const std::uint32_t pixels = lower.pixels + upper.pixels;
-      report->valid_depth_share =
-          pixels ? static_cast<double>(lower.valid + upper.valid) / pixels : 0.0;
-      report->frame_index = frame->index;
-      report->t_ns = frame->t_ns;
-      report->t_mono_ns = frame->t_mono_ns;
-      report->match_ns = frame->match_ns;
-      report->perceive_ns = monotonic_ns() - start;
+      stages_.perceive(*frame, *report);
       perceive_latency_.record(report->perceive_ns);
     }
     matched_.release(frame);

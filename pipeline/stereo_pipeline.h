@@ -23,6 +23,7 @@
 #include "pipeline/stereo_frame.h"
 #include "pipeline/stereo_matcher.h"
 #include "pipeline/stereo_rectifier.h"
+#include "pipeline/stereo_stages.h"
 
 namespace stepguard {
 
@@ -74,9 +75,9 @@ class StereoPipeline {
 
   PipelineStats stats() const;
 
-  const RectifiedGeometry& geometry() const { return rectifier_->geometry(); }
-  const StereoMatcher& matcher() const { return *matcher_; }
-  const DropOffClassifier& classifier() const { return *classifier_; }
+  const RectifiedGeometry& geometry() const { return stages_.geometry(); }
+  const StereoMatcher& matcher() const { return stages_.matcher(); }
+  const DropOffClassifier& classifier() const { return stages_.classifier(); }
 
  private:
   void capture_loop();
@@ -88,13 +89,10 @@ class StereoPipeline {
 
   FrameSource& source_;
   ReportSink& sink_;
-  std::unique_ptr<StereoRectifier> rectifier_;
-  std::unique_ptr<StereoMatcher> matcher_;
-  std::unique_ptr<DropOffClassifier> classifier_;
+  StereoStages stages_;
   FrameQueue<StereoFrame> captured_;
   FrameQueue<DisparityFrame> matched_;
   FrameQueue<HazardReport> reported_;
-  cv::Mat rectified_left_, rectified_right_;
 
   std::thread threads_[4];
   std::atomic<bool> stop_{false};

@@ -17,7 +17,7 @@ if [ ! -f "$walk/labels.csv" ]; then
     rm -rf "$walk" && mv "$walk.partial" "$walk"
 fi
 
-for verb in run replay check-config bench; do
+for verb in run replay check-config bench eval; do
   check "$verb --help" bash -c "'$stepguard' $verb --help | grep -q Usage"
 done
 
@@ -48,6 +48,17 @@ check "bad --set is named" grep -q "command line: mount.tilt_deg" "$work/overrid
 
 "$stepguard" replay --fast "$work/nowhere" 2>/dev/null
 check "missing recording is an error" test $? -ne 0
+
+"$stepguard" eval --json "$work/eval.json" "$walk" > "$work/eval.txt" 2>&1
+check "eval exits 0" test $? -eq 0
+check "eval prints the paper's measures" grep -q "danger vs others   ACC" "$work/eval.txt"
+check "eval prints the confusion matrix" grep -q "label       unknown     safe  warning   danger" "$work/eval.txt"
+check "eval writes JSON per scene" grep -q '"scenes":\[{"name":"curb-12cm-320x240-100"' "$work/eval.json"
+printf '#timestamp [ns],frame,label\n1600000000000000000,0,stairs\n' > "$work/bad-labels.csv"
+mkdir -p "$work/bad-labelled" && cp -r "$walk/mav0" "$work/bad-labelled/" 2>/dev/null
+cp "$work/bad-labels.csv" "$work/bad-labelled/labels.csv"
+"$stepguard" eval "$work/bad-labelled" > /dev/null 2> "$work/bad-labels.err"
+check "a bad label names file and row" grep -q "bad-labelled/labels.csv:2: label 'stairs'" "$work/bad-labels.err"
 
 broken=$work/broken
 rm -rf "$broken" && cp -r "$walk" "$broken"

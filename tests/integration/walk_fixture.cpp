@@ -45,31 +45,7 @@ fs::path generated_walk(const std::string& preset, int width, int height) {
 }
 
 std::vector<Label> read_labels(const fs::path& walk) {
-  std::ifstream in(walk / "labels.csv");
-  if (!in) {
-    throw std::runtime_error((walk / "labels.csv").string() + ": cannot open");
-  }
-  std::vector<Label> labels;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') {
-      continue;
-    }
-    std::stringstream row(line);
-    std::string t, frame, state, distance;
-    std::getline(row, t, ',');
-    std::getline(row, frame, ',');
-    std::getline(row, state, ',');
-    std::getline(row, distance, ',');
-    Label label;
-    label.t_ns = std::stoll(t);
-    label.state = state == "danger"    ? DropOffState::kDanger
-                  : state == "warning" ? DropOffState::kWarning
-                                       : DropOffState::kSafe;
-    label.edge_distance_m = std::stod(distance);
-    labels.push_back(label);
-  }
-  return labels;
+  return read_labels_csv((walk / "labels.csv").string());
 }
 
 std::vector<HazardReport> replay_walk(const fs::path& walk, const Config& config) {

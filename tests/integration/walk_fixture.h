@@ -7,17 +7,13 @@
 #include <vector>
 
 #include "config/config.h"
+#include "drivers/labels_csv.h"
 #include "pipeline/hazard_report.h"
 #include "pipeline/report_sink.h"
 
 namespace stepguard::testing {
 
-// One row of a generated walk's labels.csv.
-struct Label {
-  std::int64_t t_ns = 0;
-  DropOffState state = DropOffState::kSafe;
-  double edge_distance_m = -1.0;
-};
+using Label = FrameLabel;
 
 // Renders a scene generator preset into a folder under the build tree once per test run
 // (and keeps it for the next run: a preset and its size name it).

@@ -1,0 +1,241 @@
+#include "daemon/eval.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "daemon/service.h"
+#include "drivers/labels_csv.h"
+#include "drivers/recording_error.h"
+#include "drivers/replay_source.h"
+#include "pipeline/classification_metrics.h"
+#include "pipeline/disparity_metrics.h"
+#include "pipeline/stereo_stages.h"
+
+namespace stepguard {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Sums of disparity scores over frames, weighted by their pixels.
+struct StereoTotals {
+  std::uint64_t frames = 0, ground_truth = 0, estimated = 0;
+  double bad1 = 0.0, bad2 = 0.0, error = 0.0;  // counts (rate x estimated pixels)
+
+  void add(const DisparityScore& s) {
+    ++frames;
+    ground_truth += s.ground_truth_pixels;
+    estimated += s.estimated_pixels;
+    const auto n = static_cast<double>(s.estimated_pixels);
+    bad1 += s.bad1 * n;
+    bad2 += s.bad2 * n;
+    error += s.mean_abs_error_px * n;
+  }
+  double per_estimate(double v) const {
+    return estimated ? v / static_cast<double>(estimated) : std::nan("");
+  }
+  double density() const {
+    return ground_truth ? static_cast<double>(estimated) / static_cast<double>(ground_truth)
+                        : std::nan("");
+  }
+};
+
+struct SceneResult {
+  std::string name;
+  ConfusionMatrix matrix;
+  StereoTotals stereo;
+};
+
+// Ground-truth disparity of one frame (16-bit PNG, disparity x 256, 0 = none) at the
+// working resolution: nearest-neighbour reduction, disparities scaled with the width.
+cv::Mat ground_truth_at(const fs::path& file, const cv::Size& working) {
+  const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  if (raw.empty() || raw.type() != CV_16UC1) {
+    throw RecordingError(file.string() + ": not a 16-bit ground-truth disparity PNG");
+  }
+  cv::Mat gt;
+  raw.convertTo(gt, CV_32F, 1.0 / 256.0 * working.width / raw.cols);
+  if (gt.size() != working) {
+    cv::resize(gt, gt, working, 0, 0, cv::INTER_NEAREST);
+  }
+  return gt;
+}
+
+SceneResult evaluate(const Config& config, const std::string& dir) {
+  SceneResult scene;
+  scene.name = fs::path(dir).filename().string();
+  if (scene.name.empty()) {
+    scene.name = fs::path(dir).parent_path().filename().string();
+  }
+  std::map<std::int64_t, DropOffState> labels;
+  for (const FrameLabel& l : read_labels_csv(dir + "/labels.csv")) {
+    labels[l.t_ns] = l.state;
+  }
+  SourceParams source = config.source;
+  source.path = dir;
+  const StereoCalibration calibration = calibration_for(source);
+  ReplaySource replay(dir, config.recording, ReplayOptions{false, false, 0});
+  StereoStages stages(calibration, config.rectifier, config.matcher, config.mount, config.dropoff);
+  const fs::path gt_dir = fs::path(dir) / "ground_truth" / "disparity";
+  const bool has_gt = fs::is_directory(gt_dir);
+  cv::Mat roi_mask = cv::Mat::zeros(stages.geometry().size, CV_8UC1);
+  roi_mask(stages.matcher().valid_roi()).setTo(255);
+
+  StereoFrame frame;
+  DisparityFrame disparity;
+  HazardReport report;
+  std::uint64_t unlabelled = 0;
+  while (replay.read(frame)) {
+    stages.match(frame, disparity);
+    stages.perceive(disparity, report);
+    const auto label = labels.find(frame.t_ns);
+    if (label == labels.end()) {
+      ++unlabelled;
+    } else {
+      scene.matrix.add(label->second, report.dropoff.state);
+    }
+    const fs::path gt_file = gt_dir / (std::to_string(frame.t_ns) + ".png");
+    if (has_gt && fs::exists(gt_file)) {
+      // Scored where matching is possible at all (right of StereoBM's left margin).
+      scene.stereo.add(score_disparity(disparity.disparity16,
+                                       stages.matcher().range().min_disparity_px * 16,
+                                       ground_truth_at(gt_file, stages.geometry().size), roi_mask));
+    }
+  }
+  if (unlabelled > 0) {
+    std::fprintf(stderr, "stepguard eval: %s: %llu frames have no label and are not scored\n",
+                 dir.c_str(), static_cast<unsigned long long>(unlabelled));
+  }
+  return scene;
+}
+
+void print_rates(const char* name, const BinaryRates& r) {
+  std::printf("  %-18s ACC %6.3f  TPR %6.3f  FPR %6.3f  FNR %6.3f  TNR %6.3f  PPV %6.3f\n", name,
+              r.acc, r.tpr, r.fpr, r.fnr, r.tnr, r.ppv);
+}
+
+void print_matrix(const ConfusionMatrix& m) {
+  std::printf("  %-10s %8s %8s %8s %8s\n", "label", "unknown", "safe", "warning", "danger");
+  for (const DropOffState label :
+       {DropOffState::kSafe, DropOffState::kWarning, DropOffState::kDanger}) {
+    std::printf("  %-10s", std::string(to_string(label)).c_str());
+    for (const DropOffState p : {DropOffState::kUnknown, DropOffState::kSafe,
+                                 DropOffState::kWarning, DropOffState::kDanger}) {
+      std::printf(" %8llu", static_cast<unsigned long long>(m.count(label, p)));
+    }
+    std::printf("\n");
+  }
+}
+
+void json_rates(std::FILE* out, const char* name, const BinaryRates& r) {
+  const auto v = [](double x) { return std::isnan(x) ? -1.0 : x; };  // -1: no such frames
+  std::fprintf(out,
+               "\"%s\":{\"acc\":%.6f,\"tpr\":%.6f,\"fpr\":%.6f,\"fnr\":%.6f,\"tnr\":%.6f,"
+               "\"ppv\":%.6f}",
+               name, v(r.acc), v(r.tpr), v(r.fpr), v(r.fnr), v(r.tnr), v(r.ppv));
+}
+
+}  // namespace
+
+int run_eval(const Config& config, const EvalRequest& request) {
+  apply_process_settings(config);
+  std::vector<SceneResult> scenes;
+  for (const std::string& dir : request.sequences) {
+    scenes.push_back(evaluate(config, dir));
+  }
+  std::printf("stepguard eval at %dx%d: %zu scenes\n", config.rectifier.width_px,
+              config.rectifier.height_px, scenes.size());
+  ConfusionMatrix all;
+  StereoTotals stereo_all;
+  std::vector<double> per_scene[2][6];  // [problem][measure]
+  for (const SceneResult& s : scenes) {
+    std::printf("\n%s (%llu frames)\n", s.name.c_str(),
+                static_cast<unsigned long long>(s.matrix.frames()));
+    print_matrix(s.matrix);
+    const BinaryRates others = rates_of(s.matrix.danger_vs_others());
+    const BinaryRates safe = rates_of(s.matrix.danger_vs_safe());
+    print_rates("danger vs others", others);
+    print_rates("danger vs safe", safe);
+    if (s.stereo.frames > 0) {
+      std::printf(
+          "  stereo (%llu frames with ground truth): bad1 %.4f  bad2 %.4f  MAE %.3f px  "
+          "density %.3f\n",
+          static_cast<unsigned long long>(s.stereo.frames), s.stereo.per_estimate(s.stereo.bad1),
+          s.stereo.per_estimate(s.stereo.bad2), s.stereo.per_estimate(s.stereo.error),
+          s.stereo.density());
+    }
+    all.add(s.matrix);
+    stereo_all.frames += s.stereo.frames;
+    stereo_all.ground_truth += s.stereo.ground_truth;
+    stereo_all.estimated += s.stereo.estimated;
+    stereo_all.bad1 += s.stereo.bad1;
+    stereo_all.bad2 += s.stereo.bad2;
+    stereo_all.error += s.stereo.error;
+    const BinaryRates* problems[2] = {&others, &safe};
+    for (int p = 0; p < 2; ++p) {
+      const BinaryRates& r = *problems[p];
+      const double values[6] = {r.acc, r.tpr, r.fpr, r.fnr, r.tnr, r.ppv};
+      for (int m = 0; m < 6; ++m) {
+        per_scene[p][m].push_back(values[m]);
+      }
+    }
+  }
+  std::printf("\nall scenes, frames pooled (%llu frames)\n",
+              static_cast<unsigned long long>(all.frames()));
+  print_matrix(all);
+  print_rates("danger vs others", rates_of(all.danger_vs_others()));
+  print_rates("danger vs safe", rates_of(all.danger_vs_safe()));
+  std::printf("\nmean +- standard error over scenes\n");
+  const char* measures[6] = {"ACC", "TPR", "FPR", "FNR", "TNR", "PPV"};
+  const char* problems[2] = {"danger vs others", "danger vs safe"};
+  for (int p = 0; p < 2; ++p) {
+    std::printf("  %-18s", problems[p]);
+    for (int m = 0; m < 6; ++m) {
+      const MeanAndError e = mean_and_error(per_scene[p][m]);
+      std::printf(" %s %.3f+-%.3f", measures[m], e.mean, e.standard_error);
+    }
+    std::printf("\n");
+  }
+
+  if (!request.json_path.empty()) {
+    std::FILE* out = request.json_path == "-" ? stdout : std::fopen(request.json_path.c_str(), "w");
+    if (out == nullptr) {
+      std::fprintf(stderr, "stepguard eval: --json %s: cannot open for writing\n",
+                   request.json_path.c_str());
+      return 2;
+    }
+    std::fprintf(out, "{\"width\":%d,\"height\":%d,\"scenes\":[", config.rectifier.width_px,
+                 config.rectifier.height_px);
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+      const SceneResult& s = scenes[i];
+      std::fprintf(out, "%s{\"name\":\"%s\",\"frames\":%llu,", i ? "," : "", s.name.c_str(),
+                   static_cast<unsigned long long>(s.matrix.frames()));
+      json_rates(out, "danger_vs_others", rates_of(s.matrix.danger_vs_others()));
+      std::fprintf(out, ",");
+      json_rates(out, "danger_vs_safe", rates_of(s.matrix.danger_vs_safe()));
+      if (s.stereo.frames > 0) {
+        std::fprintf(out,
+                     ",\"stereo\":{\"bad1\":%.6f,\"bad2\":%.6f,\"mae_px\":%.6f,\"density\":%.6f}",
+                     s.stereo.per_estimate(s.stereo.bad1), s.stereo.per_estimate(s.stereo.bad2),
+                     s.stereo.per_estimate(s.stereo.error), s.stereo.density());
+      }
+      std::fprintf(out, "}");
+    }
+    std::fprintf(out, "],\"all\":{\"frames\":%llu,", static_cast<unsigned long long>(all.frames()));
+    json_rates(out, "danger_vs_others", rates_of(all.danger_vs_others()));
+    std::fprintf(out, ",");
+    json_rates(out, "danger_vs_safe", rates_of(all.danger_vs_safe()));
+    std::fprintf(out, "}}\n");
+    if (out != stdout) {
+      std::fclose(out);
+    }
+  }
+  return 0;
+}
+
+}  // namespace stepguard

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "config/config.h"
+
+namespace stepguard {
+
+// What `stepguard eval` scores.
+struct EvalRequest {
+  std::vector<std::string> sequences;  // labelled recordings (labels.csv beside mav0/)
+  std::string json_path;               // machine-readable results; empty = none
+};
+
+// Runs the drop-off pipeline over each labelled recording and prints, per scene and
+// overall, the 3-class confusion matrix and, for danger against the others and danger
+// against safe, the paper's ACC, TPR, FPR, FNR, TNR and PPV, with the standard error over
+// scenes; where a recording has ground-truth disparity, also the matcher's Middlebury-style
+// scores. Returns the exit status.
+int run_eval(const Config& config, const EvalRequest& request);
+
+}  // namespace stepguard
