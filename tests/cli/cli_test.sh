@@ -83,7 +83,9 @@ for signal in INT TERM; do
   status=$?
   elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
   check "SIG$signal exits 0" test $status -eq 0
-  check "SIG$signal stops within a second (${elapsed_ms} ms)" test $elapsed_ms -lt 1000
+  # A hang detector, not a speed test (sanitizer builds are slow): well under the 90 s
+  # systemd gives a service to stop.
+  check "SIG$signal stops promptly (${elapsed_ms} ms)" test $elapsed_ms -lt 5000
   check "SIG$signal is logged" grep -q "stopping on signal" "$work/signal.err"
 done
 
