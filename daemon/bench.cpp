@@ -52,11 +52,12 @@ int bench_one(const Config& config, const BenchRequest& request, int width, int 
   const PipelineStats& p = paced.stats;
   const std::uint64_t dropped =
       p.dropped_before_match + p.dropped_before_perceive + p.dropped_before_alert;
-  std::printf(
-      "%4dx%-4d %7.1f %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6" PRIu64 "/%-6" PRIu64 " %8.1f\n",
-      width, height, static_cast<double>(f.frames_reported) / f.wall_s, f.match.median_ms,
-      f.match.p99_ms, f.perceive.median_ms, f.perceive.p99_ms, p.end_to_end.median_ms,
-      p.end_to_end.p99_ms, dropped, paced.frames, static_cast<double>(usage.ru_maxrss) / 1024.0);
+  std::printf("%4dx%-4d %7.1f %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6" PRIu64 "/%-6" PRIu64
+              " %8.1f\n",
+              width, height, static_cast<double>(f.frames_reported) / f.wall_s, f.capture.median_ms,
+              f.match.median_ms, f.match.p99_ms, f.perceive.median_ms, f.perceive.p99_ms,
+              p.end_to_end.median_ms, p.end_to_end.p99_ms, dropped, paced.frames,
+              static_cast<double>(usage.ru_maxrss) / 1024.0);
   std::fflush(stdout);
   return 0;
 }
@@ -66,12 +67,14 @@ int bench_one(const Config& config, const BenchRequest& request, int width, int 
 int run_bench(const Config& config, const BenchRequest& request) {
   std::printf("recording: %s\n", config.source.path.c_str());
   std::printf(
-      "fast pass: as fast as possible, lossless; paced pass: at the recorded rate, newest frame "
-      "wins\n");
-  std::printf("%-9s %7s %8s %8s %8s %8s %8s %8s %13s %8s\n", "size", "fps", "match50", "match99",
-              "perc50", "perc99", "e2e50", "e2e99", "dropped/paced", "peakMiB");
-  std::printf("%-9s %7s %8s %8s %8s %8s %8s %8s %13s %8s\n", "", "(fast)", "ms", "ms", "ms", "ms",
-              "ms", "ms", "frames", "RSS");
+      "fast pass: as fast as possible, lossless (fps, stage times); paced pass: at the recorded "
+      "rate, newest frame wins (capture-to-cue latency, drops)\n"
+      "decode = reading the recording's two PNGs (a camera source has no such step)\n");
+  std::printf("%-9s %7s %8s %8s %8s %8s %8s %8s %8s %13s %8s\n", "size", "fps", "decode50",
+              "match50", "match99", "perc50", "perc99", "e2e50", "e2e99", "dropped/paced",
+              "peakMiB");
+  std::printf("%-9s %7s %8s %8s %8s %8s %8s %8s %8s %13s %8s\n", "", "(fast)", "ms", "ms", "ms",
+              "ms", "ms", "(paced)", "(paced)", "frames", "RSS");
   std::fflush(stdout);
   int status = 0;
   for (const auto& [width, height] : request.resolutions) {

@@ -181,6 +181,7 @@ bool ReplaySource::read(StereoFrame& frame) {
         return false;
       }
     }
+    const std::int64_t read_start_ns = monotonic_ns();
     if (!load(left, frame.left, index) || !load(right, frame.right, index)) {
       ++stats_.skipped_frames;
       continue;
@@ -188,8 +189,8 @@ bool ReplaySource::read(StereoFrame& frame) {
     frame.index = index;
     frame.t_ns = t_ns;
     // A camera stamps the exposure; a replay stamps the moment the pair is due (or, as fast
-    // as possible, the moment it was read).
-    frame.t_mono_ns = options_.realtime ? start_mono_ns_ + (t_ns - first_t_ns_) : monotonic_ns();
+    // as possible, the moment its reading began), so latencies include the decoding.
+    frame.t_mono_ns = options_.realtime ? start_mono_ns_ + (t_ns - first_t_ns_) : read_start_ns;
     ++stats_.delivered;
     return true;
   }

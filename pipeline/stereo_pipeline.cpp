@@ -101,6 +101,8 @@ void StereoPipeline::capture_loop() {
       break;
     }
     ++frames_captured_;
+    // From the moment the frame was due (paced) or started (fast) to the moment it is ready.
+    capture_latency_.record(monotonic_ns() - frame.t_mono_ns);
     if (slot) {
       captured_.publish(slot);
     }
@@ -163,6 +165,7 @@ PipelineStats StereoPipeline::stats() const {
   stats.dropped_before_match = captured_.dropped();
   stats.dropped_before_perceive = matched_.dropped();
   stats.dropped_before_alert = reported_.dropped();
+  stats.capture = capture_latency_.summarise();
   stats.match = match_latency_.summarise();
   stats.perceive = perceive_latency_.summarise();
   stats.end_to_end = end_to_end_latency_.summarise();

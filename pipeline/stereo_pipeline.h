@@ -45,6 +45,7 @@ struct PipelineStats {
   std::uint64_t dropped_before_match = 0;
   std::uint64_t dropped_before_perceive = 0;
   std::uint64_t dropped_before_alert = 0;
+  LatencySummary capture;     // the source read: decoding, for a recording (waits excluded)
   LatencySummary match;       // rectify + resize + disparity
   LatencySummary perceive;    // drop-off classification
   LatencySummary end_to_end;  // capture timestamp to the sink's return
@@ -102,6 +103,7 @@ class StereoPipeline {
 
   std::uint64_t frames_captured_ = 0;  // written by the capture thread only
   std::uint64_t frames_reported_ = 0;  // written by the alert thread only
+  LatencyRecorder capture_latency_;
   LatencyRecorder match_latency_;
   LatencyRecorder perceive_latency_;
   LatencyRecorder end_to_end_latency_;
