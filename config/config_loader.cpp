@@ -122,7 +122,7 @@ std::string expectation(const ParameterSpec& spec) {
 // Reads one YAML document into a Config, collecting every issue on the way.
 class FileReader {
  public:
-  explicit FileReader(std::string source) : source_(std::move(source)) {}
+  FileReader(std::string source, const Config& base) : source_(std::move(source)), config_(base) {}
 
   Config read(const std::string& text);
 
@@ -343,6 +343,10 @@ std::vector<ConfigIssue> validation_issues(const Config& config, const std::stri
 }  // namespace
 
 Config load_config_file(const std::string& path) {
+  return load_config_file(path, Config{});
+}
+
+Config load_config_file(const std::string& path, const Config& base) {
   std::error_code ignored;
   if (std::filesystem::is_directory(path, ignored))
     throw ConfigError({{path, 0, 0, "", "cannot read: is a directory"}});
@@ -355,11 +359,16 @@ Config load_config_file(const std::string& path) {
   text << in.rdbuf();
   if (in.bad())
     throw ConfigError({{path, 0, 0, "", "cannot read: read error"}});
-  return FileReader(path).read(text.str());
+  return FileReader(path, base).read(text.str());
 }
 
 Config parse_config(const std::string& yaml_text, const std::string& source_name) {
-  return FileReader(source_name).read(yaml_text);
+  return FileReader(source_name, Config{}).read(yaml_text);
+}
+
+Config parse_config(const std::string& yaml_text, const std::string& source_name,
+                    const Config& base) {
+  return FileReader(source_name, base).read(yaml_text);
 }
 
 void apply_override(Config& config, const std::string& assignment) {

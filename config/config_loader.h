@@ -14,8 +14,14 @@ namespace stepguard {
 // cross-parameter rules, each at its line and column.
 Config load_config_file(const std::string& path);
 
+// The same over a base: keys the file leaves out keep the base's values, so files layer
+// (a site config, then a trained overlay written by `stepguard train`).
+Config load_config_file(const std::string& path, const Config& base);
+
 // The same for YAML text; source_name is the file name the issues carry.
 Config parse_config(const std::string& yaml_text, const std::string& source_name);
+Config parse_config(const std::string& yaml_text, const std::string& source_name,
+                    const Config& base);
 
 // Applies one command-line assignment "section.name=value" (`--set`), checking the value
 // with the same declaration as the file. Issues carry the file "command line" and no

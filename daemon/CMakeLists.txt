@@ -3,6 +3,8 @@ add_library(stepguard_daemon STATIC
   alert_stage.cpp
   bench.cpp
   eval.cpp
+  labelled_replay.cpp
+  train.cpp
   logger.cpp
   service.cpp
 )

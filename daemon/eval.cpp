@@ -3,18 +3,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "daemon/labelled_replay.h"
 #include "daemon/service.h"
-#include "drivers/labels_csv.h"
 #include "drivers/recording_error.h"
-#include "drivers/replay_source.h"
 #include "pipeline/classification_metrics.h"
 #include "pipeline/disparity_metrics.h"
-#include "pipeline/stereo_stages.h"
 
 namespace stepguard {
 
@@ -68,49 +65,25 @@ cv::Mat ground_truth_at(const fs::path& file, const cv::Size& working) {
 
 SceneResult evaluate(const Config& config, const std::string& dir) {
   SceneResult scene;
-  scene.name = fs::path(dir).filename().string();
-  if (scene.name.empty()) {
-    scene.name = fs::path(dir).parent_path().filename().string();
-  }
-  std::map<std::int64_t, DropOffState> labels;
-  for (const FrameLabel& l : read_labels_csv(dir + "/labels.csv")) {
-    labels[l.t_ns] = l.state;
-  }
-  SourceParams source = config.source;
-  source.path = dir;
-  const StereoCalibration calibration = calibration_for(source);
-  ReplaySource replay(dir, config.recording, ReplayOptions{false, false, 0});
-  StereoStages stages(calibration, config.rectifier, config.matcher, config.mount, config.dropoff);
-  const fs::path gt_dir = fs::path(dir) / "ground_truth" / "disparity";
-  const bool has_gt = fs::is_directory(gt_dir);
-  cv::Mat roi_mask = cv::Mat::zeros(stages.geometry().size, CV_8UC1);
-  roi_mask(stages.matcher().valid_roi()).setTo(255);
-
-  StereoFrame frame;
-  DisparityFrame disparity;
-  HazardReport report;
-  std::uint64_t unlabelled = 0;
-  while (replay.read(frame)) {
-    stages.match(frame, disparity);
-    stages.perceive(disparity, report);
-    const auto label = labels.find(frame.t_ns);
-    if (label == labels.end()) {
-      ++unlabelled;
-    } else {
-      scene.matrix.add(label->second, report.dropoff.state);
+  const std::filesystem::path gt_dir = std::filesystem::path(dir) / "ground_truth" / "disparity";
+  const bool has_gt = std::filesystem::is_directory(gt_dir);
+  cv::Mat roi_mask;
+  scene.name = replay_labelled(config, dir, [&](const LabelledFrame& f) {
+    if (f.labelled) {
+      scene.matrix.add(f.label, f.report.dropoff.state);
     }
-    const fs::path gt_file = gt_dir / (std::to_string(frame.t_ns) + ".png");
-    if (has_gt && fs::exists(gt_file)) {
+    const std::filesystem::path gt_file = gt_dir / (std::to_string(f.frame.t_ns) + ".png");
+    if (has_gt && std::filesystem::exists(gt_file)) {
+      if (roi_mask.empty()) {
+        roi_mask = cv::Mat::zeros(f.stages.geometry().size, CV_8UC1);
+        roi_mask(f.stages.matcher().valid_roi()).setTo(255);
+      }
       // Scored where matching is possible at all (right of StereoBM's left margin).
-      scene.stereo.add(score_disparity(disparity.disparity16,
-                                       stages.matcher().range().min_disparity_px * 16,
-                                       ground_truth_at(gt_file, stages.geometry().size), roi_mask));
+      scene.stereo.add(
+          score_disparity(f.disparity.disparity16, f.stages.matcher().range().min_disparity_px * 16,
+                          ground_truth_at(gt_file, f.stages.geometry().size), roi_mask));
     }
-  }
-  if (unlabelled > 0) {
-    std::fprintf(stderr, "stepguard eval: %s: %llu frames have no label and are not scored\n",
-                 dir.c_str(), static_cast<unsigned long long>(unlabelled));
-  }
+  });
   return scene;
 }
 

@@ -15,6 +15,7 @@
 #include "daemon/eval.h"
 #include "daemon/logger.h"
 #include "daemon/service.h"
+#include "daemon/train.h"
 
 namespace stepguard {
 namespace {
@@ -23,16 +24,17 @@ constexpr const char* kDefaultConfig = "/etc/stepguard/stepguard.yaml";
 
 // Options every pipeline verb shares.
 struct CommonOptions {
-  std::string config_file;
+  std::vector<std::string> config_files;
   std::vector<std::string> overrides;
   std::string log_level;
 };
 
 void add_common(CLI::App& verb, CommonOptions& common, bool config_required_default) {
-  verb.add_option("-c,--config", common.config_file,
-                  config_required_default
-                      ? "configuration file (default " + std::string(kDefaultConfig) + ")"
-                      : "configuration file (default: built-in defaults)");
+  verb.add_option("-c,--config", common.config_files,
+                  (config_required_default
+                       ? "configuration file (default " + std::string(kDefaultConfig) + ")"
+                       : std::string("configuration file (default: built-in defaults)")) +
+                      "; repeat to layer files, later keys win");
   verb.add_option("--set", common.overrides,
                   "override one parameter, e.g. --set mount.tilt_deg=35 (repeatable)");
   verb.add_option("--log-level", common.log_level, "debug, info, warning or error")
@@ -41,9 +43,10 @@ void add_common(CLI::App& verb, CommonOptions& common, bool config_required_defa
 
 Config load(const CommonOptions& common, bool use_default_file) {
   Config config;
-  if (!common.config_file.empty()) {
-    config = load_config_file(common.config_file);
-  } else if (use_default_file) {
+  for (const std::string& file : common.config_files) {
+    config = load_config_file(file, config);
+  }
+  if (common.config_files.empty() && use_default_file) {
     config = load_config_file(kDefaultConfig);
   }
   apply_overrides(config, common.overrides);
@@ -130,6 +133,23 @@ int main_with_exceptions(int argc, char** argv) {
   eval->add_option("--width", eval_width, "working width, px");
   eval->add_option("--height", eval_height, "working height, px");
 
+  // train
+  TrainRequest train_request;
+  CLI::App* train = app.add_subcommand(
+      "train", "search the drop-off thresholds with leave-one-scene-out cross-validation");
+  add_common(*train, common, false);
+  train
+      ->add_option("recordings", train_request.sequences,
+                   "labelled recordings, one scene each (at least two)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  train
+      ->add_option("--criterion", train_request.criterion,
+                   "what each band's classifier maximises: accuracy (the paper's) or balanced")
+      ->check(CLI::IsMember({"accuracy", "balanced"}));
+  train->add_option("--write", train_request.write_path,
+                    "write the trained thresholds as a config overlay to FILE");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -160,6 +180,10 @@ int main_with_exceptions(int argc, char** argv) {
       apply_override(config, "rectifier.height_px=" + std::to_string(eval_height));
     }
     return run_eval(config, eval_request);
+  }
+
+  if (train->parsed()) {
+    return run_train(load(common, false), train_request);
   }
 
   block_stop_signals();

@@ -17,7 +17,7 @@ if [ ! -f "$walk/labels.csv" ]; then
     rm -rf "$walk" && mv "$walk.partial" "$walk"
 fi
 
-for verb in run replay check-config bench eval; do
+for verb in run replay check-config bench eval train; do
   check "$verb --help" bash -c "'$stepguard' $verb --help | grep -q Usage"
 done
 
@@ -59,6 +59,19 @@ mkdir -p "$work/bad-labelled" && cp -r "$walk/mav0" "$work/bad-labelled/" 2>/dev
 cp "$work/bad-labels.csv" "$work/bad-labelled/labels.csv"
 "$stepguard" eval "$work/bad-labelled" > /dev/null 2> "$work/bad-labels.err"
 check "a bad label names file and row" grep -q "bad-labelled/labels.csv:2: label 'stairs'" "$work/bad-labels.err"
+
+other=$work/curb-18cm-320x240-100
+if [ ! -f "$other/labels.csv" ]; then
+  "$scenegen" --preset curb-18cm --width 320 --height 240 --frames 100 --out "$other.partial" >/dev/null &&
+    rm -rf "$other" && mv "$other.partial" "$other"
+fi
+"$stepguard" train --write "$work/trained.yaml" "$walk" "$other" > "$work/train.txt" 2>&1
+check "train exits 0" test $? -eq 0
+check "train reports cross-validated figures" grep -q "cross-validated, mean +- standard error" "$work/train.txt"
+check "train writes an overlay" grep -q "t_gl_margin_m:" "$work/trained.yaml"
+check "the overlay layers over a config" "$stepguard" replay --fast -q -c "$source_dir/config/stepguard.yaml" -c "$work/trained.yaml" "$walk"
+"$stepguard" train "$walk" > /dev/null 2>&1
+check "train needs two scenes" test $? -eq 2
 
 broken=$work/broken
 rm -rf "$broken" && cp -r "$walk" "$broken"

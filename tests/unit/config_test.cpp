@@ -539,3 +539,19 @@ TEST(ConfigValidate, ChecksAConfigBuiltInCode) {
 
 }  // namespace
 }  // namespace stepguard
+
+namespace stepguard {
+namespace {
+
+TEST(ConfigLayers, ALaterFileOverridesOnlyTheKeysItSets) {
+  const Config site = parse_config("mount:\n  camera_height_m: 0.9\n  tilt_deg: 40\n", "site.yaml");
+  const Config layered =
+      parse_config("mount:\n  tilt_deg: 35\ndropoff:\n  t_rl: 0.05\n", "trained.yaml", site);
+  EXPECT_DOUBLE_EQ(layered.mount.camera_height_m, 0.9);
+  EXPECT_DOUBLE_EQ(layered.mount.tilt_deg, 35.0);
+  EXPECT_DOUBLE_EQ(layered.dropoff.t_rl, 0.05);
+  EXPECT_DOUBLE_EQ(layered.dropoff.t_ru, Config{}.dropoff.t_ru);
+}
+
+}  // namespace
+}  // namespace stepguard
