@@ -30,11 +30,11 @@ struct CommonOptions {
 };
 
 void add_common(CLI::App& verb, CommonOptions& common, bool config_required_default) {
-  verb.add_option("-c,--config", common.config_files,
-                  (config_required_default
-                       ? "configuration file (default " + std::string(kDefaultConfig) + ")"
-                       : std::string("configuration file (default: built-in defaults)")) +
-                      "; repeat to layer files, later keys win");
+  verb.add_option(
+      "-c,--config", common.config_files,
+      (config_required_default ? "configuration file (default " + std::string(kDefaultConfig) + ")"
+                               : std::string("configuration file (default: built-in defaults)")) +
+          "; repeat to layer files, later keys win");
   verb.add_option("--set", common.overrides,
                   "override one parameter, e.g. --set mount.tilt_deg=35 (repeatable)");
   verb.add_option("--log-level", common.log_level, "debug, info, warning or error")
