@@ -1,8 +1,11 @@
 #include "daemon/eval.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -12,6 +15,7 @@
 #include "drivers/recording_error.h"
 #include "pipeline/classification_metrics.h"
 #include "pipeline/disparity_metrics.h"
+#include "pipeline/stereo_matcher.h"
 
 namespace stepguard {
 
@@ -115,8 +119,79 @@ void json_rates(std::FILE* out, const char* name, const BinaryRates& r) {
 
 }  // namespace
 
+// Scores the matcher on one rectified pair with ground truth, searching 0 .. the largest
+// ground-truth disparity, with the SAD window the config gives (auto: 9 px per 320 px).
+int score_pair(const Config& config, const std::string& spec) {
+  std::vector<std::string> parts;
+  std::stringstream fields(spec);
+  for (std::string part; std::getline(fields, part, ',');) {
+    parts.push_back(part);
+  }
+  double scale = 0.0;
+  if (parts.size() == 4) {
+    scale = std::atof(parts[3].c_str());
+  }
+  if (parts.size() != 4 || !(scale > 0.0)) {
+    std::fprintf(stderr, "stepguard eval: --pair %s: expected LEFT,RIGHT,GROUND_TRUTH,SCALE\n",
+                 spec.c_str());
+    return 2;
+  }
+  const cv::Mat left = cv::imread(parts[0], cv::IMREAD_GRAYSCALE);
+  const cv::Mat right = cv::imread(parts[1], cv::IMREAD_GRAYSCALE);
+  const cv::Mat raw = cv::imread(parts[2], cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const cv::Mat& m = i == 0 ? left : i == 1 ? right : raw;
+    if (m.empty()) {
+      std::fprintf(stderr, "stepguard eval: %s: cannot read the image\n", parts[i].c_str());
+      return 1;
+    }
+  }
+  if (left.size() != right.size() || left.size() != raw.size()) {
+    std::fprintf(stderr, "stepguard eval: --pair %s: images differ in size\n", spec.c_str());
+    return 1;
+  }
+  cv::Mat gt;
+  raw.convertTo(gt, CV_32F, 1.0 / scale);
+  double max_gt = 0.0;
+  cv::minMaxLoc(gt, nullptr, &max_gt);
+  DisparityRange range;
+  range.min_disparity_px = 0;
+  range.num_disparities = std::max(16, (static_cast<int>(std::ceil(max_gt)) + 1 + 15) / 16 * 16);
+  range.block_size_px =
+      config.matcher.block_size_px > 0
+          ? config.matcher.block_size_px
+          : std::clamp(static_cast<int>(std::lround(9.0 * left.cols / 320.0)) | 1, 5, 21);
+  StereoMatcher matcher(config.matcher, range, left.size());
+  cv::Mat disparity;
+  matcher.compute(left, right, disparity);
+  cv::Mat roi_mask = cv::Mat::zeros(left.size(), CV_8UC1);
+  roi_mask(matcher.valid_roi()).setTo(255);
+  const DisparityScore all = score_disparity(disparity, 0, gt);
+  const DisparityScore matchable = score_disparity(disparity, 0, gt, roi_mask);
+  std::printf("%s: %dx%d, disparities 0..%d, SAD %dx%d\n", parts[0].c_str(), left.cols, left.rows,
+              range.num_disparities - 1, range.block_size_px, range.block_size_px);
+  std::printf(
+      "  all ground truth:  bad1 %.4f  bad2 %.4f  bad2 (missing = bad) %.4f  MAE %.3f px  "
+      "density %.3f\n",
+      all.bad1, all.bad2, all.bad2_all, all.mean_abs_error_px, all.density);
+  std::printf(
+      "  matchable columns: bad1 %.4f  bad2 %.4f  bad2 (missing = bad) %.4f  MAE %.3f px  "
+      "density %.3f\n",
+      matchable.bad1, matchable.bad2, matchable.bad2_all, matchable.mean_abs_error_px,
+      matchable.density);
+  return 0;
+}
+
 int run_eval(const Config& config, const EvalRequest& request) {
   apply_process_settings(config);
+  for (const std::string& pair : request.pairs) {
+    if (const int status = score_pair(config, pair); status != 0) {
+      return status;
+    }
+  }
+  if (request.sequences.empty()) {
+    return 0;
+  }
   std::vector<SceneResult> scenes;
   for (const std::string& dir : request.sequences) {
     scenes.push_back(evaluate(config, dir));

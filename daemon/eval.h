@@ -10,7 +10,10 @@ namespace stepguard {
 // What `stepguard eval` scores.
 struct EvalRequest {
   std::vector<std::string> sequences;  // labelled recordings (labels.csv beside mav0/)
-  std::string json_path;               // machine-readable results; empty = none
+  // Rectified pairs with ground truth, "LEFT,RIGHT,GROUND_TRUTH,SCALE" (ground truth
+  // disparity = pixel value / SCALE, 0 = unknown), e.g. the Middlebury sets.
+  std::vector<std::string> pairs;
+  std::string json_path;  // machine-readable results; empty = none
 };
 
 // Runs the drop-off pipeline over each labelled recording and prints, per scene and

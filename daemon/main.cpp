@@ -125,8 +125,10 @@ int main_with_exceptions(int argc, char** argv) {
   add_common(*eval, common, false);
   eval->add_option("recordings", eval_request.sequences,
                    "labelled recordings (labels.csv beside mav0/), one scene each")
-      ->required()
       ->check(CLI::ExistingDirectory);
+  eval->add_option("--pair", eval_request.pairs,
+                   "score the matcher on a rectified pair with ground truth: "
+                   "LEFT,RIGHT,GROUND_TRUTH,SCALE (disparity = value / SCALE; repeatable)");
   eval->add_option("--json", eval_request.json_path,
                    "write the results as JSON to FILE ('-' = stdout)");
   int eval_width = 0, eval_height = 0;
@@ -172,6 +174,10 @@ int main_with_exceptions(int argc, char** argv) {
   }
 
   if (eval->parsed()) {
+    if (eval_request.sequences.empty() && eval_request.pairs.empty()) {
+      std::fprintf(stderr, "stepguard eval: name labelled recordings, or --pair\n");
+      return 2;
+    }
     Config config = load(common, false);
     if (eval_width > 0) {
       apply_override(config, "rectifier.width_px=" + std::to_string(eval_width));

@@ -24,7 +24,12 @@ DisparityRange disparity_range_for(const MatcherParams& params, const RectifiedG
 }
 
 StereoMatcher::StereoMatcher(const MatcherParams& params, const RectifiedGeometry& geometry)
-    : range_(disparity_range_for(params, geometry)) {
+    : StereoMatcher(params, disparity_range_for(params, geometry), geometry.size) {}
+
+StereoMatcher::StereoMatcher(const MatcherParams& params, const DisparityRange& range,
+                             cv::Size size)
+    : range_(range) {
+  const RectifiedGeometry geometry{size, 0.0, 0.0, 0.0, 0.0, 0.0};
   const int half = range_.block_size_px / 2;
   const int x0 = range_.min_disparity_px + range_.num_disparities - 1 + half;
   const int width = geometry.size.width - x0 - half;

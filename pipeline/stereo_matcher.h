@@ -26,6 +26,9 @@ DisparityRange disparity_range_for(const MatcherParams& params, const RectifiedG
 class StereoMatcher {
  public:
   StereoMatcher(const MatcherParams& params, const RectifiedGeometry& geometry);
+  // With the search given directly (pairs without a calibration, such as Middlebury's);
+  // the depth limits of params are then unused.
+  StereoMatcher(const MatcherParams& params, const DisparityRange& range, cv::Size size);
 
   void compute(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity16);
 

@@ -60,6 +60,13 @@ cp "$work/bad-labels.csv" "$work/bad-labelled/labels.csv"
 "$stepguard" eval "$work/bad-labelled" > /dev/null 2> "$work/bad-labels.err"
 check "a bad label names file and row" grep -q "bad-labelled/labels.csv:2: label 'stairs'" "$work/bad-labels.err"
 
+tsukuba=$source_dir/../shared/data/middlebury/tsukuba
+"$stepguard" eval --pair "$tsukuba/scene1.row3.col3.ppm,$tsukuba/scene1.row3.col4.ppm,$tsukuba/truedisp.row3.col3.pgm,16" \
+  > "$work/pair.txt" 2>&1
+check "eval --pair scores a real Middlebury pair" grep -q "all ground truth:  bad1 0.0[0-9]* *bad2 0.0" "$work/pair.txt"
+"$stepguard" eval --pair "a.png,b.png" 2> "$work/pair.err"
+check "a malformed --pair exits 2" test $? -eq 2
+
 other=$work/curb-18cm-320x240-100
 if [ ! -f "$other/labels.csv" ]; then
   "$scenegen" --preset curb-18cm --width 320 --height 240 --frames 100 --out "$other.partial" >/dev/null &&
