@@ -1,6 +1,7 @@
 # drivers/: frame sources (recorded sequences now; cameras later). Knows nothing of hazards.
 add_library(stepguard_drivers STATIC
   calibration_io.cpp
+  csv_rows.cpp
   euroc_imu.cpp
   labels_csv.cpp
   euroc_index.cpp

@@ -1,48 +1,21 @@
 #include "drivers/labels_csv.h"
 
-#include <fstream>
-#include <sstream>
-
+#include "drivers/csv_rows.h"
 #include "drivers/recording_error.h"
 
 namespace stepguard {
 
 std::vector<FrameLabel> read_labels_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw RecordingError(path + ": cannot open the labels");
-  }
   std::vector<FrameLabel> labels;
-  std::string line;
-  int row = 0;
-  while (std::getline(in, line)) {
-    ++row;
-    if (!line.empty() && line.back() == '\r') {
-      line.pop_back();
-    }
-    if (line.empty() || line.front() == '#') {
-      continue;
-    }
-    std::stringstream fields(line);
-    std::string t, frame, state, distance;
-    std::getline(fields, t, ',');
-    std::getline(fields, frame, ',');
-    std::getline(fields, state, ',');
-    std::getline(fields, distance, ',');
-    FrameLabel label;
+  for_each_csv_row(path, "the labels", [&](int row, const std::vector<std::string_view>& fields) {
     const auto where = path + ":" + std::to_string(row) + ": ";
-    try {
-      std::size_t used = 0;
-      label.t_ns = std::stoll(t, &used);
-      if (used != t.size()) {
-        throw std::invalid_argument(t);
-      }
-      if (!distance.empty()) {
-        label.edge_distance_m = std::stod(distance);
-      }
-    } catch (const std::exception&) {
+    FrameLabel label;
+    if (fields.size() < 3 || !parse_field(fields[0], label.t_ns) ||
+        (fields.size() > 3 && !fields[3].empty() &&
+         !parse_field(fields[3], label.edge_distance_m))) {
       throw RecordingError(where + "expected 'timestamp,frame,label[,edge_distance_m]'");
     }
+    const std::string_view state = fields[2];
     if (state == "safe") {
       label.state = DropOffState::kSafe;
     } else if (state == "warning") {
@@ -50,13 +23,14 @@ std::vector<FrameLabel> read_labels_csv(const std::string& path) {
     } else if (state == "danger") {
       label.state = DropOffState::kDanger;
     } else {
-      throw RecordingError(where + "label '" + state + "' is not safe, warning or danger");
+      throw RecordingError(where + "label '" + std::string(state) +
+                           "' is not safe, warning or danger");
     }
     if (!labels.empty() && label.t_ns <= labels.back().t_ns) {
       throw RecordingError(where + "timestamp does not increase");
     }
     labels.push_back(label);
-  }
+  });
   return labels;
 }
 
