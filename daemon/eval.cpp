@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -117,8 +119,6 @@ void json_rates(std::FILE* out, const char* name, const BinaryRates& r) {
                name, v(r.acc), v(r.tpr), v(r.fpr), v(r.fnr), v(r.tnr), v(r.ppv));
 }
 
-}  // namespace
-
 // Scores the matcher on one rectified pair with ground truth, searching 0 .. the largest
 // ground-truth disparity, with the SAD window the config gives (auto: 9 px per 320 px).
 int score_pair(const Config& config, const std::string& spec) {
@@ -182,63 +182,45 @@ int score_pair(const Config& config, const std::string& spec) {
   return 0;
 }
 
-int run_eval(const Config& config, const EvalRequest& request) {
-  apply_process_settings(config);
-  for (const std::string& pair : request.pairs) {
-    if (const int status = score_pair(config, pair); status != 0) {
-      return status;
-    }
+void print_scene(const SceneResult& s) {
+  std::printf("\n%s (%llu frames)\n", s.name.c_str(),
+              static_cast<unsigned long long>(s.matrix.frames()));
+  print_matrix(s.matrix);
+  print_rates("danger vs others", rates_of(s.matrix.danger_vs_others()));
+  print_rates("danger vs safe", rates_of(s.matrix.danger_vs_safe()));
+  if (s.stereo.frames > 0) {
+    std::printf(
+        "  stereo (%llu frames with ground truth): bad1 %.4f  bad2 %.4f  MAE %.3f px  "
+        "density %.3f\n",
+        static_cast<unsigned long long>(s.stereo.frames), s.stereo.per_estimate(s.stereo.bad1),
+        s.stereo.per_estimate(s.stereo.bad2), s.stereo.per_estimate(s.stereo.error),
+        s.stereo.density());
   }
-  if (request.sequences.empty()) {
-    return 0;
-  }
-  std::vector<SceneResult> scenes;
-  for (const std::string& dir : request.sequences) {
-    scenes.push_back(evaluate(config, dir));
-  }
-  std::printf("stepguard eval at %dx%d: %zu scenes\n", config.rectifier.width_px,
-              config.rectifier.height_px, scenes.size());
-  ConfusionMatrix all;
-  StereoTotals stereo_all;
+}
+
+// A group's figures: its frames pooled, and each measure's mean and standard error over its
+// scenes (the paper's error bars).
+ConfusionMatrix print_group(const std::string& name, const std::vector<const SceneResult*>& group) {
+  ConfusionMatrix pooled;
   std::vector<double> per_scene[2][6];  // [problem][measure]
-  for (const SceneResult& s : scenes) {
-    std::printf("\n%s (%llu frames)\n", s.name.c_str(),
-                static_cast<unsigned long long>(s.matrix.frames()));
-    print_matrix(s.matrix);
-    const BinaryRates others = rates_of(s.matrix.danger_vs_others());
-    const BinaryRates safe = rates_of(s.matrix.danger_vs_safe());
-    print_rates("danger vs others", others);
-    print_rates("danger vs safe", safe);
-    if (s.stereo.frames > 0) {
-      std::printf(
-          "  stereo (%llu frames with ground truth): bad1 %.4f  bad2 %.4f  MAE %.3f px  "
-          "density %.3f\n",
-          static_cast<unsigned long long>(s.stereo.frames), s.stereo.per_estimate(s.stereo.bad1),
-          s.stereo.per_estimate(s.stereo.bad2), s.stereo.per_estimate(s.stereo.error),
-          s.stereo.density());
-    }
-    all.add(s.matrix);
-    stereo_all.frames += s.stereo.frames;
-    stereo_all.ground_truth += s.stereo.ground_truth;
-    stereo_all.estimated += s.stereo.estimated;
-    stereo_all.bad1 += s.stereo.bad1;
-    stereo_all.bad2 += s.stereo.bad2;
-    stereo_all.error += s.stereo.error;
-    const BinaryRates* problems[2] = {&others, &safe};
+  for (const SceneResult* s : group) {
+    pooled.add(s->matrix);
+    const BinaryRates rates[2] = {rates_of(s->matrix.danger_vs_others()),
+                                  rates_of(s->matrix.danger_vs_safe())};
     for (int p = 0; p < 2; ++p) {
-      const BinaryRates& r = *problems[p];
-      const double values[6] = {r.acc, r.tpr, r.fpr, r.fnr, r.tnr, r.ppv};
+      const double values[6] = {rates[p].acc, rates[p].tpr, rates[p].fpr,
+                                rates[p].fnr, rates[p].tnr, rates[p].ppv};
       for (int m = 0; m < 6; ++m) {
         per_scene[p][m].push_back(values[m]);
       }
     }
   }
-  std::printf("\nall scenes, frames pooled (%llu frames)\n",
-              static_cast<unsigned long long>(all.frames()));
-  print_matrix(all);
-  print_rates("danger vs others", rates_of(all.danger_vs_others()));
-  print_rates("danger vs safe", rates_of(all.danger_vs_safe()));
-  std::printf("\nmean +- standard error over scenes\n");
+  std::printf("\ngroup %s: %zu scenes, frames pooled (%llu frames)\n", name.c_str(), group.size(),
+              static_cast<unsigned long long>(pooled.frames()));
+  print_matrix(pooled);
+  print_rates("danger vs others", rates_of(pooled.danger_vs_others()));
+  print_rates("danger vs safe", rates_of(pooled.danger_vs_safe()));
+  std::printf("  mean +- standard error over the group's scenes:\n");
   const char* measures[6] = {"ACC", "TPR", "FPR", "FNR", "TNR", "PPV"};
   const char* problems[2] = {"danger vs others", "danger vs safe"};
   for (int p = 0; p < 2; ++p) {
@@ -248,6 +230,88 @@ int run_eval(const Config& config, const EvalRequest& request) {
       std::printf(" %s %.3f+-%.3f", measures[m], e.mean, e.standard_error);
     }
     std::printf("\n");
+  }
+  return pooled;
+}
+
+void json_scene(std::FILE* out, const SceneResult& s) {
+  std::fprintf(out, "{\"name\":\"%s\",\"frames\":%llu,", s.name.c_str(),
+               static_cast<unsigned long long>(s.matrix.frames()));
+  json_rates(out, "danger_vs_others", rates_of(s.matrix.danger_vs_others()));
+  std::fprintf(out, ",");
+  json_rates(out, "danger_vs_safe", rates_of(s.matrix.danger_vs_safe()));
+  if (s.stereo.frames > 0) {
+    std::fprintf(out, ",\"stereo\":{\"bad1\":%.6f,\"bad2\":%.6f,\"mae_px\":%.6f,\"density\":%.6f}",
+                 s.stereo.per_estimate(s.stereo.bad1), s.stereo.per_estimate(s.stereo.bad2),
+                 s.stereo.per_estimate(s.stereo.error), s.stereo.density());
+  }
+  std::fprintf(out, "}");
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::vector<std::string>>> scene_groups(
+    const std::vector<std::string>& loose, const std::vector<std::string>& specs) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
+  if (!loose.empty()) {
+    groups.emplace_back("all", loose);
+  }
+  for (const std::string& spec : specs) {
+    const auto equals = spec.find('=');
+    if (equals == std::string::npos || equals == 0) {
+      throw std::invalid_argument("--group " + spec + ": expected NAME=DIR[,DIR...]");
+    }
+    std::vector<std::string> dirs;
+    std::stringstream list(spec.substr(equals + 1));
+    for (std::string dir; std::getline(list, dir, ',');) {
+      if (!std::filesystem::is_directory(dir)) {
+        throw std::invalid_argument("--group " + spec.substr(0, equals) + ": " + dir +
+                                    ": not a folder");
+      }
+      dirs.push_back(dir);
+    }
+    if (dirs.empty()) {
+      throw std::invalid_argument("--group " + spec + ": no recordings");
+    }
+    groups.emplace_back(spec.substr(0, equals), std::move(dirs));
+  }
+  return groups;
+}
+
+int run_eval(const Config& config, const EvalRequest& request) {
+  apply_process_settings(config);
+  for (const std::string& pair : request.pairs) {
+    if (const int status = score_pair(config, pair); status != 0) {
+      return status;
+    }
+  }
+  const auto groups = scene_groups(request.sequences, request.groups);
+  if (groups.empty()) {
+    return 0;
+  }
+  // Each recording is run once, however many groups hold it.
+  std::map<std::string, SceneResult> scenes;
+  std::vector<std::string> order;
+  for (const auto& [name, dirs] : groups) {
+    for (const std::string& dir : dirs) {
+      if (scenes.find(dir) == scenes.end()) {
+        scenes.emplace(dir, evaluate(config, dir));
+        order.push_back(dir);
+      }
+    }
+  }
+  std::printf("stepguard eval at %dx%d: %zu scenes in %zu groups\n", config.rectifier.width_px,
+              config.rectifier.height_px, scenes.size(), groups.size());
+  for (const std::string& dir : order) {
+    print_scene(scenes.at(dir));
+  }
+  std::vector<ConfusionMatrix> pooled;
+  for (const auto& [name, dirs] : groups) {
+    std::vector<const SceneResult*> members;
+    for (const std::string& dir : dirs) {
+      members.push_back(&scenes.at(dir));
+    }
+    pooled.push_back(print_group(name, members));
   }
 
   if (!request.json_path.empty()) {
@@ -259,26 +323,20 @@ int run_eval(const Config& config, const EvalRequest& request) {
     }
     std::fprintf(out, "{\"width\":%d,\"height\":%d,\"scenes\":[", config.rectifier.width_px,
                  config.rectifier.height_px);
-    for (std::size_t i = 0; i < scenes.size(); ++i) {
-      const SceneResult& s = scenes[i];
-      std::fprintf(out, "%s{\"name\":\"%s\",\"frames\":%llu,", i ? "," : "", s.name.c_str(),
-                   static_cast<unsigned long long>(s.matrix.frames()));
-      json_rates(out, "danger_vs_others", rates_of(s.matrix.danger_vs_others()));
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      std::fprintf(out, "%s", i ? "," : "");
+      json_scene(out, scenes.at(order[i]));
+    }
+    std::fprintf(out, "],\"groups\":[");
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      std::fprintf(out, "%s{\"name\":\"%s\",\"frames\":%llu,", g ? "," : "",
+                   groups[g].first.c_str(), static_cast<unsigned long long>(pooled[g].frames()));
+      json_rates(out, "danger_vs_others", rates_of(pooled[g].danger_vs_others()));
       std::fprintf(out, ",");
-      json_rates(out, "danger_vs_safe", rates_of(s.matrix.danger_vs_safe()));
-      if (s.stereo.frames > 0) {
-        std::fprintf(out,
-                     ",\"stereo\":{\"bad1\":%.6f,\"bad2\":%.6f,\"mae_px\":%.6f,\"density\":%.6f}",
-                     s.stereo.per_estimate(s.stereo.bad1), s.stereo.per_estimate(s.stereo.bad2),
-                     s.stereo.per_estimate(s.stereo.error), s.stereo.density());
-      }
+      json_rates(out, "danger_vs_safe", rates_of(pooled[g].danger_vs_safe()));
       std::fprintf(out, "}");
     }
-    std::fprintf(out, "],\"all\":{\"frames\":%llu,", static_cast<unsigned long long>(all.frames()));
-    json_rates(out, "danger_vs_others", rates_of(all.danger_vs_others()));
-    std::fprintf(out, ",");
-    json_rates(out, "danger_vs_safe", rates_of(all.danger_vs_safe()));
-    std::fprintf(out, "}}\n");
+    std::fprintf(out, "]}\n");
     if (out != stdout) {
       std::fclose(out);
     }

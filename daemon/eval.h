@@ -13,6 +13,9 @@ struct EvalRequest {
   // Rectified pairs with ground truth, "LEFT,RIGHT,GROUND_TRUTH,SCALE" (ground truth
   // disparity = pixel value / SCALE, 0 = unknown), e.g. the Middlebury sets.
   std::vector<std::string> pairs;
+  // Groups of scenes, "NAME=DIR[,DIR...]" (the paper's G1..G5): figures are given per group,
+  // with the standard error over the group's scenes. Loose recordings form the group "all".
+  std::vector<std::string> groups;
   std::string json_path;  // machine-readable results; empty = none
 };
 
@@ -22,5 +25,10 @@ struct EvalRequest {
 // scenes; where a recording has ground-truth disparity, also the matcher's Middlebury-style
 // scores. Returns the exit status.
 int run_eval(const Config& config, const EvalRequest& request);
+
+// Named groups of recordings: loose ones first as "all", then each "NAME=DIR[,DIR...]";
+// throws std::invalid_argument for a malformed group.
+std::vector<std::pair<std::string, std::vector<std::string>>> scene_groups(
+    const std::vector<std::string>& loose, const std::vector<std::string>& specs);
 
 }  // namespace stepguard

@@ -131,6 +131,8 @@ int main_with_exceptions(int argc, char** argv) {
                    "LEFT,RIGHT,GROUND_TRUTH,SCALE (disparity = value / SCALE; repeatable)");
   eval->add_option("--json", eval_request.json_path,
                    "write the results as JSON to FILE ('-' = stdout)");
+  eval->add_option("--group", eval_request.groups,
+                   "a group of scenes, NAME=DIR[,DIR...] (repeatable): figures per group");
   int eval_width = 0, eval_height = 0;
   eval->add_option("--width", eval_width, "working width, px");
   eval->add_option("--height", eval_height, "working height, px");
@@ -143,8 +145,10 @@ int main_with_exceptions(int argc, char** argv) {
   train
       ->add_option("recordings", train_request.sequences,
                    "labelled recordings, one scene each (at least two)")
-      ->required()
       ->check(CLI::ExistingDirectory);
+  train->add_option("--group", train_request.groups,
+                    "a group of scenes, NAME=DIR[,DIR...] (repeatable): cross-validation inside "
+                    "each group, as the paper does");
   train
       ->add_option("--criterion", train_request.criterion,
                    "what each band's classifier maximises: accuracy (the paper's) or balanced")
@@ -174,8 +178,9 @@ int main_with_exceptions(int argc, char** argv) {
   }
 
   if (eval->parsed()) {
-    if (eval_request.sequences.empty() && eval_request.pairs.empty()) {
-      std::fprintf(stderr, "stepguard eval: name labelled recordings, or --pair\n");
+    if (eval_request.sequences.empty() && eval_request.pairs.empty() &&
+        eval_request.groups.empty()) {
+      std::fprintf(stderr, "stepguard eval: name labelled recordings, --group or --pair\n");
       return 2;
     }
     Config config = load(common, false);

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
+#include "daemon/eval.h"
 #include "daemon/labelled_replay.h"
 #include "daemon/service.h"
 #include "pipeline/threshold_training.h"
@@ -21,8 +23,17 @@ void print_thresholds(const Thresholds& t, double camera_height_m) {
 
 int run_train(const Config& config, const TrainRequest& request) {
   apply_process_settings(config);
-  if (request.sequences.size() < 2) {
-    std::fprintf(stderr, "stepguard train: cross-validation needs at least two scenes\n");
+  const auto groups = scene_groups(request.sequences, request.groups);
+  for (const auto& [name, dirs] : groups) {
+    if (dirs.size() < 2) {
+      std::fprintf(stderr,
+                   "stepguard train: group %s: cross-validation needs at least two scenes\n",
+                   name.c_str());
+      return 2;
+    }
+  }
+  if (groups.empty()) {
+    std::fprintf(stderr, "stepguard train: name labelled recordings or --group\n");
     return 2;
   }
   TrainingParams params = default_training_params(
@@ -34,55 +45,71 @@ int run_train(const Config& config, const TrainRequest& request) {
                  request.criterion.c_str());
     return 2;
   }
-  std::vector<TrainingScene> scenes;
-  for (const std::string& dir : request.sequences) {
-    TrainingScene scene;
-    scene.name = replay_labelled(config, dir, [&](const LabelledFrame& f) {
-      if (f.labelled) {
-        scene.frames.push_back({f.label, f.stages.classifier().lower_histogram(),
-                                f.stages.classifier().upper_histogram()});
+  // Each recording is run once, however many groups hold it.
+  std::map<std::string, TrainingScene> scenes;
+  for (const auto& [name, dirs] : groups) {
+    for (const std::string& dir : dirs) {
+      if (scenes.count(dir) != 0) {
+        continue;
       }
-    });
-    scenes.push_back(std::move(scene));
+      TrainingScene scene;
+      scene.name = replay_labelled(config, dir, [&](const LabelledFrame& f) {
+        if (f.labelled) {
+          scene.frames.push_back({f.label, f.stages.classifier().lower_histogram(),
+                                  f.stages.classifier().upper_histogram()});
+        }
+      });
+      scenes.emplace(dir, std::move(scene));
+    }
   }
 
-  std::printf("stepguard train at %dx%d, criterion %s, %zu scenes\n", config.rectifier.width_px,
-              config.rectifier.height_px, request.criterion.c_str(), scenes.size());
-  std::printf("\nleave-one-scene-out cross-validation (thresholds trained without the scene):\n");
-  std::vector<double> measures[2][6];
-  for (const Fold& fold : leave_one_scene_out(scenes, params)) {
-    std::printf("  %-28s ", fold.held_out.c_str());
-    print_thresholds(fold.thresholds, params.camera_height_m);
-    const BinaryRates others = rates_of(fold.held_out_result.danger_vs_others());
-    const BinaryRates safe = rates_of(fold.held_out_result.danger_vs_safe());
+  std::printf("stepguard train at %dx%d, criterion %s, %zu scenes in %zu groups\n",
+              config.rectifier.width_px, config.rectifier.height_px, request.criterion.c_str(),
+              scenes.size(), groups.size());
+  for (const auto& [group_name, dirs] : groups) {
+    std::vector<TrainingScene> members;
+    for (const std::string& dir : dirs) {
+      members.push_back(scenes.at(dir));
+    }
     std::printf(
-        "\n  %-28s held out: danger vs others ACC %.3f TPR %.3f FPR %.3f; danger vs "
-        "safe ACC %.3f TPR %.3f FPR %.3f\n",
-        "", others.acc, others.tpr, others.fpr, safe.acc, safe.tpr, safe.fpr);
-    const BinaryRates* rates[2] = {&others, &safe};
-    for (int p = 0; p < 2; ++p) {
-      const double v[6] = {rates[p]->acc, rates[p]->tpr, rates[p]->fpr,
-                           rates[p]->fnr, rates[p]->tnr, rates[p]->ppv};
-      for (int m = 0; m < 6; ++m) {
-        measures[p][m].push_back(v[m]);
+        "\ngroup %s: leave-one-scene-out cross-validation (thresholds trained without "
+        "the scene):\n",
+        group_name.c_str());
+    std::vector<double> measures[2][6];
+    for (const Fold& fold : leave_one_scene_out(members, params)) {
+      std::printf("  %-28s ", fold.held_out.c_str());
+      print_thresholds(fold.thresholds, params.camera_height_m);
+      const BinaryRates others = rates_of(fold.held_out_result.danger_vs_others());
+      const BinaryRates safe = rates_of(fold.held_out_result.danger_vs_safe());
+      std::printf(
+          "\n  %-28s held out: danger vs others ACC %.3f TPR %.3f FPR %.3f; danger vs "
+          "safe ACC %.3f TPR %.3f FPR %.3f\n",
+          "", others.acc, others.tpr, others.fpr, safe.acc, safe.tpr, safe.fpr);
+      const BinaryRates* rates[2] = {&others, &safe};
+      for (int p = 0; p < 2; ++p) {
+        const double v[6] = {rates[p]->acc, rates[p]->tpr, rates[p]->fpr,
+                             rates[p]->fnr, rates[p]->tnr, rates[p]->ppv};
+        for (int m = 0; m < 6; ++m) {
+          measures[p][m].push_back(v[m]);
+        }
       }
     }
-  }
-  std::printf("\ncross-validated, mean +- standard error over held-out scenes:\n");
-  const char* names[6] = {"ACC", "TPR", "FPR", "FNR", "TNR", "PPV"};
-  const char* problems[2] = {"danger vs others", "danger vs safe"};
-  for (int p = 0; p < 2; ++p) {
-    std::printf("  %-18s", problems[p]);
-    for (int m = 0; m < 6; ++m) {
-      const MeanAndError e = mean_and_error(measures[p][m]);
-      std::printf(" %s %.3f+-%.3f", names[m], e.mean, e.standard_error);
+    std::printf("  cross-validated, mean +- standard error over held-out scenes:\n");
+    const char* names[6] = {"ACC", "TPR", "FPR", "FNR", "TNR", "PPV"};
+    const char* problems[2] = {"danger vs others", "danger vs safe"};
+    for (int p = 0; p < 2; ++p) {
+      std::printf("  %-18s", problems[p]);
+      for (int m = 0; m < 6; ++m) {
+        const MeanAndError e = mean_and_error(measures[p][m]);
+        std::printf(" %s %.3f+-%.3f", names[m], e.mean, e.standard_error);
+      }
+      std::printf("\n");
     }
-    std::printf("\n");
   }
 
   std::vector<const TrainingScene*> all;
-  for (const TrainingScene& s : scenes) {
-    all.push_back(&s);
+  for (const auto& [dir, scene] : scenes) {
+    all.push_back(&scene);
   }
   const Thresholds final_thresholds = train_thresholds(all, params);
   std::printf("\ntrained on all scenes: ");

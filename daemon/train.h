@@ -10,6 +10,7 @@ namespace stepguard {
 // What `stepguard train` searches and where it writes.
 struct TrainRequest {
   std::vector<std::string> sequences;  // labelled recordings, one scene each
+  std::vector<std::string> groups;     // "NAME=DIR[,DIR...]": cross-validation inside each
   std::string criterion = "accuracy";  // "accuracy" (the paper's) or "balanced"
   std::string write_path;              // overlay config with the trained thresholds
 };

@@ -79,6 +79,11 @@ check "train writes an overlay" grep -q "t_gl_margin_m:" "$work/trained.yaml"
 check "the overlay layers over a config" "$stepguard" replay --fast -q -c "$source_dir/config/stepguard.yaml" -c "$work/trained.yaml" "$walk"
 "$stepguard" train "$walk" > /dev/null 2>&1
 check "train needs two scenes" test $? -eq 2
+"$stepguard" eval --group "curbs=$walk,$other" --json "$work/groups.json" > "$work/groups.txt" 2>&1
+check "eval reports per group" grep -q "group curbs: 2 scenes" "$work/groups.txt"
+check "eval JSON carries the groups" grep -q '"groups":\[{"name":"curbs"' "$work/groups.json"
+"$stepguard" train --group "curbs=$walk,$other" > "$work/train-groups.txt" 2>&1
+check "train cross-validates inside a group" grep -q "group curbs: leave-one-scene-out" "$work/train-groups.txt"
 
 broken=$work/broken
 rm -rf "$broken" && cp -r "$walk" "$broken"
