@@ -52,6 +52,7 @@ struct SceneResult {
   std::string name;
   ConfusionMatrix matrix;
   StereoTotals stereo;
+  std::vector<double> cost_ms;  // match + perceive, per frame
 };
 
 // Ground-truth disparity of one frame (16-bit PNG, disparity x 256, 0 = none) at the
@@ -77,6 +78,7 @@ SceneResult evaluate(const Config& config, const std::string& dir) {
   scene.name = replay_labelled(config, dir, [&](const LabelledFrame& f) {
     if (f.labelled) {
       scene.matrix.add(f.label, f.report.dropoff.state);
+      scene.cost_ms.push_back(static_cast<double>(f.report.match_ns + f.report.perceive_ns) / 1e6);
     }
     const std::filesystem::path gt_file = gt_dir / (std::to_string(f.frame.t_ns) + ".png");
     if (has_gt && std::filesystem::exists(gt_file)) {
@@ -278,6 +280,86 @@ std::vector<std::pair<std::string, std::vector<std::string>>> scene_groups(
   return groups;
 }
 
+// The paper's resolution study (section 5.2, figures 8-10): the same scenes at each working
+// resolution, with the pooled measures and the per-frame cost (match + perceive, one thread).
+int run_resolution_study(
+    const Config& config, const EvalRequest& request,
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& groups) {
+  std::vector<std::string> dirs;
+  for (const auto& [name, members] : groups) {
+    for (const std::string& dir : members) {
+      if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) {
+        dirs.push_back(dir);
+      }
+    }
+  }
+  std::printf("resolution study over %zu scenes (frames pooled)\n", dirs.size());
+  std::printf("%-9s %8s | %-29s | %-29s | %9s %9s\n", "size", "frames",
+              "danger vs others: ACC TPR FPR", "danger vs safe: ACC TPR FPR", "cost50 ms",
+              "cost99 ms");
+  std::FILE* json = nullptr;
+  if (!request.json_path.empty()) {
+    json = request.json_path == "-" ? stdout : std::fopen(request.json_path.c_str(), "w");
+    if (json == nullptr) {
+      std::fprintf(stderr, "stepguard eval: --json %s: cannot open for writing\n",
+                   request.json_path.c_str());
+      return 2;
+    }
+    std::fprintf(json, "{\"resolutions\":[");
+  }
+  bool first = true;
+  for (const std::string& spec : request.resolutions) {
+    int width = 0, height = 0;
+    if (std::sscanf(spec.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0) {
+      std::fprintf(stderr, "stepguard eval: --resolution %s: expected WxH\n", spec.c_str());
+      return 2;
+    }
+    Config c = config;
+    c.rectifier.width_px = width;
+    c.rectifier.height_px = height;
+    ConfusionMatrix pooled;
+    std::vector<double> cost;
+    for (const std::string& dir : dirs) {
+      const SceneResult scene = evaluate(c, dir);
+      pooled.add(scene.matrix);
+      cost.insert(cost.end(), scene.cost_ms.begin(), scene.cost_ms.end());
+    }
+    std::sort(cost.begin(), cost.end());
+    const auto at = [&](double q) {
+      return cost.empty()
+                 ? 0.0
+                 : cost[std::min(cost.size() - 1,
+                                 static_cast<std::size_t>(q * static_cast<double>(cost.size())))];
+    };
+    const BinaryRates others = rates_of(pooled.danger_vs_others());
+    const BinaryRates safe = rates_of(pooled.danger_vs_safe());
+    std::printf(
+        "%4dx%-4d %8llu |     %6.3f %6.3f %6.3f      |     %6.3f %6.3f %6.3f      | %9.2f %9.2f\n",
+        width, height, static_cast<unsigned long long>(pooled.frames()), others.acc, others.tpr,
+        others.fpr, safe.acc, safe.tpr, safe.fpr, at(0.5), at(0.99));
+    std::fflush(stdout);
+    if (json != nullptr) {
+      std::fprintf(json,
+                   "%s{\"width\":%d,\"height\":%d,\"frames\":%llu,\"cost50_ms\":%.4f,"
+                   "\"cost99_ms\":%.4f,",
+                   first ? "" : ",", width, height,
+                   static_cast<unsigned long long>(pooled.frames()), at(0.5), at(0.99));
+      json_rates(json, "danger_vs_others", others);
+      std::fprintf(json, ",");
+      json_rates(json, "danger_vs_safe", safe);
+      std::fprintf(json, "}");
+    }
+    first = false;
+  }
+  if (json != nullptr) {
+    std::fprintf(json, "]}\n");
+    if (json != stdout) {
+      std::fclose(json);
+    }
+  }
+  return 0;
+}
+
 int run_eval(const Config& config, const EvalRequest& request) {
   apply_process_settings(config);
   for (const std::string& pair : request.pairs) {
@@ -288,6 +370,9 @@ int run_eval(const Config& config, const EvalRequest& request) {
   const auto groups = scene_groups(request.sequences, request.groups);
   if (groups.empty()) {
     return 0;
+  }
+  if (!request.resolutions.empty()) {
+    return run_resolution_study(config, request, groups);
   }
   // Each recording is run once, however many groups hold it.
   std::map<std::string, SceneResult> scenes;

@@ -16,6 +16,8 @@ struct EvalRequest {
   // Groups of scenes, "NAME=DIR[,DIR...]" (the paper's G1..G5): figures are given per group,
   // with the standard error over the group's scenes. Loose recordings form the group "all".
   std::vector<std::string> groups;
+  // "WxH" working resolutions: run the resolution study instead (one row per resolution).
+  std::vector<std::string> resolutions;
   std::string json_path;  // machine-readable results; empty = none
 };
 

@@ -30,13 +30,15 @@ struct CommonOptions {
 };
 
 void add_common(CLI::App& verb, CommonOptions& common, bool config_required_default) {
-  verb.add_option(
-      "-c,--config", common.config_files,
-      (config_required_default ? "configuration file (default " + std::string(kDefaultConfig) + ")"
-                               : std::string("configuration file (default: built-in defaults)")) +
-          "; repeat to layer files, later keys win");
+  verb.add_option("-c,--config", common.config_files,
+                  (config_required_default
+                       ? "configuration file (default " + std::string(kDefaultConfig) + ")"
+                       : std::string("configuration file (default: built-in defaults)")) +
+                      "; repeat to layer files, later keys win")
+      ->allow_extra_args(false);
   verb.add_option("--set", common.overrides,
-                  "override one parameter, e.g. --set mount.tilt_deg=35 (repeatable)");
+                  "override one parameter, e.g. --set mount.tilt_deg=35 (repeatable)")
+      ->allow_extra_args(false);
   verb.add_option("--log-level", common.log_level, "debug, info, warning or error")
       ->check(CLI::IsMember({"debug", "info", "warning", "error"}));
 }
@@ -111,12 +113,17 @@ int main_with_exceptions(int argc, char** argv) {
   bench->add_option("recording", bench_recording, "recording folder (EuRoC layout)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  bench->add_option("--resolution", resolutions,
-                    "WxH to measure (repeatable; default "
-                    "102x76 320x240 640x480)");
+  bench
+      ->add_option("--resolution", resolutions,
+                   "WxH to measure (repeatable; default "
+                   "102x76 320x240 640x480)")
+      ->allow_extra_args(false);
   bench->add_option("--frames", bench_request.fast_frames, "frames of the fast pass (0 = all)");
   bench->add_option("--paced-frames", bench_request.paced_frames,
                     "frames of the paced pass (0 = skip it)");
+
+  // Repeatable options take one value per occurrence (allow_extra_args(false)), so
+  // that a positional after them is not swallowed as another value.
 
   // eval
   EvalRequest eval_request;
@@ -128,11 +135,17 @@ int main_with_exceptions(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   eval->add_option("--pair", eval_request.pairs,
                    "score the matcher on a rectified pair with ground truth: "
-                   "LEFT,RIGHT,GROUND_TRUTH,SCALE (disparity = value / SCALE; repeatable)");
+                   "LEFT,RIGHT,GROUND_TRUTH,SCALE (disparity = value / SCALE; repeatable)")
+      ->allow_extra_args(false);
   eval->add_option("--json", eval_request.json_path,
                    "write the results as JSON to FILE ('-' = stdout)");
+  eval->add_option("--resolution", eval_request.resolutions,
+                   "run the resolution study instead: the scenes at each WxH (repeatable, e.g. "
+                   "640x480 320x240 160x120 102x76 51x38), pooled measures and per-frame cost")
+      ->allow_extra_args(false);
   eval->add_option("--group", eval_request.groups,
-                   "a group of scenes, NAME=DIR[,DIR...] (repeatable): figures per group");
+                   "a group of scenes, NAME=DIR[,DIR...] (repeatable): figures per group")
+      ->allow_extra_args(false);
   int eval_width = 0, eval_height = 0;
   eval->add_option("--width", eval_width, "working width, px");
   eval->add_option("--height", eval_height, "working height, px");
@@ -146,9 +159,11 @@ int main_with_exceptions(int argc, char** argv) {
       ->add_option("recordings", train_request.sequences,
                    "labelled recordings, one scene each (at least two)")
       ->check(CLI::ExistingDirectory);
-  train->add_option("--group", train_request.groups,
-                    "a group of scenes, NAME=DIR[,DIR...] (repeatable): cross-validation inside "
-                    "each group, as the paper does");
+  train
+      ->add_option("--group", train_request.groups,
+                   "a group of scenes, NAME=DIR[,DIR...] (repeatable): cross-validation inside "
+                   "each group, as the paper does")
+      ->allow_extra_args(false);
   train
       ->add_option("--criterion", train_request.criterion,
                    "what each band's classifier maximises: accuracy (the paper's) or balanced")

@@ -83,6 +83,9 @@ check "train needs two scenes" test $? -eq 2
 check "eval reports per group" grep -q "group curbs: 2 scenes" "$work/groups.txt"
 check "eval JSON carries the groups" grep -q '"groups":\[{"name":"curbs"' "$work/groups.json"
 "$stepguard" train --group "curbs=$walk,$other" > "$work/train-groups.txt" 2>&1
+"$stepguard" eval --resolution 160x120 --resolution 51x38 "$walk" > "$work/resolution.txt" 2>/dev/null
+check "the resolution study has a row per resolution" \
+  test "$(grep -cE '^ *(160x120|51x38) ' "$work/resolution.txt")" -eq 2
 check "train cross-validates inside a group" grep -q "group curbs: leave-one-scene-out" "$work/train-groups.txt"
 
 broken=$work/broken
