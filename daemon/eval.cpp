@@ -204,18 +204,10 @@ void print_scene(const SceneResult& s) {
 // scenes (the paper's error bars).
 ConfusionMatrix print_group(const std::string& name, const std::vector<const SceneResult*>& group) {
   ConfusionMatrix pooled;
-  std::vector<double> per_scene[2][6];  // [problem][measure]
+  std::vector<const ConfusionMatrix*> matrices;
   for (const SceneResult* s : group) {
     pooled.add(s->matrix);
-    const BinaryRates rates[2] = {rates_of(s->matrix.danger_vs_others()),
-                                  rates_of(s->matrix.danger_vs_safe())};
-    for (int p = 0; p < 2; ++p) {
-      const double values[6] = {rates[p].acc, rates[p].tpr, rates[p].fpr,
-                                rates[p].fnr, rates[p].tnr, rates[p].ppv};
-      for (int m = 0; m < 6; ++m) {
-        per_scene[p][m].push_back(values[m]);
-      }
-    }
+    matrices.push_back(&s->matrix);
   }
   std::printf("\ngroup %s: %zu scenes, frames pooled (%llu frames)\n", name.c_str(), group.size(),
               static_cast<unsigned long long>(pooled.frames()));
@@ -223,16 +215,7 @@ ConfusionMatrix print_group(const std::string& name, const std::vector<const Sce
   print_rates("danger vs others", rates_of(pooled.danger_vs_others()));
   print_rates("danger vs safe", rates_of(pooled.danger_vs_safe()));
   std::printf("  mean +- standard error over the group's scenes:\n");
-  const char* measures[6] = {"ACC", "TPR", "FPR", "FNR", "TNR", "PPV"};
-  const char* problems[2] = {"danger vs others", "danger vs safe"};
-  for (int p = 0; p < 2; ++p) {
-    std::printf("  %-18s", problems[p]);
-    for (int m = 0; m < 6; ++m) {
-      const MeanAndError e = mean_and_error(per_scene[p][m]);
-      std::printf(" %s %.3f+-%.3f", measures[m], e.mean, e.standard_error);
-    }
-    std::printf("\n");
-  }
+  print_spread_over_scenes(matrices);
   return pooled;
 }
 
@@ -251,6 +234,30 @@ void json_scene(std::FILE* out, const SceneResult& s) {
 }
 
 }  // namespace
+
+void print_spread_over_scenes(const std::vector<const ConfusionMatrix*>& scenes) {
+  std::vector<double> per_scene[2][6];  // [problem][measure]
+  for (const ConfusionMatrix* m : scenes) {
+    const BinaryRates rates[2] = {rates_of(m->danger_vs_others()), rates_of(m->danger_vs_safe())};
+    for (int p = 0; p < 2; ++p) {
+      const double values[6] = {rates[p].acc, rates[p].tpr, rates[p].fpr,
+                                rates[p].fnr, rates[p].tnr, rates[p].ppv};
+      for (int k = 0; k < 6; ++k) {
+        per_scene[p][k].push_back(values[k]);
+      }
+    }
+  }
+  const char* measures[6] = {"ACC", "TPR", "FPR", "FNR", "TNR", "PPV"};
+  const char* problems[2] = {"danger vs others", "danger vs safe"};
+  for (int p = 0; p < 2; ++p) {
+    std::printf("  %-18s", problems[p]);
+    for (int k = 0; k < 6; ++k) {
+      const MeanAndError e = mean_and_error(per_scene[p][k]);
+      std::printf(" %s %.3f+-%.3f", measures[k], e.mean, e.standard_error);
+    }
+    std::printf("\n");
+  }
+}
 
 std::vector<std::pair<std::string, std::vector<std::string>>> scene_groups(
     const std::vector<std::string>& loose, const std::vector<std::string>& specs) {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "config/config.h"
+#include "pipeline/classification_metrics.h"
 
 namespace stepguard {
 
@@ -27,6 +28,10 @@ struct EvalRequest {
 // scenes; where a recording has ground-truth disparity, also the matcher's Middlebury-style
 // scores. Returns the exit status.
 int run_eval(const Config& config, const EvalRequest& request);
+
+// Prints, for danger against the others and against safe, each measure's mean and
+// standard error over scenes (the paper's error bars).
+void print_spread_over_scenes(const std::vector<const ConfusionMatrix*>& scenes);
 
 // Named groups of recordings: loose ones first as "all", then each "NAME=DIR[,DIR...]";
 // throws std::invalid_argument for a malformed group.

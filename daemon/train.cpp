@@ -75,8 +75,9 @@ int run_train(const Config& config, const TrainRequest& request) {
         "\ngroup %s: leave-one-scene-out cross-validation (thresholds trained without "
         "the scene):\n",
         group_name.c_str());
-    std::vector<double> measures[2][6];
-    for (const Fold& fold : leave_one_scene_out(members, params)) {
+    const std::vector<Fold> folds = leave_one_scene_out(members, params);
+    std::vector<const ConfusionMatrix*> held_out;
+    for (const Fold& fold : folds) {
       std::printf("  %-28s ", fold.held_out.c_str());
       print_thresholds(fold.thresholds, params.camera_height_m);
       const BinaryRates others = rates_of(fold.held_out_result.danger_vs_others());
@@ -85,26 +86,10 @@ int run_train(const Config& config, const TrainRequest& request) {
           "\n  %-28s held out: danger vs others ACC %.3f TPR %.3f FPR %.3f; danger vs "
           "safe ACC %.3f TPR %.3f FPR %.3f\n",
           "", others.acc, others.tpr, others.fpr, safe.acc, safe.tpr, safe.fpr);
-      const BinaryRates* rates[2] = {&others, &safe};
-      for (int p = 0; p < 2; ++p) {
-        const double v[6] = {rates[p]->acc, rates[p]->tpr, rates[p]->fpr,
-                             rates[p]->fnr, rates[p]->tnr, rates[p]->ppv};
-        for (int m = 0; m < 6; ++m) {
-          measures[p][m].push_back(v[m]);
-        }
-      }
+      held_out.push_back(&fold.held_out_result);
     }
     std::printf("  cross-validated, mean +- standard error over held-out scenes:\n");
-    const char* names[6] = {"ACC", "TPR", "FPR", "FNR", "TNR", "PPV"};
-    const char* problems[2] = {"danger vs others", "danger vs safe"};
-    for (int p = 0; p < 2; ++p) {
-      std::printf("  %-18s", problems[p]);
-      for (int m = 0; m < 6; ++m) {
-        const MeanAndError e = mean_and_error(measures[p][m]);
-        std::printf(" %s %.3f+-%.3f", names[m], e.mean, e.standard_error);
-      }
-      std::printf("\n");
-    }
+    print_spread_over_scenes(held_out);
   }
 
   std::vector<const TrainingScene*> all;
