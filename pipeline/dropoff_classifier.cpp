@@ -29,16 +29,22 @@ Side side_of(double mean_column, int width) {
 
 }  // namespace
 
-double share_below(const HeightHistogram& histogram, double t_g_m, double bin_m) {
-  if (histogram.valid == 0) {
-    return 0.0;
-  }
-  const auto first = static_cast<std::size_t>(std::max(0.0, std::ceil(t_g_m / bin_m)));
+std::uint64_t pixels_below(const HeightHistogram& histogram, double t_g_m, double bin_m) {
+  // The first bin lying wholly deeper than T_G; the tolerance keeps a threshold that is a
+  // whole number of bins (0.82 m in 1 cm bins) from rounding one bin deeper.
+  const auto first = static_cast<std::size_t>(std::max(0.0, std::ceil(t_g_m / bin_m - 1e-6)));
   std::uint64_t deeper = 0;
   for (std::size_t k = first; k < histogram.counts.size(); ++k) {
     deeper += histogram.counts[k];
   }
-  return static_cast<double>(deeper) / histogram.valid;
+  return deeper;
+}
+
+double share_below(const HeightHistogram& histogram, double t_g_m, double bin_m) {
+  if (histogram.valid == 0) {
+    return 0.0;
+  }
+  return static_cast<double>(pixels_below(histogram, t_g_m, bin_m)) / histogram.valid;
 }
 
 bool sub_predict(const HeightHistogram& histogram, double t_g_m, double t_r, double bin_m) {

@@ -21,6 +21,10 @@ struct HeightHistogram {
   std::uint32_t pixels = 0;  // pixels of the band inside the matchable columns
 };
 
+// Valid pixels of the histogram lying deeper than t_g_m below the camera (Algorithm 1's
+// cumulative histogram read at T_G).
+std::uint64_t pixels_below(const HeightHistogram& histogram, double t_g_m, double bin_m);
+
 // Algorithm 1, line 8: the share of valid pixels lying deeper than t_g_m below the camera,
 // read off the cumulative histogram. 0 when the band has no valid pixel.
 double share_below(const HeightHistogram& histogram, double t_g_m, double bin_m);

@@ -6,15 +6,6 @@ namespace stepguard {
 
 namespace {
 
-std::uint64_t below(const HeightHistogram& band, double t_g_m, double bin_m) {
-  const auto first = static_cast<std::size_t>(std::max(0L, std::lround(t_g_m / bin_m)));
-  std::uint64_t n = 0;
-  for (std::size_t k = first; k < band.counts.size(); ++k) {
-    n += band.counts[k];
-  }
-  return n;
-}
-
 double score(const BinaryCounts& c, TrainingCriterion criterion) {
   const BinaryRates r = rates_of(c);
   const auto zero_if_nan = [](double v) { return std::isnan(v) ? 0.0 : v; };
@@ -84,7 +75,7 @@ bool band_readable(const HeightHistogram& band, const TrainingParams& params) {
 bool band_positive(const HeightHistogram& band, const BandThresholds& t,
                    const TrainingParams& params) {
   const auto n =
-      static_cast<double>(below(band, params.camera_height_m + t.margin_m, params.bin_m));
+      static_cast<double>(pixels_below(band, params.camera_height_m + t.margin_m, params.bin_m));
   return (band_readable(band, params) && n / band.valid > t.ratio) ||
          (band.pixels > 0 && n / band.pixels > t.ratio);
 }

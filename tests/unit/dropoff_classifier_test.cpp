@@ -36,6 +36,17 @@ TEST(DropOffAlgorithm1, ShareBelowReadsTheCumulativeHistogram) {
   EXPECT_EQ(share_below(empty, 0.5, 0.01), 0.0);
 }
 
+TEST(DropOffAlgorithm1, AThresholdOnABinEdgeIsNotRoundedADeeperBin) {
+  HeightHistogram h;
+  h.counts.assign(200, 0);
+  h.counts[85] = 10;  // 0.85-0.86 m
+  h.valid = 10;
+  // 0.80 + 0.05 is 0.8500000000000001 in doubles: the bin at 0.85 m must still count.
+  EXPECT_EQ(pixels_below(h, 0.80 + 0.05, 0.01), 10U);
+  EXPECT_DOUBLE_EQ(share_below(h, 0.80 + 0.05, 0.01), 1.0);
+  EXPECT_EQ(pixels_below(h, 0.86, 0.01), 0U);
+}
+
 TEST(DropOffAlgorithm2, LowerBandDecidesDangerWhateverTheUpperSays) {
   EXPECT_EQ(predict(true, true, false, true), DropOffState::kDanger);
   EXPECT_EQ(predict(true, true, true, true), DropOffState::kDanger);
