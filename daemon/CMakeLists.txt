@@ -3,6 +3,11 @@ add_library(stepguard_daemon STATIC
   alert_stage.cpp
   bench.cpp
   eval.cpp
+  eval_report.cpp
+  eval_scene.cpp
+  resolution_study.cpp
+  svg_plot.cpp
+  worst_frames.cpp
   labelled_replay.cpp
   train.cpp
   logger.cpp

@@ -10,13 +10,13 @@
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
-#include "daemon/labelled_replay.h"
+#include "daemon/eval_report.h"
+#include "daemon/eval_scene.h"
+#include "daemon/json_rates.h"
+#include "daemon/resolution_study.h"
 #include "daemon/service.h"
-#include "drivers/recording_error.h"
 #include "pipeline/classification_metrics.h"
-#include "pipeline/disparity_metrics.h"
 #include "pipeline/stereo_matcher.h"
 
 namespace stepguard {
@@ -24,76 +24,6 @@ namespace stepguard {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Sums of disparity scores over frames, weighted by their pixels.
-struct StereoTotals {
-  std::uint64_t frames = 0, ground_truth = 0, estimated = 0;
-  double bad1 = 0.0, bad2 = 0.0, error = 0.0;  // counts (rate x estimated pixels)
-
-  void add(const DisparityScore& s) {
-    ++frames;
-    ground_truth += s.ground_truth_pixels;
-    estimated += s.estimated_pixels;
-    const auto n = static_cast<double>(s.estimated_pixels);
-    bad1 += s.bad1 * n;
-    bad2 += s.bad2 * n;
-    error += s.mean_abs_error_px * n;
-  }
-  double per_estimate(double v) const {
-    return estimated ? v / static_cast<double>(estimated) : std::nan("");
-  }
-  double density() const {
-    return ground_truth ? static_cast<double>(estimated) / static_cast<double>(ground_truth)
-                        : std::nan("");
-  }
-};
-
-struct SceneResult {
-  std::string name;
-  ConfusionMatrix matrix;
-  StereoTotals stereo;
-  std::vector<double> cost_ms;  // match + perceive, per frame
-};
-
-// Ground-truth disparity of one frame (16-bit PNG, disparity x 256, 0 = none) at the
-// working resolution: nearest-neighbour reduction, disparities scaled with the width.
-cv::Mat ground_truth_at(const fs::path& file, const cv::Size& working) {
-  const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
-  if (raw.empty() || raw.type() != CV_16UC1) {
-    throw RecordingError(file.string() + ": not a 16-bit ground-truth disparity PNG");
-  }
-  cv::Mat gt;
-  raw.convertTo(gt, CV_32F, 1.0 / 256.0 * working.width / raw.cols);
-  if (gt.size() != working) {
-    cv::resize(gt, gt, working, 0, 0, cv::INTER_NEAREST);
-  }
-  return gt;
-}
-
-SceneResult evaluate(const Config& config, const std::string& dir) {
-  SceneResult scene;
-  const std::filesystem::path gt_dir = std::filesystem::path(dir) / "ground_truth" / "disparity";
-  const bool has_gt = std::filesystem::is_directory(gt_dir);
-  cv::Mat roi_mask;
-  scene.name = replay_labelled(config, dir, [&](const LabelledFrame& f) {
-    if (f.labelled) {
-      scene.matrix.add(f.label, f.report.dropoff.state);
-      scene.cost_ms.push_back(static_cast<double>(f.report.match_ns + f.report.perceive_ns) / 1e6);
-    }
-    const std::filesystem::path gt_file = gt_dir / (std::to_string(f.frame.t_ns) + ".png");
-    if (has_gt && std::filesystem::exists(gt_file)) {
-      if (roi_mask.empty()) {
-        roi_mask = cv::Mat::zeros(f.stages.geometry().size, CV_8UC1);
-        roi_mask(f.stages.matcher().valid_roi()).setTo(255);
-      }
-      // Scored where matching is possible at all (right of StereoBM's left margin).
-      scene.stereo.add(
-          score_disparity(f.disparity.disparity16, f.stages.matcher().range().min_disparity_px * 16,
-                          ground_truth_at(gt_file, f.stages.geometry().size), roi_mask));
-    }
-  });
-  return scene;
-}
 
 void print_rates(const char* name, const BinaryRates& r) {
   std::printf("  %-18s ACC %6.3f  TPR %6.3f  FPR %6.3f  FNR %6.3f  TNR %6.3f  PPV %6.3f\n", name,
@@ -111,14 +41,6 @@ void print_matrix(const ConfusionMatrix& m) {
     }
     std::printf("\n");
   }
-}
-
-void json_rates(std::FILE* out, const char* name, const BinaryRates& r) {
-  const auto v = [](double x) { return std::isnan(x) ? -1.0 : x; };  // -1: no such frames
-  std::fprintf(out,
-               "\"%s\":{\"acc\":%.6f,\"tpr\":%.6f,\"fpr\":%.6f,\"fnr\":%.6f,\"tnr\":%.6f,"
-               "\"ppv\":%.6f}",
-               name, v(r.acc), v(r.tpr), v(r.fpr), v(r.fnr), v(r.tnr), v(r.ppv));
 }
 
 // Scores the matcher on one rectified pair with ground truth, searching 0 .. the largest
@@ -233,6 +155,37 @@ void json_scene(std::FILE* out, const SceneResult& s) {
   std::fprintf(out, "}");
 }
 
+// The per-scene and per-group results as JSON ("-" = stdout).
+int write_json(const Config& config, const std::string& path, const std::vector<std::string>& order,
+               const std::map<std::string, SceneResult>& scenes,
+               const std::vector<NamedMatrix>& groups) {
+  std::FILE* out = path == "-" ? stdout : std::fopen(path.c_str(), "w");
+  if (out == nullptr) {
+    std::fprintf(stderr, "stepguard eval: --json %s: cannot open for writing\n", path.c_str());
+    return 2;
+  }
+  std::fprintf(out, "{\"width\":%d,\"height\":%d,\"scenes\":[", config.rectifier.width_px,
+               config.rectifier.height_px);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    std::fprintf(out, "%s", i ? "," : "");
+    json_scene(out, scenes.at(order[i]));
+  }
+  std::fprintf(out, "],\"groups\":[");
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    std::fprintf(out, "%s{\"name\":\"%s\",\"frames\":%llu,", g ? "," : "", groups[g].name.c_str(),
+                 static_cast<unsigned long long>(groups[g].matrix.frames()));
+    json_rates(out, "danger_vs_others", rates_of(groups[g].matrix.danger_vs_others()));
+    std::fprintf(out, ",");
+    json_rates(out, "danger_vs_safe", rates_of(groups[g].matrix.danger_vs_safe()));
+    std::fprintf(out, "}");
+  }
+  std::fprintf(out, "]}\n");
+  if (out != stdout) {
+    std::fclose(out);
+  }
+  return 0;
+}
+
 }  // namespace
 
 void print_spread_over_scenes(const std::vector<const ConfusionMatrix*>& scenes) {
@@ -287,86 +240,6 @@ std::vector<std::pair<std::string, std::vector<std::string>>> scene_groups(
   return groups;
 }
 
-// The paper's resolution study (section 5.2, figures 8-10): the same scenes at each working
-// resolution, with the pooled measures and the per-frame cost (match + perceive, one thread).
-int run_resolution_study(
-    const Config& config, const EvalRequest& request,
-    const std::vector<std::pair<std::string, std::vector<std::string>>>& groups) {
-  std::vector<std::string> dirs;
-  for (const auto& [name, members] : groups) {
-    for (const std::string& dir : members) {
-      if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) {
-        dirs.push_back(dir);
-      }
-    }
-  }
-  std::printf("resolution study over %zu scenes (frames pooled)\n", dirs.size());
-  std::printf("%-9s %8s | %-29s | %-29s | %9s %9s\n", "size", "frames",
-              "danger vs others: ACC TPR FPR", "danger vs safe: ACC TPR FPR", "cost50 ms",
-              "cost99 ms");
-  std::FILE* json = nullptr;
-  if (!request.json_path.empty()) {
-    json = request.json_path == "-" ? stdout : std::fopen(request.json_path.c_str(), "w");
-    if (json == nullptr) {
-      std::fprintf(stderr, "stepguard eval: --json %s: cannot open for writing\n",
-                   request.json_path.c_str());
-      return 2;
-    }
-    std::fprintf(json, "{\"resolutions\":[");
-  }
-  bool first = true;
-  for (const std::string& spec : request.resolutions) {
-    int width = 0, height = 0;
-    if (std::sscanf(spec.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0) {
-      std::fprintf(stderr, "stepguard eval: --resolution %s: expected WxH\n", spec.c_str());
-      return 2;
-    }
-    Config c = config;
-    c.rectifier.width_px = width;
-    c.rectifier.height_px = height;
-    ConfusionMatrix pooled;
-    std::vector<double> cost;
-    for (const std::string& dir : dirs) {
-      const SceneResult scene = evaluate(c, dir);
-      pooled.add(scene.matrix);
-      cost.insert(cost.end(), scene.cost_ms.begin(), scene.cost_ms.end());
-    }
-    std::sort(cost.begin(), cost.end());
-    const auto at = [&](double q) {
-      return cost.empty()
-                 ? 0.0
-                 : cost[std::min(cost.size() - 1,
-                                 static_cast<std::size_t>(q * static_cast<double>(cost.size())))];
-    };
-    const BinaryRates others = rates_of(pooled.danger_vs_others());
-    const BinaryRates safe = rates_of(pooled.danger_vs_safe());
-    std::printf(
-        "%4dx%-4d %8llu |     %6.3f %6.3f %6.3f      |     %6.3f %6.3f %6.3f      | %9.2f %9.2f\n",
-        width, height, static_cast<unsigned long long>(pooled.frames()), others.acc, others.tpr,
-        others.fpr, safe.acc, safe.tpr, safe.fpr, at(0.5), at(0.99));
-    std::fflush(stdout);
-    if (json != nullptr) {
-      std::fprintf(json,
-                   "%s{\"width\":%d,\"height\":%d,\"frames\":%llu,\"cost50_ms\":%.4f,"
-                   "\"cost99_ms\":%.4f,",
-                   first ? "" : ",", width, height,
-                   static_cast<unsigned long long>(pooled.frames()), at(0.5), at(0.99));
-      json_rates(json, "danger_vs_others", others);
-      std::fprintf(json, ",");
-      json_rates(json, "danger_vs_safe", safe);
-      std::fprintf(json, "}");
-    }
-    first = false;
-  }
-  if (json != nullptr) {
-    std::fprintf(json, "]}\n");
-    if (json != stdout) {
-      std::fclose(json);
-    }
-  }
-  return 0;
-}
-
 int run_eval(const Config& config, const EvalRequest& request) {
   apply_process_settings(config);
   for (const std::string& pair : request.pairs) {
@@ -378,60 +251,95 @@ int run_eval(const Config& config, const EvalRequest& request) {
   if (groups.empty()) {
     return 0;
   }
-  if (!request.resolutions.empty()) {
-    return run_resolution_study(config, request, groups);
-  }
   // Each recording is run once, however many groups hold it.
-  std::map<std::string, SceneResult> scenes;
   std::vector<std::string> order;
   for (const auto& [name, dirs] : groups) {
     for (const std::string& dir : dirs) {
-      if (scenes.find(dir) == scenes.end()) {
-        scenes.emplace(dir, evaluate(config, dir));
+      if (std::find(order.begin(), order.end(), dir) == order.end()) {
         order.push_back(dir);
       }
     }
+  }
+  const bool reporting = !request.report_dir.empty();
+  ResolutionStudy study;
+  if (!request.resolutions.empty()) {
+    try {
+      study = run_resolution_study(config, order, request.resolutions, request.json_path);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "stepguard eval: %s\n", e.what());
+      return 2;
+    }
+    if (!reporting) {
+      return 0;
+    }
+    std::printf("\n");
+  }
+
+  WorstFrames worst(reporting ? 12 : 0);
+  std::map<std::string, SceneResult> scenes;
+  std::uint64_t mismatches = 0;
+  for (const std::string& dir : order) {
+    SceneResult scene = evaluate_scene(config, dir, reporting ? &worst : nullptr);
+    mismatches += scene.curve_mismatches;
+    scenes.emplace(dir, std::move(scene));
   }
   std::printf("stepguard eval at %dx%d: %zu scenes in %zu groups\n", config.rectifier.width_px,
               config.rectifier.height_px, scenes.size(), groups.size());
   for (const std::string& dir : order) {
     print_scene(scenes.at(dir));
   }
-  std::vector<ConfusionMatrix> pooled;
+  std::vector<NamedMatrix> pooled;
   for (const auto& [name, dirs] : groups) {
     std::vector<const SceneResult*> members;
     for (const std::string& dir : dirs) {
       members.push_back(&scenes.at(dir));
     }
-    pooled.push_back(print_group(name, members));
+    pooled.push_back({name, print_group(name, members), dirs.size()});
+  }
+  if (!request.json_path.empty() && request.resolutions.empty()) {
+    if (const int status = write_json(config, request.json_path, order, scenes, pooled);
+        status != 0) {
+      return status;
+    }
+  }
+  if (!reporting) {
+    return 0;
   }
 
-  if (!request.json_path.empty()) {
-    std::FILE* out = request.json_path == "-" ? stdout : std::fopen(request.json_path.c_str(), "w");
-    if (out == nullptr) {
-      std::fprintf(stderr, "stepguard eval: --json %s: cannot open for writing\n",
-                   request.json_path.c_str());
-      return 2;
+  if (mismatches > 0) {
+    std::fprintf(stderr,
+                 "stepguard eval: %llu frames are decided otherwise than Algorithm 2 on their "
+                 "histograms: the report's curves do not describe them\n",
+                 static_cast<unsigned long long>(mismatches));
+  }
+  EvalReport report;
+  report.command = request.command;
+  report.width_px = config.rectifier.width_px;
+  report.height_px = config.rectifier.height_px;
+  report.thresholds = configured_thresholds(config);
+  report.params = curve_params(config);
+  report.groups = pooled;
+  for (const std::string& dir : order) {
+    report.scenes.push_back({scenes.at(dir).name, scenes.at(dir).matrix, 1});
+  }
+  report.resolutions = study.rows;
+  if (!study.curve_sets.empty()) {
+    report.curve_sets = std::move(study.curve_sets);
+  } else {
+    for (const auto& [name, dirs] : groups) {
+      ReportCurveSet set{name, {}};
+      for (const std::string& dir : dirs) {
+        set.scenes.push_back(scenes.at(dir).frames);
+      }
+      report.curve_sets.push_back(std::move(set));
     }
-    std::fprintf(out, "{\"width\":%d,\"height\":%d,\"scenes\":[", config.rectifier.width_px,
-                 config.rectifier.height_px);
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      std::fprintf(out, "%s", i ? "," : "");
-      json_scene(out, scenes.at(order[i]));
-    }
-    std::fprintf(out, "],\"groups\":[");
-    for (std::size_t g = 0; g < groups.size(); ++g) {
-      std::fprintf(out, "%s{\"name\":\"%s\",\"frames\":%llu,", g ? "," : "",
-                   groups[g].first.c_str(), static_cast<unsigned long long>(pooled[g].frames()));
-      json_rates(out, "danger_vs_others", rates_of(pooled[g].danger_vs_others()));
-      std::fprintf(out, ",");
-      json_rates(out, "danger_vs_safe", rates_of(pooled[g].danger_vs_safe()));
-      std::fprintf(out, "}");
-    }
-    std::fprintf(out, "]}\n");
-    if (out != stdout) {
-      std::fclose(out);
-    }
+  }
+  report.worst = worst.frames();
+  try {
+    std::printf("\nreport: %s\n", write_report(request.report_dir, report).c_str());
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "stepguard eval: --report: %s\n", e.what());
+    return 1;
   }
   return 0;
 }

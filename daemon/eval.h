@@ -17,9 +17,14 @@ struct EvalRequest {
   // Groups of scenes, "NAME=DIR[,DIR...]" (the paper's G1..G5): figures are given per group,
   // with the standard error over the group's scenes. Loose recordings form the group "all".
   std::vector<std::string> groups;
-  // "WxH" working resolutions: run the resolution study instead (one row per resolution).
+  // "WxH" working resolutions: run the resolution study (one row per resolution) instead
+  // of the evaluation at the configured resolution, or before it with report_dir.
   std::vector<std::string> resolutions;
   std::string json_path;  // machine-readable results; empty = none
+  // Folder for the HTML report (index.html); empty = none. With resolutions, the report
+  // holds both the study and the evaluation at the configured resolution.
+  std::string report_dir;
+  std::string command;  // the command line, shown on the report
 };
 
 // Runs the drop-off pipeline over each labelled recording and prints, per scene and

@@ -61,13 +61,15 @@ class Progress {
 
 }  // namespace
 
-std::string replay_labelled(const Config& config, const std::string& dir,
-                            const std::function<void(const LabelledFrame&)>& on_frame) {
+std::string scene_name(const std::string& dir) {
   namespace fs = std::filesystem;
   std::string name = fs::path(dir).filename().string();
-  if (name.empty()) {
-    name = fs::path(dir).parent_path().filename().string();
-  }
+  return name.empty() ? fs::path(dir).parent_path().filename().string() : name;
+}
+
+std::string replay_labelled(const Config& config, const std::string& dir,
+                            const std::function<void(const LabelledFrame&)>& on_frame) {
+  const std::string name = scene_name(dir);
   std::map<std::int64_t, DropOffState> labels;
   for (const FrameLabel& l : read_labels_csv(dir + "/labels.csv")) {
     labels[l.t_ns] = l.state;

@@ -21,6 +21,9 @@ struct LabelledFrame {
   DropOffState label;  // valid when labelled
 };
 
+// A recording's scene name: its folder's (a trailing slash ignored).
+std::string scene_name(const std::string& dir);
+
 // Runs the per-frame stages (no threads: every frame, in order) over a labelled recording
 // (labels.csv beside mav0/) and calls back for each frame; returns the scene's name (the
 // recording folder's). Unlabelled frames are reported to stderr once, with their count.

@@ -143,6 +143,10 @@ int main_with_exceptions(int argc, char** argv) {
                    "run the resolution study instead: the scenes at each WxH (repeatable, e.g. "
                    "640x480 320x240 160x120 102x76 51x38), pooled measures and per-frame cost")
       ->allow_extra_args(false);
+  eval->add_option("--report", eval_request.report_dir,
+                   "write an HTML report to DIR/index.html: ROC and precision-recall curves, "
+                   "accuracy against threshold, confusion matrices, the resolution study and "
+                   "the worst frames (self-contained, viewable offline)");
   eval->add_option("--group", eval_request.groups,
                    "a group of scenes, NAME=DIR[,DIR...] (repeatable): figures per group")
       ->allow_extra_args(false);
@@ -204,6 +208,10 @@ int main_with_exceptions(int argc, char** argv) {
     }
     if (eval_height > 0) {
       apply_override(config, "rectifier.height_px=" + std::to_string(eval_height));
+    }
+    eval_request.command = "stepguard";
+    for (int i = 1; i < argc; ++i) {
+      eval_request.command += std::string(" ") + argv[i];
     }
     return run_eval(config, eval_request);
   }

@@ -13,6 +13,7 @@ add_library(stepguard_pipeline STATIC
   stereo_pipeline.cpp
   stereo_stages.cpp
   threshold_training.cpp
+  operating_curve.cpp
   stereo_rectifier.cpp
 )
 target_link_libraries(stepguard_pipeline PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)

@@ -46,3 +46,9 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TAR
                           $<TARGET_FILE:stepguard-scenegen> ${PROJECT_SOURCE_DIR}
                           ${CMAKE_CURRENT_BINARY_DIR}/cli)
 set_tests_properties(cli PROPERTIES TIMEOUT 300 LABELS integration)
+
+# The evaluation report, opened in headless Chromium.
+add_test(NAME report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.sh
+                             $<TARGET_FILE:stepguard> $<TARGET_FILE:stepguard-scenegen>
+                             ${CMAKE_CURRENT_BINARY_DIR}/report)
+set_tests_properties(report PROPERTIES TIMEOUT 600 LABELS integration)
