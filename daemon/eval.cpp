@@ -45,7 +45,7 @@ void print_matrix(const ConfusionMatrix& m) {
 
 // Scores the matcher on one rectified pair with ground truth, searching 0 .. the largest
 // ground-truth disparity, with the SAD window the config gives (auto: 9 px per 320 px).
-int score_pair(const Config& config, const std::string& spec) {
+int score_pair(const Config& config, const std::string& spec, std::vector<StereoRow>& rows) {
   std::vector<std::string> parts;
   std::stringstream fields(spec);
   for (std::string part; std::getline(fields, part, ',');) {
@@ -103,6 +103,9 @@ int score_pair(const Config& config, const std::string& spec) {
       "density %.3f\n",
       matchable.bad1, matchable.bad2, matchable.bad2_all, matchable.mean_abs_error_px,
       matchable.density);
+  rows.push_back({std::filesystem::path(parts[0]).parent_path().filename().string() + "/" +
+                      std::filesystem::path(parts[0]).filename().string(),
+                  left.cols, left.rows, all.bad1, all.bad2, all.mean_abs_error_px, all.density});
   return 0;
 }
 
@@ -242,13 +245,18 @@ std::vector<std::pair<std::string, std::vector<std::string>>> scene_groups(
 
 int run_eval(const Config& config, const EvalRequest& request) {
   apply_process_settings(config);
+  std::vector<StereoRow> stereo_rows;  // real pairs first, then scenes with ground truth
   for (const std::string& pair : request.pairs) {
-    if (const int status = score_pair(config, pair); status != 0) {
+    if (const int status = score_pair(config, pair, stereo_rows); status != 0) {
       return status;
     }
   }
   const auto groups = scene_groups(request.sequences, request.groups);
   if (groups.empty()) {
+    if (!request.report_dir.empty()) {
+      std::fprintf(stderr, "stepguard eval: --report needs labelled recordings or --group\n");
+      return 2;
+    }
     return 0;
   }
   // Each recording is run once, however many groups hold it.
@@ -323,6 +331,16 @@ int run_eval(const Config& config, const EvalRequest& request) {
     report.scenes.push_back({scenes.at(dir).name, scenes.at(dir).matrix, 1});
   }
   report.resolutions = study.rows;
+  for (const std::string& dir : order) {
+    const StereoTotals& t = scenes.at(dir).stereo;
+    if (t.frames > 0) {
+      stereo_rows.push_back({scenes.at(dir).name + " (" + std::to_string(t.frames) + " frames)",
+                             config.rectifier.width_px, config.rectifier.height_px,
+                             t.per_estimate(t.bad1), t.per_estimate(t.bad2),
+                             t.per_estimate(t.error), t.density()});
+    }
+  }
+  report.stereo = std::move(stereo_rows);
   if (!study.curve_sets.empty()) {
     report.curve_sets = std::move(study.curve_sets);
   } else {

@@ -242,6 +242,26 @@ void resolution_section(std::ostringstream& html, const EvalReport& r) {
   html << "</tbody></table>";
 }
 
+void stereo_section(std::ostringstream& html, const EvalReport& r) {
+  html << "<h2 id=\"stereo\">Stereo matching against ground truth</h2>";
+  if (r.stereo.empty()) {
+    html << "<p>No ground truth: add <code>--pair LEFT,RIGHT,GT,SCALE</code> (the Middlebury "
+            "sets) or recordings with <code>ground_truth/disparity/</code>.</p>";
+    return;
+  }
+  html << "<p>Over pixels with ground truth; bad 1 and 2 px and the mean error are over those "
+          "with an estimate, density is the share that has one (Scharstein and Szeliski, "
+          "IJCV 2002).</p><table><thead><tr><th>pair or scene</th><th>size</th><th>bad1</th>"
+          "<th>bad2</th><th>MAE (px)</th><th>density</th></tr></thead><tbody>";
+  for (const StereoRow& row : r.stereo) {
+    html << "<tr><td>" << escape_xml(row.name) << "</td><td>" << row.width_px << "x"
+         << row.height_px << "</td><td>" << fixed(row.bad1) << "</td><td>" << fixed(row.bad2)
+         << "</td><td>" << fixed(row.mean_abs_error_px, 2) << "</td><td>" << fixed(row.density)
+         << "</td></tr>";
+  }
+  html << "</tbody></table>";
+}
+
 void worst_section(std::ostringstream& html, const EvalReport& r) {
   html << "<h2 id=\"worst\">Worst frames</h2>";
   if (r.worst.empty()) {
@@ -333,7 +353,8 @@ std::string write_report(const std::string& dir, const EvalReport& r) {
           "5.1; an unknown decision counts as not danger.</p>";
   html << "<p><a href=\"#measures\">Measures</a> &middot; <a href=\"#curves\">Curves</a> &middot; "
           "<a href=\"#confusion\">Confusion matrices</a> &middot; <a href=\"#resolution\">"
-          "Resolution study</a> &middot; <a href=\"#worst\">Worst frames</a></p>";
+          "Resolution study</a> &middot; <a href=\"#stereo\">Stereo matching</a> &middot; "
+          "<a href=\"#worst\">Worst frames</a></p>";
 
   html << "<h2 id=\"measures\">Measures</h2>";
   measures_table(html, r.groups);
@@ -355,6 +376,7 @@ std::string write_report(const std::string& dir, const EvalReport& r) {
   }
   html << "</div>";
   resolution_section(html, r);
+  stereo_section(html, r);
   worst_section(html, r);
   html << "<p id=\"page-check\" data-ok=\"false\">Page check: not run (scripts are off).</p>"
        << kPageCheck << "</body></html>\n";

@@ -50,5 +50,5 @@ set_tests_properties(cli PROPERTIES TIMEOUT 300 LABELS integration)
 # The evaluation report, opened in headless Chromium.
 add_test(NAME report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.sh
                              $<TARGET_FILE:stepguard> $<TARGET_FILE:stepguard-scenegen>
-                             ${CMAKE_CURRENT_BINARY_DIR}/report)
+                             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report)
 set_tests_properties(report PROPERTIES TIMEOUT 600 LABELS integration)

@@ -2,9 +2,9 @@
 # The evaluation report as a person sees it: `stepguard eval --report` on generated walks,
 # the page opened in headless Chromium (Debian's chromium), which runs the page's own check
 # that every plot, curve and image rendered, and a screenshot kept for a person to look at.
-#   report_test.sh STEPGUARD SCENEGEN WORK_DIR
+#   report_test.sh STEPGUARD SCENEGEN SOURCE_DIR WORK_DIR
 set -uo pipefail
-stepguard=$1 scenegen=$2 work=$3
+stepguard=$1 scenegen=$2 source_dir=$3 work=$4
 mkdir -p "$work"
 passed=0 failed=0
 check() {  # check NAME COMMAND...: the command must succeed
@@ -41,7 +41,9 @@ check "chromium is installed (scripts/deps)" command -v chromium
 # page has worst frames to show.
 report=$work/report
 rm -rf "$report"
+tsukuba=$source_dir/../shared/data/middlebury/tsukuba
 "$stepguard" eval --group "curbs=${walks[0]}" --group "stairs=${walks[1]}" \
+  --pair "$tsukuba/scene1.row3.col3.ppm,$tsukuba/scene1.row3.col4.ppm,$tsukuba/truedisp.row3.col3.pgm,16" \
   --resolution 160x120 --resolution 102x76 --set dropoff.t_gl_margin_m=0.15 \
   --report "$report" > "$work/eval.txt" 2> "$work/eval.err"
 check "eval --report exits 0" test $? -eq 0
@@ -55,6 +57,8 @@ check "the page is self-contained (no external reference)" \
 check "the page has the ROC areas" grep -q "160x120 (AUC [01]\.[0-9]*)" "$page"
 check "the page has average precision" grep -q "102x76 (AP [01]\.[0-9]*)" "$page"
 check "the page has the resolution study" grep -q "Measures against resolution" "$page"
+check "the page scores the matcher on the real Middlebury pair" \
+  grep -qE "<td>tsukuba/scene1.row3.col3.ppm</td><td>384x288</td><td>0\.0[0-9]*</td>" "$page"
 check "the missed curb is among the worst frames" \
   grep -q "curb-12cm-320x240-100</b> frame [0-9]*<br>label danger, decided <b>warning" "$page"
 
