@@ -4,6 +4,7 @@
 #include <string>
 
 #include "alerts/arbiter_params.h"
+#include "alerts/audio_params.h"
 #include "drivers/recording_params.h"
 #include "pipeline/dropoff_params.h"
 #include "pipeline/matcher_params.h"
@@ -43,6 +44,7 @@ struct Config {
   MatcherParams matcher;
   DropOffParams dropoff;
   ArbiterParams arbiter;
+  AudioParams audio;
   RuntimeParams runtime;
   LogParams log;
 };

@@ -115,6 +115,8 @@ std::string expectation(const ParameterSpec& spec) {
       return describe_range(spec);
     case ParamType::kPath:
       return "a path";
+    case ParamType::kText:
+      return "text";
   }
   return {};
 }
@@ -249,8 +251,9 @@ void FileReader::read_value(const ParameterSpec& spec, const YAML::Mark& key_mar
   if (value.IsNull()) {
     // The mark of an empty value is the next token's, so point at the key instead.
     mark = key_mark;
-    error = spec.type == ParamType::kPath ? "has no value; write \"\" for an empty path"
-                                          : "has no value";
+    error = spec.type == ParamType::kPath   ? "has no value; write \"\" for an empty path"
+            : spec.type == ParamType::kText ? "has no value; write \"\" for no text"
+                                            : "has no value";
   } else if (!value.IsScalar()) {
     error = "expects " + expectation(spec) + ", got " + node_kind(value);
   } else {

@@ -74,6 +74,8 @@ std::string_view to_string(ParamType type) {
       return "enum";
     case ParamType::kPath:
       return "path";
+    case ParamType::kText:
+      return "text";
   }
   return "?";
 }
@@ -120,6 +122,7 @@ std::optional<ParamValue> parse_value(const ParameterSpec& spec, std::string_vie
       break;
     case ParamType::kEnum:
     case ParamType::kPath:
+    case ParamType::kText:
       value = std::string(text);
       break;
   }
@@ -153,6 +156,7 @@ std::string check_value(const ParameterSpec& spec, const ParamValue& value) {
     }
     case ParamType::kBoolean:
     case ParamType::kPath:
+    case ParamType::kText:
       break;
   }
   return spec.rule ? spec.rule(value) : std::string();
@@ -193,7 +197,8 @@ std::string format_value(const ParameterSpec& spec, const ParamValue& value) {
       return std::get<bool>(value) ? "true" : "false";
     case ParamType::kEnum:
       return std::get<std::string>(value);
-    case ParamType::kPath: {
+    case ParamType::kPath:
+    case ParamType::kText: {
       std::string text = "\"";
       // Double quotes because a path may hold anything; escapes as YAML reads them.
       static constexpr char kHex[] = "0123456789abcdef";
@@ -229,6 +234,8 @@ std::string describe_range(const ParameterSpec& spec) {
       return "one of: " + choices_text(spec);
     case ParamType::kPath:
       return "path";
+    case ParamType::kText:
+      return "text";
   }
   return {};
 }

@@ -124,6 +124,21 @@ constexpr ParameterSpec path(std::string_view key, std::string_view description)
           &set_plain<Section, Field>};
 }
 
+template <auto Section, auto Field>
+constexpr ParameterSpec text(std::string_view key, std::string_view description) {
+  static_assert(std::is_same_v<FieldType<Field>, std::string>, "a text binds a std::string");
+  return {key,
+          ParamType::kText,
+          "",
+          0.0,
+          0.0,
+          {},
+          description,
+          nullptr,
+          &get_plain<Section, Field>,
+          &set_plain<Section, Field>};
+}
+
 template <auto Section, auto Field, const auto& Names>
 constexpr ParameterSpec enumeration(std::string_view key, std::string_view description) {
   static_assert(std::is_enum_v<FieldType<Field>>, "an enum parameter binds an enum");
@@ -160,6 +175,8 @@ constexpr std::array kSections{
     SectionSpec{"matcher", "SAD block matching; the disparity range follows from the depths."},
     SectionSpec{"dropoff", "The drop-off classifier: floor bands in metres and thresholds."},
     SectionSpec{"arbiter", "How per-frame states become cues: k of the last n frames, then held."},
+    SectionSpec{"audio",
+                "Cues as sound: beeps by distance and side, phrases for dangers and faults."},
     SectionSpec{"runtime", "How the stage threads are joined."},
     SectionSpec{"log", "Logging."},
 };
@@ -252,6 +269,38 @@ constexpr std::array kParameters{
         "arbiter.fault_after_s", "s", 0.1, 30.0,
         "Unknown depth for this long becomes a \"cannot see\" fault"),
 
+    boolean<&Config::audio, &AudioParams::enabled>(
+        "audio.enabled", "Play cues through ALSA (stepguard replay only with --audio)"),
+    text<&Config::audio, &AudioParams::device>("audio.device", "ALSA PCM to play into"),
+    integer<&Config::audio, &AudioParams::sample_rate_hz>("audio.sample_rate_hz", "Hz", 8000, 48000,
+                                                          "Playback sample rate"),
+    integer<&Config::audio, &AudioParams::period_ms>(
+        "audio.period_ms", "ms", 2, 100, "ALSA period; a danger cuts in within about two"),
+    real<&Config::audio, &AudioParams::volume>("audio.volume", "share", 0.0, 1.0,
+                                               "Peak amplitude as a share of full scale"),
+    real<&Config::audio, &AudioParams::safety_distance_m>(
+        "audio.safety_distance_m", "m", 0.5, 10.0, "Beep pitch follows distance inside this"),
+    real<&Config::audio, &AudioParams::near_tone_hz>("audio.near_tone_hz", "Hz", 100.0, 5000.0,
+                                                     "Beep pitch at the user's feet"),
+    real<&Config::audio, &AudioParams::far_tone_hz>("audio.far_tone_hz", "Hz", 100.0, 5000.0,
+                                                    "Beep pitch at the safety distance and beyond"),
+    real<&Config::audio, &AudioParams::beep_s>("audio.beep_s", "s", 0.02, 0.25,
+                                               "Length of one beep"),
+    real<&Config::audio, &AudioParams::danger_repeat_s>("audio.danger_repeat_s", "s", 0.1, 5.0,
+                                                        "Beep period while a danger lasts"),
+    real<&Config::audio, &AudioParams::warning_repeat_s>("audio.warning_repeat_s", "s", 0.2, 10.0,
+                                                         "Beep period while a warning lasts"),
+    real<&Config::audio, &AudioParams::fault_repeat_s>(
+        "audio.fault_repeat_s", "s", 1.0, 60.0, "A fault is told again this often until it clears"),
+    boolean<&Config::audio, &AudioParams::speak>("audio.speak",
+                                                 "Say phrases for dangers and faults"),
+    text<&Config::audio, &AudioParams::language>("audio.language",
+                                                 "espeak-ng voice, e.g. en, de, fr"),
+    text<&Config::audio, &AudioParams::danger_phrase>("audio.danger_phrase",
+                                                      "Said when a danger is raised"),
+    text<&Config::audio, &AudioParams::fault_phrase>("audio.fault_phrase",
+                                                     "Said when the device cannot see"),
+
     integer<&Config::runtime, &RuntimeParams::queue_capacity>(
         "runtime.queue_capacity", "frames", 1, 16, "Frames waiting between two stages"),
     integer<&Config::runtime, &RuntimeParams::opencv_threads>(
@@ -266,6 +315,8 @@ constexpr std::array kCrossRules{
     CrossRule{"matcher.max_depth_m", Relation::kGreater, "matcher.min_depth_m"},
     CrossRule{"dropoff.warning_distance_m", Relation::kGreater, "dropoff.danger_distance_m"},
     CrossRule{"arbiter.confirm_n", Relation::kGreaterOrEqual, "arbiter.confirm_k"},
+    CrossRule{"audio.danger_repeat_s", Relation::kGreater, "audio.beep_s"},
+    CrossRule{"audio.warning_repeat_s", Relation::kGreater, "audio.beep_s"},
 };
 
 }  // namespace

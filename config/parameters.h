@@ -12,7 +12,7 @@
 namespace stepguard {
 
 // The kind of value a parameter holds, which decides how its YAML text is read.
-enum class ParamType : std::uint8_t { kReal, kInteger, kBoolean, kEnum, kPath };
+enum class ParamType : std::uint8_t { kReal, kInteger, kBoolean, kEnum, kPath, kText };
 
 // The YAML and documentation word for a type ("real", "integer", ...).
 std::string_view to_string(ParamType type);

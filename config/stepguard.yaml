@@ -90,6 +90,41 @@ arbiter:
   # Unknown depth for this long becomes a "cannot see" fault [s, 0.1 .. 30]
   fault_after_s: 1.0
 
+# Cues as sound: beeps by distance and side, phrases for dangers and faults.
+audio:
+  # Play cues through ALSA (stepguard replay only with --audio) [true or false]
+  enabled: true
+  # ALSA PCM to play into [text]
+  device: "default"
+  # Playback sample rate [Hz, 8000 .. 48000]
+  sample_rate_hz: 22050
+  # ALSA period; a danger cuts in within about two [ms, 2 .. 100]
+  period_ms: 10
+  # Peak amplitude as a share of full scale [share, 0 .. 1]
+  volume: 0.6
+  # Beep pitch follows distance inside this [m, 0.5 .. 10]
+  safety_distance_m: 2.0
+  # Beep pitch at the user's feet [Hz, 100 .. 5000]
+  near_tone_hz: 1400.0
+  # Beep pitch at the safety distance and beyond [Hz, 100 .. 5000]
+  far_tone_hz: 600.0
+  # Length of one beep [s, 0.02 .. 0.25]
+  beep_s: 0.08
+  # Beep period while a danger lasts [s, 0.1 .. 5]
+  danger_repeat_s: 0.3
+  # Beep period while a warning lasts [s, 0.2 .. 10]
+  warning_repeat_s: 1.2
+  # A fault is told again this often until it clears [s, 1 .. 60]
+  fault_repeat_s: 4.0
+  # Say phrases for dangers and faults [true or false]
+  speak: true
+  # espeak-ng voice, e.g. en, de, fr [text]
+  language: "en"
+  # Said when a danger is raised [text]
+  danger_phrase: "step down ahead"
+  # Said when the device cannot see [text]
+  fault_phrase: "camera fault"
+
 # How the stage threads are joined.
 runtime:
   # Frames waiting between two stages [frames, 1 .. 16]

@@ -26,16 +26,17 @@ const char* cue_phrase(Cue cue) {
 }  // namespace
 
 AlertStage::AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console,
-                       std::FILE* json)
+                       std::FILE* json, AudioCuePlayer* audio)
     : arbiter_(params),
       logger_(logger),
       console_(console),
       json_(json),
+      audio_(audio),
       last_report_mono_ns_(monotonic_ns()) {}
 
 void AlertStage::on_idle(std::int64_t now_mono_ns) {
   if (const auto event = arbiter_.frames_stopped(now_mono_ns - last_report_mono_ns_, now_mono_ns)) {
-    announce(*event);
+    announce(*event, now_mono_ns);
   }
 }
 
@@ -46,8 +47,11 @@ void AlertStage::on_report(const HazardReport& report) {
     first_t_ns_ = report.t_ns;
   }
   const std::optional<CueEvent> event = arbiter_.update(report, now);
+  if (audio_ != nullptr && report.dropoff.distance_m >= 0.0) {
+    audio_->on_hazard(report.dropoff.distance_m, report.dropoff.side);
+  }
   if (event) {
-    announce(*event);
+    announce(*event, now);
   }
   if (json_ != nullptr) {
     const DropOffResult& d = report.dropoff;
@@ -67,7 +71,10 @@ void AlertStage::on_report(const HazardReport& report) {
   }
 }
 
-void AlertStage::announce(const CueEvent& event) {
+void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
+  if (audio_ != nullptr) {
+    audio_->on_cue(event, now_mono_ns);
+  }
   ++cue_changes_;
   const double t_s = first_t_ns_ < 0 ? 0.0 : static_cast<double>(event.t_ns - first_t_ns_) / 1e9;
   const double latency_ms = static_cast<double>(event.latency_ns) / 1e6;

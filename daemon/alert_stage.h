@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "alerts/arbiter.h"
+#include "alerts/audio_cue_player.h"
 #include "daemon/logger.h"
 #include "pipeline/report_sink.h"
 
@@ -11,11 +12,13 @@ namespace stepguard {
 // What the alert thread does with each report: the arbiter decides the cue; each change is
 // logged with journald fields (HAZARD=, CUE=, FRAME=, DISTANCE_M=, LATENCY_MS=) and, for a
 // person watching a replay, printed as a line on the console; optionally every frame is
-// written as one JSON line for scripts and tests. Formatting uses fixed buffers: a frame
-// allocates nothing here.
+// written as one JSON line for scripts and tests; each change is handed to the audio
+// player when there is one, and every frame's hazard distance and side with it, so beeps
+// follow the edge. Formatting uses fixed buffers: a frame allocates nothing here.
 class AlertStage : public ReportSink {
  public:
-  AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console, std::FILE* json);
+  AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console, std::FILE* json,
+             AudioCuePlayer* audio = nullptr);
 
   void on_report(const HazardReport& report) override;
   void on_idle(std::int64_t now_mono_ns) override;
@@ -24,12 +27,13 @@ class AlertStage : public ReportSink {
   std::uint64_t cue_changes() const { return cue_changes_; }
 
  private:
-  void announce(const CueEvent& event);
+  void announce(const CueEvent& event, std::int64_t now_mono_ns);
 
   Arbiter arbiter_;
   Logger& logger_;
   std::FILE* console_;
   std::FILE* json_;
+  AudioCuePlayer* audio_;
   std::int64_t first_t_ns_ = -1;
   std::int64_t last_report_mono_ns_;  // when the last report (or the stage) came
   std::uint64_t cue_changes_ = 0;

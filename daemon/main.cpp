@@ -92,6 +92,10 @@ int main_with_exceptions(int argc, char** argv) {
   replay->add_option("--width", width, "working width, px");
   replay->add_option("--height", height, "working height, px");
   replay->add_flag("-q,--quiet", quiet, "do not print cue changes");
+  bool replay_audio = false;
+  replay->add_flag("--audio", replay_audio,
+                   "play the cues through audio.device as the service does (off by default for "
+                   "a replay)");
 
   // check-config
   std::string check_file;
@@ -277,6 +281,7 @@ int main_with_exceptions(int argc, char** argv) {
   RunOutputs outputs;
   outputs.console = replay->parsed() && !quiet && json != stdout ? stdout : nullptr;
   outputs.json = json;
+  outputs.audio = run->parsed() || replay_audio;
   run_service(config, outputs, logger);
   return 0;
 }

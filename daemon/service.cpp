@@ -2,11 +2,15 @@
 
 #include <csignal>
 #include <ctime>
+#include <memory>
 #include <string>
 
+#include "alerts/audio_cue_player.h"
 #include "daemon/alert_stage.h"
+#include "drivers/alsa_playback.h"
 #include "drivers/calibration_io.h"
 #include "drivers/replay_source.h"
+#include "drivers/speech_synth.h"
 
 namespace stepguard {
 
@@ -39,6 +43,46 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   return params;
 }
 
+namespace {
+
+// The audio path of the service: an ALSA device and the player on it, with its phrases
+// spoken ahead of time. A phrase espeak-ng cannot speak leaves that cue to its beeps.
+struct AudioPath {
+  std::unique_ptr<AlsaPlayback> playback;
+  std::unique_ptr<AudioCuePlayer> player;
+};
+
+AudioPath make_audio(const AudioParams& params, Logger& logger) {
+  CuePhrases phrases;
+  if (params.speak) {
+    for (auto [text, out] : {std::pair{&params.danger_phrase, &phrases.danger},
+                             std::pair{&params.fault_phrase, &phrases.fault}}) {
+      try {
+        *out = synthesise_phrase(*text, params.language, params.sample_rate_hz);
+      } catch (const AudioError& e) {
+        logger.warning(std::string(e.what()) + "; that cue beeps only",
+                       {{"PHRASE", *text}, {"LANGUAGE", params.language}});
+      }
+    }
+  }
+  AudioPath path;
+  path.playback =
+      std::make_unique<AlsaPlayback>(params.device, params.sample_rate_hz, params.period_ms);
+  path.player = std::make_unique<AudioCuePlayer>(
+      params, *path.playback, std::move(phrases),
+      [&logger, device = params.device](std::string_view message, bool working) {
+        if (working) {
+          logger.info("audio device back", {{"DEVICE", device}});
+        } else {
+          // The other cues keep working; the person must not trust a silent device.
+          logger.error(message, {{"DEVICE", device}, {"FAULT", "audio"}});
+        }
+      });
+  return path;
+}
+
+}  // namespace
+
 void apply_process_settings(const Config& config) {
   // OpenCV's parallel_for_ would spread StereoBM over every core of a development machine;
   // the board has one, and timings must mean the same thing on both.
@@ -61,7 +105,12 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
         std::to_string(calibration.image_size.width) + "x" +
         std::to_string(calibration.image_size.height));
   }
-  AlertStage alerts(config.arbiter, logger, outputs.console, outputs.json);
+  AudioPath audio;
+  if (outputs.audio && config.audio.enabled) {
+    audio = make_audio(config.audio, logger);
+    audio.player->start();
+  }
+  AlertStage alerts(config.arbiter, logger, outputs.console, outputs.json, audio.player.get());
   StereoPipeline pipeline(source, alerts, pipeline_params(config, calibration));
   const DisparityRange& range = pipeline.matcher().range();
   const RectifiedGeometry& g = pipeline.geometry();
@@ -92,6 +141,13 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
     }
   }
   pipeline.wait();
+  if (audio.player) {
+    audio.player->stop();
+    const LatencySummary latency = audio.player->latency();
+    logger.info("audio stopped", {{"SOUNDS", std::to_string(audio.player->sounds_started())},
+                                  {"CUE_TO_SOUND_MEDIAN_MS", std::to_string(latency.median_ms)},
+                                  {"CUE_TO_SOUND_P99_MS", std::to_string(latency.p99_ms)}});
+  }
   const PipelineStats stats = pipeline.stats();
   const ReplayStats& replay = source.stats();
   logger.info(

@@ -47,6 +47,14 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(dropoff, edge_row_share),
       STEPGUARD_FIELD(arbiter, confirm_k), STEPGUARD_FIELD(arbiter, confirm_n),
       STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, fault_after_s),
+      STEPGUARD_FIELD(audio, enabled), STEPGUARD_FIELD(audio, device),
+      STEPGUARD_FIELD(audio, sample_rate_hz), STEPGUARD_FIELD(audio, period_ms),
+      STEPGUARD_FIELD(audio, volume), STEPGUARD_FIELD(audio, safety_distance_m),
+      STEPGUARD_FIELD(audio, near_tone_hz), STEPGUARD_FIELD(audio, far_tone_hz),
+      STEPGUARD_FIELD(audio, beep_s), STEPGUARD_FIELD(audio, danger_repeat_s),
+      STEPGUARD_FIELD(audio, warning_repeat_s), STEPGUARD_FIELD(audio, fault_repeat_s),
+      STEPGUARD_FIELD(audio, speak), STEPGUARD_FIELD(audio, language),
+      STEPGUARD_FIELD(audio, danger_phrase), STEPGUARD_FIELD(audio, fault_phrase),
       STEPGUARD_FIELD(runtime, queue_capacity),
       STEPGUARD_FIELD(runtime, opencv_threads),
       STEPGUARD_FIELD(log, level),
@@ -144,6 +152,8 @@ ParamValue other_value(const ParameterSpec& spec) {
       return fallback;
     case ParamType::kPath:
       return std::string("/some/where");
+    case ParamType::kText:
+      return std::string("some words");
   }
   return fallback;
 }
@@ -164,8 +174,8 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
       {"source", field_count<SourceParams>()},   {"recording", field_count<RecordingParams>()},
       {"mount", field_count<Mount>()},           {"rectifier", field_count<RectifierParams>()},
       {"matcher", field_count<MatcherParams>()}, {"dropoff", field_count<DropOffParams>()},
-      {"arbiter", field_count<ArbiterParams>()}, {"runtime", field_count<RuntimeParams>()},
-      {"log", field_count<LogParams>()},
+      {"arbiter", field_count<ArbiterParams>()}, {"audio", field_count<AudioParams>()},
+      {"runtime", field_count<RuntimeParams>()}, {"log", field_count<LogParams>()},
   };
   ASSERT_EQ(counts.size(), sections().size());
   for (std::size_t i = 0; i < counts.size(); ++i) {
@@ -231,9 +241,9 @@ TEST(ConfigDefaults, YamlCommentsEachKeyAndRoundTripsReals) {
   EXPECT_EQ(format_value(tilt, 1e-7), "1e-07");
   for (const ParameterSpec& spec : parameters()) {
     std::string error;
-    const auto value = parse_value(spec, format_value(spec, spec.default_value()),
-                                   spec.type != ParamType::kPath, &error);
-    if (spec.type != ParamType::kPath) {  // paths are written quoted
+    const bool quoted = spec.type == ParamType::kPath || spec.type == ParamType::kText;
+    const auto value = parse_value(spec, format_value(spec, spec.default_value()), !quoted, &error);
+    if (!quoted) {  // paths and texts are written quoted
       EXPECT_EQ(value, spec.default_value()) << spec.key << ": " << error;
     }
   }
@@ -271,6 +281,23 @@ dropoff:
   histogram_bin_m: 0.02
   edge_row_share: 0.3
 arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, fault_after_s: 2.5}
+audio:
+  enabled: false
+  device: "plughw:1,0"
+  sample_rate_hz: 48000
+  period_ms: 5
+  volume: 0.4
+  safety_distance_m: 3
+  near_tone_hz: 2000
+  far_tone_hz: 400
+  beep_s: 0.05
+  danger_repeat_s: 0.25
+  warning_repeat_s: 1.0
+  fault_repeat_s: 6
+  speak: false
+  language: de
+  danger_phrase: "Stufe"
+  fault_phrase: Kamerafehler
 runtime: {queue_capacity: 4, opencv_threads: 2}
 log: {level: debug}
 )",
@@ -289,6 +316,12 @@ log: {level: debug}
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
   expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .fault_after_s = 2.5};
+  expected.audio = {.enabled = false, .device = "plughw:1,0", .sample_rate_hz = 48000,
+                    .period_ms = 5, .volume = 0.4, .safety_distance_m = 3.0,
+                    .near_tone_hz = 2000.0, .far_tone_hz = 400.0, .beep_s = 0.05,
+                    .danger_repeat_s = 0.25, .warning_repeat_s = 1.0, .fault_repeat_s = 6.0,
+                    .speak = false, .language = "de", .danger_phrase = "Stufe",
+                    .fault_phrase = "Kamerafehler"};
   expected.runtime = {.queue_capacity = 4, .opencv_threads = 2};
   expected.log = {.level = LogLevel::kDebug};
   // clang-format on

@@ -1,0 +1,98 @@
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "alerts/audio_params.h"
+#include "alerts/cue.h"
+#include "alerts/pcm_output.h"
+#include "pipeline/latency_recorder.h"
+
+namespace stepguard {
+
+// Spoken phrases, synthesised ahead of time: mono S16 at the player's sample rate.
+struct CuePhrases {
+  std::vector<std::int16_t> danger;
+  std::vector<std::int16_t> fault;
+};
+
+// Plays cues on a thread of its own (navigation-assistance-rgbd.txt, section 6):
+//   danger:  the danger phrase, then a beep every danger_repeat_s while it lasts;
+//   warning: a beep every warning_repeat_s;
+//   fault:   a falling two-tone and the fault phrase, again every fault_repeat_s until it
+//            clears, so a device that cannot see never sounds like a quiet, safe floor;
+//   none:    silence.
+// Beep pitch follows the hazard's distance and the beep sits in the ear of its side. A new
+// cue discards whatever the device still holds of the old one, so a danger cuts off a
+// phrase at once. The stream runs continuously (silence between sounds), paced by the
+// device or, for a device that does not block, by the clock, which keeps the delay to the
+// first sample of a new cue at about two periods. A device that fails is reported through
+// on_device and reopened every second; nothing else stops.
+class AudioCuePlayer {
+ public:
+  // on_device(message, working): the device failed (working = false) or came back.
+  using DeviceReport = std::function<void(std::string_view message, bool working)>;
+
+  AudioCuePlayer(const AudioParams& params, PcmOutput& output, CuePhrases phrases,
+                 DeviceReport on_device);
+  ~AudioCuePlayer();
+
+  AudioCuePlayer(const AudioCuePlayer&) = delete;
+  AudioCuePlayer& operator=(const AudioCuePlayer&) = delete;
+
+  void start();
+  void stop();
+
+  // A cue change, from the alert thread at now_mono_ns; returns at once.
+  void on_cue(const CueEvent& event, std::int64_t now_mono_ns);
+  // The current hazard's distance and side, each frame: later beeps follow them.
+  void on_hazard(double distance_m, Side side);
+
+  // From a cue change to its first sample leaving the device (write time plus what was
+  // queued ahead of it). Read after stop().
+  LatencySummary latency() const { return latency_.summarise(); }
+  std::uint64_t sounds_started() const { return sounds_started_; }
+
+ private:
+  void run();
+  void play_period(std::int64_t now_ns);
+  void start_sound(std::int64_t now_ns, bool first);
+  std::size_t append_tone(std::size_t at, double frequency_hz, double duration_s, double pan);
+  void wait_for_device();
+
+  AudioParams params_;
+  PcmOutput& output_;
+  CuePhrases phrases_;
+  DeviceReport on_device_;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<CueEvent> pending_;  // guarded by mutex_
+  std::int64_t pending_mono_ns_ = 0;
+  bool running_ = false;  // guarded by mutex_
+  std::atomic<double> distance_m_{-1.0};
+  std::atomic<Side> side_{Side::kNone};
+
+  // Player thread only.
+  Cue cue_ = Cue::kNone;
+  std::vector<std::int16_t> clip_;  // the sound being played, allocated once
+  std::size_t clip_frames_ = 0;
+  std::size_t clip_at_ = 0;           // next frame of clip_ to write
+  std::vector<std::int16_t> period_;  // one period of output
+  std::size_t period_frames_ = 0;
+  std::int64_t next_sound_ns_ = 0;  // when the current cue sounds again
+  std::int64_t cue_mono_ns_ = -1;   // when the cue whose first sample is due changed
+  std::int64_t stream_ns_ = 0;      // clock time the next period is due to be heard
+  LatencyRecorder latency_{1024};
+  std::uint64_t sounds_started_ = 0;
+  std::thread thread_;
+};
+
+}  // namespace stepguard

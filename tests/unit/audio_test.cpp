@@ -1,0 +1,339 @@
+// Cue sounds through real ALSA: each test writes an ALSA configuration holding a "file"
+// PCM (into a raw file, over the "null" PCM) and points ALSA_CONFIG_PATH at it, plays,
+// and reads the samples back.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include "alerts/audio_cue_player.h"
+#include "alerts/tone.h"
+#include "drivers/alsa_playback.h"
+#include "drivers/speech_synth.h"
+#include "pipeline/clock.h"
+
+namespace stepguard {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kRate = 22050;
+
+// Zero crossings of one channel over [from, to) frames, as a frequency.
+double frequency_hz(const std::vector<std::int16_t>& stereo, std::size_t from, std::size_t to,
+                    int channel) {
+  int crossings = 0;
+  for (std::size_t i = from + 1; i < to; ++i) {
+    const int a = stereo[2 * (i - 1) + static_cast<std::size_t>(channel)];
+    const int b = stereo[2 * i + static_cast<std::size_t>(channel)];
+    crossings += (a < 0) != (b < 0);
+  }
+  return crossings / 2.0 / (static_cast<double>(to - from) / kRate);
+}
+
+double rms(const std::vector<std::int16_t>& stereo, std::size_t from, std::size_t to, int channel) {
+  double sum = 0.0;
+  for (std::size_t i = from; i < to; ++i) {
+    const double v = stereo[2 * i + static_cast<std::size_t>(channel)];
+    sum += v * v;
+  }
+  return std::sqrt(sum / static_cast<double>(to - from));
+}
+
+// Runs of sound (frames with a sample above `floor`) separated by at least `gap` silent
+// frames, as [first, end) frame ranges.
+std::vector<std::pair<std::size_t, std::size_t>> sounds(const std::vector<std::int16_t>& stereo,
+                                                        int floor = 200, std::size_t gap = 600) {
+  std::vector<std::pair<std::size_t, std::size_t>> runs;
+  const std::size_t frames = stereo.size() / 2;
+  for (std::size_t i = 0; i < frames; ++i) {
+    if (std::abs(stereo[2 * i]) > floor || std::abs(stereo[2 * i + 1]) > floor) {
+      if (!runs.empty() && i - runs.back().second < gap) {
+        runs.back().second = i + 1;
+      } else {
+        runs.emplace_back(i, i + 1);
+      }
+    }
+  }
+  return runs;
+}
+
+class AlsaFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("stepguard-alsa-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    raw_ = dir_ / "played.raw";
+    std::ofstream conf(dir_ / "asound.conf");
+    conf << "pcm.stepguard_test {\n  type file\n  slave.pcm { type null }\n  file \""
+         << raw_.string() << "\"\n  format \"raw\"\n}\n";
+    conf.close();
+    setenv("ALSA_CONFIG_PATH", (dir_ / "asound.conf").c_str(), 1);
+  }
+  void TearDown() override { unsetenv("ALSA_CONFIG_PATH"); }
+
+  std::vector<std::int16_t> played() const {
+    std::ifstream in(raw_, std::ios::binary);
+    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::int16_t> samples(bytes.size() / 2);
+    std::memcpy(samples.data(), bytes.data(), samples.size() * 2);
+    return samples;
+  }
+
+  fs::path dir_;
+  fs::path raw_;
+};
+
+TEST(Tone, HasItsPitchNoClickAndItsPan) {
+  Tone tone;
+  tone.frequency_hz = 1000.0;
+  tone.duration_s = 0.1;
+  tone.amplitude = 0.5;
+  tone.pan = -1.0;
+  std::vector<std::int16_t> out(2 * tone_frames(tone, kRate));
+  ASSERT_EQ(render_tone(tone, kRate, out), 2205u);
+  EXPECT_NEAR(frequency_hz(out, 0, 2205, 0), 1000.0, 15.0);
+  int peak = 0;
+  for (std::size_t i = 0; i < out.size(); i += 2) {
+    peak = std::max(peak, std::abs(static_cast<int>(out[i])));
+    EXPECT_EQ(out[i + 1], 0) << "left only";
+  }
+  EXPECT_LE(peak, 16384);
+  EXPECT_GT(peak, 16000);
+  // The raised-cosine ramps start and end at silence.
+  EXPECT_LT(std::abs(out[0]) + std::abs(out[2]) + std::abs(out[2 * 2204]), 200);
+  const PanGains centre = pan_gains(0.0);
+  EXPECT_NEAR(centre.left, centre.right, 1e-12);
+  EXPECT_NEAR(centre.left * centre.left + centre.right * centre.right, 1.0, 1e-12);
+}
+
+TEST(Tone, PitchRisesAsTheHazardNears) {
+  const AudioParams p;
+  EXPECT_DOUBLE_EQ(beep_pitch_hz(p, -1.0), p.far_tone_hz);
+  EXPECT_DOUBLE_EQ(beep_pitch_hz(p, 5.0), p.far_tone_hz);
+  EXPECT_DOUBLE_EQ(beep_pitch_hz(p, 0.0), p.near_tone_hz);
+  EXPECT_LT(beep_pitch_hz(p, 1.5), beep_pitch_hz(p, 0.5));
+}
+
+TEST_F(AlsaFile, PlaybackWritesEverySampleThroughAlsa) {
+  Tone tone;
+  tone.duration_s = 0.5;
+  std::vector<std::int16_t> out(2 * tone_frames(tone, kRate));
+  render_tone(tone, kRate, out);
+  {
+    AlsaPlayback playback("stepguard_test", kRate, 10);
+    playback.reopen();
+    playback.write(out);
+  }  // closing drains into the file
+  EXPECT_EQ(played(), out);
+}
+
+TEST_F(AlsaFile, AMissingDeviceIsAnErrorNamingIt) {
+  AlsaPlayback playback("stepguard_no_such_pcm", kRate, 10);
+  try {
+    playback.reopen();
+    FAIL() << "opened a device that does not exist";
+  } catch (const AudioError& e) {
+    EXPECT_NE(std::string(e.what()).find("audio device stepguard_no_such_pcm: cannot open"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(playback.write(std::vector<std::int16_t>(2)), AudioError);
+}
+
+CueEvent cue(Cue c, double distance_m = -1.0, Side side = Side::kNone) {
+  CueEvent e;
+  e.cue = c;
+  e.distance_m = distance_m;
+  e.side = side;
+  return e;
+}
+
+TEST_F(AlsaFile, DangerBeepsRepeatAtTheirPitchInTheEarOfTheirSide) {
+  AudioParams params;
+  params.speak = false;
+  params.danger_repeat_s = 0.25;
+  std::vector<std::string> device_reports;
+  LatencySummary latency;
+  {
+    AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+    AudioCuePlayer player(params, playback, {},
+                          [&](std::string_view m, bool) { device_reports.emplace_back(m); });
+    player.start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    player.on_cue(cue(Cue::kDanger, 0.5, Side::kLeft), monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    player.stop();
+    latency = player.latency();
+  }
+  EXPECT_TRUE(device_reports.empty());
+
+  const std::vector<std::int16_t> samples = played();
+  const auto runs = sounds(samples);
+  ASSERT_GE(runs.size(), 4u) << "beeps every 0.25 s for 1.2 s";
+  for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+    const double spacing_s = static_cast<double>(runs[k + 1].first - runs[k].first) / kRate;
+    EXPECT_NEAR(spacing_s, 0.25, 0.011) << "beep " << k;  // one 10 ms period
+    const double length_s = static_cast<double>(runs[k].second - runs[k].first) / kRate;
+    EXPECT_NEAR(length_s, params.beep_s, 0.01);
+    EXPECT_NEAR(frequency_hz(samples, runs[k].first, runs[k].second, 0), beep_pitch_hz(params, 0.5),
+                0.03 * beep_pitch_hz(params, 0.5));
+    // Panned left (pan -0.8): the left ear hears it about 6.3 times louder.
+    const double left = rms(samples, runs[k].first, runs[k].second, 0);
+    const double right = rms(samples, runs[k].first, runs[k].second, 1);
+    const PanGains g = pan_gains(-0.8);
+    EXPECT_NEAR(left / right, g.left / g.right, 0.05 * g.left / g.right);
+  }
+  int peak = 0;
+  for (const std::int16_t s : samples) {
+    peak = std::max(peak, std::abs(static_cast<int>(s)));
+  }
+  EXPECT_LE(peak, static_cast<int>(params.volume * 32767.0) + 1) << "no clipping, at the volume";
+  EXPECT_GT(peak, static_cast<int>(0.6 * params.volume * 32767.0));
+  EXPECT_EQ(latency.count, 1u);
+}
+
+TEST_F(AlsaFile, AFaultCutsOffAPhraseAndIsToldAgainUntilItClears) {
+  AudioParams params;
+  params.fault_repeat_s = 1.0;
+  // A long phrase: the fault must cut in well before it would have ended.
+  CuePhrases phrases;
+  Tone long_tone;
+  long_tone.frequency_hz = 300.0;
+  long_tone.duration_s = 2.0;
+  phrases.danger.resize(tone_frames(long_tone, kRate));
+  std::vector<std::int16_t> stereo(2 * phrases.danger.size());
+  render_tone(long_tone, kRate, stereo);
+  for (std::size_t i = 0; i < phrases.danger.size(); ++i) {
+    phrases.danger[i] = stereo[2 * i];
+  }
+  {
+    AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    player.start();
+    player.on_cue(cue(Cue::kDanger, 0.8), monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    player.on_cue(cue(Cue::kFault), monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(2600));
+    player.on_cue(cue(Cue::kNone), monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    player.stop();
+  }
+
+  const std::vector<std::int16_t> samples = played();
+  const auto runs = sounds(samples);
+  ASSERT_GE(runs.size(), 3u);
+  // The phrase (300 Hz) was cut: the first sound lasts far less than its 2 s and runs into
+  // the fault's falling two-tone at 880 then 440 Hz.
+  const std::size_t first = runs[0].first;
+  EXPECT_NEAR(frequency_hz(samples, first, first + 2000, 0), 300.0, 10.0);
+  std::size_t fault_start = first;
+  while (fault_start < runs[0].second &&
+         frequency_hz(samples, fault_start, fault_start + 400, 0) < 600.0) {
+    fault_start += 100;
+  }
+  EXPECT_LT(static_cast<double>(fault_start - first) / kRate, 0.6);
+  // Told at 0.3 s, again at 1.3 s and 2.3 s, then silence once it cleared at 2.9 s.
+  int fault_sounds = 0;
+  for (const auto& [from, to] : runs) {
+    const std::size_t start = from == first ? fault_start : from;
+    if (to - start > 2000 &&
+        std::abs(frequency_hz(samples, start + 300, start + 2800, 0) - 880.0) < 30.0) {
+      ++fault_sounds;
+    }
+  }
+  EXPECT_EQ(fault_sounds, 3);
+  const double last_sound_end_s = static_cast<double>(runs.back().second) / kRate;
+  const double stream_s = static_cast<double>(samples.size() / 2) / kRate;
+  EXPECT_GT(stream_s - last_sound_end_s, 0.9) << "silent after the fault cleared";
+}
+
+TEST(Speech, EspeakSpeaksAPhraseAheadOfTime) {
+  const auto phrase = synthesise_phrase("step down ahead", "en", kRate);
+  const double seconds = static_cast<double>(phrase.size()) / kRate;
+  EXPECT_GT(seconds, 0.5);
+  EXPECT_LT(seconds, 2.5);
+  int peak = 0;
+  for (const std::int16_t s : phrase) {
+    peak = std::max(peak, std::abs(static_cast<int>(s)));
+  }
+  EXPECT_GT(peak, 3000) << "not silent";
+  // Leading silence is trimmed: the phrase starts with sound.
+  int early = 0;
+  for (std::size_t i = 0; i < 200; ++i) {
+    early = std::max(early, std::abs(static_cast<int>(phrase[i])));
+  }
+  EXPECT_GT(early, peak / 50);
+  const auto resampled = synthesise_phrase("step down ahead", "en", 2 * kRate);
+  EXPECT_NEAR(static_cast<double>(resampled.size()), 2.0 * static_cast<double>(phrase.size()),
+              0.01 * static_cast<double>(phrase.size()));
+  EXPECT_THROW(synthesise_phrase("step", "xx-nonexistent", kRate), AudioError);
+  EXPECT_TRUE(synthesise_phrase("", "en", kRate).empty());
+}
+
+// The boundary no real ALSA device reaches here: a device that fails mid-stream and comes
+// back. The player must report it, keep going, and play again once it returns.
+class FailingOutput : public PcmOutput {
+ public:
+  void write(std::span<const std::int16_t> stereo) override {
+    if (gone) {
+      throw AudioError("audio device test: playback failed: No such device");
+    }
+    for (const std::int16_t s : stereo) {
+      loud_samples += std::abs(static_cast<int>(s)) > 200;
+    }
+  }
+  void discard() override {}
+  std::int64_t queued_frames() override { return 0; }
+  void reopen() override {
+    ++reopens;
+    if (gone) {
+      throw AudioError("audio device test: cannot open: No such device");
+    }
+  }
+  std::atomic<bool> gone{false};
+  std::atomic<int> reopens{0};
+  std::atomic<long> loud_samples{0};
+};
+
+TEST(AudioCuePlayer, AFailedDeviceIsReportedAndPlaysAgainWhenItReturns) {
+  AudioParams params;
+  params.speak = false;
+  FailingOutput output;
+  std::mutex m;
+  std::vector<std::pair<std::string, bool>> reports;
+  AudioCuePlayer player(params, output, {}, [&](std::string_view message, bool working) {
+    std::lock_guard lock(m);
+    reports.emplace_back(message, working);
+  });
+  player.start();
+  player.on_cue(cue(Cue::kWarning, 1.2), monotonic_ns());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  output.gone = true;
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const long before_return = output.loud_samples;
+  output.gone = false;
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  player.stop();
+  std::lock_guard lock(m);
+  ASSERT_GE(reports.size(), 2u);
+  EXPECT_FALSE(reports[0].second);
+  EXPECT_NE(reports[0].first.find("playback failed"), std::string::npos);
+  EXPECT_TRUE(reports.back().second);
+  EXPECT_GE(output.reopens.load(), 2);
+  EXPECT_GT(output.loud_samples.load(), before_return) << "the warning beeps again";
+}
+
+}  // namespace
+}  // namespace stepguard
