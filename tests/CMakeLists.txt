@@ -14,6 +14,7 @@ gtest_discover_tests(stepguard_unit_tests DISCOVERY_TIMEOUT 60)
 # Integration tests: generated walks replayed through the whole pipeline. The walks are
 # rendered once into build/generated and kept, shared by the release and sanitizer builds.
 add_executable(stepguard_integration_tests
+  integration/audio_walk_test.cpp
   integration/walk_fixture.cpp
   integration/walk_test.cpp
 )

@@ -88,6 +88,23 @@ check "the resolution study has a row per resolution" \
   test "$(grep -cE '^ *(160x120|51x38) ' "$work/resolution.txt")" -eq 2
 check "train cross-validates inside a group" grep -q "group curbs: leave-one-scene-out" "$work/train-groups.txt"
 
+# Audio through real ALSA into a file PCM (ALSA_CONFIG_PATH points at this test's config).
+rm -f "$work/cli.raw"
+printf 'pcm.cli_capture {\n type file\n slave.pcm { type null }\n file "%s"\n format "raw"\n}\n' \
+  "$work/cli.raw" > "$work/asound.conf"
+ALSA_CONFIG_PATH="$work/asound.conf" "$stepguard" replay --audio --set audio.device=cli_capture \
+  -q "$walk" 2> "$work/audio.err"
+check "replay --audio exits 0" test $? -eq 0
+# 100 frames at 20 fps: about 5 s of 22050 Hz stereo S16 (88200 bytes/s).
+check "replay --audio streams the walk's length into the device" \
+  test "$(stat -c %s "$work/cli.raw" 2>/dev/null || echo 0)" -gt 350000
+check "the audio path logs its cue-to-sound latency" grep -q "audio stopped (SOUNDS=[1-9]" "$work/audio.err"
+ALSA_CONFIG_PATH="$work/asound.conf" "$stepguard" replay --fast --audio \
+  --set audio.device=no_such_pcm -q "$walk" 2> "$work/no-audio.err"
+check "a missing audio device does not stop the service" test $? -eq 0
+check "a missing audio device is an error naming it" \
+  grep -q "error: audio device no_such_pcm: cannot open" "$work/no-audio.err"
+
 broken=$work/broken
 rm -rf "$broken" && cp -r "$walk" "$broken"
 victim=$(sed -n 12p "$broken/mav0/cam1/data.csv" | cut -d, -f2)

@@ -1,0 +1,127 @@
+// A walk replayed paced through the service with audio on, played through real ALSA into
+// a file PCM: the sounds must follow the labels (nothing on the safe floor, a beep within a
+// second of the warning, the spoken danger within a second of the danger, silence once
+// the floor is safe again).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+#include "alerts/tone.h"
+#include "daemon/logger.h"
+#include "daemon/service.h"
+#include "walk_fixture.h"
+
+namespace stepguard::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SoundRun {
+  std::size_t first = 0, end = 0;  // frames
+};
+
+std::vector<SoundRun> sound_runs(const std::vector<std::int16_t>& stereo, int rate) {
+  std::vector<SoundRun> runs;
+  // Gaps inside a phrase are shorter than the 0.22 s between danger beeps.
+  const auto gap = static_cast<std::size_t>(0.12 * rate);
+  for (std::size_t i = 0; i < stereo.size() / 2; ++i) {
+    if (std::abs(stereo[2 * i]) > 200 || std::abs(stereo[2 * i + 1]) > 200) {
+      if (!runs.empty() && i - runs.back().end < gap) {
+        runs.back().end = i + 1;
+      } else {
+        runs.push_back({i, i + 1});
+      }
+    }
+  }
+  return runs;
+}
+
+double zero_crossing_hz(const std::vector<std::int16_t>& stereo, const SoundRun& r, int rate) {
+  int crossings = 0;
+  for (std::size_t i = r.first + 1; i < r.end; ++i) {
+    crossings += (stereo[2 * (i - 1)] < 0) != (stereo[2 * i] < 0);
+  }
+  return crossings / 2.0 / (static_cast<double>(r.end - r.first) / rate);
+}
+
+TEST(AudioWalk, SoundsFollowTheLabelsOfACurbWalk) {
+  const fs::path walk = generated_walk("curb-12cm", 640, 480);
+  const fs::path dir = fs::path(::testing::TempDir()) / "stepguard-audio-walk";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path raw = dir / "played.raw";
+  {
+    std::ofstream conf(dir / "asound.conf");
+    conf << "pcm.walk_capture {\n  type file\n  slave.pcm { type null }\n  file \"" << raw.string()
+         << "\"\n  format \"raw\"\n}\n";
+  }
+  setenv("ALSA_CONFIG_PATH", (dir / "asound.conf").c_str(), 1);
+
+  Config config;
+  config.source.path = walk.string();
+  config.source.realtime = true;
+  config.audio.device = "walk_capture";
+  RunOutputs outputs;
+  outputs.audio = true;
+  Logger logger(LogLevel::kWarning);
+  block_stop_signals();
+  run_service(config, outputs, logger);
+  unsetenv("ALSA_CONFIG_PATH");
+
+  std::ifstream in(raw, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::int16_t> stereo(bytes.size() / 2);
+  std::memcpy(stereo.data(), bytes.data(), stereo.size() * 2);
+  const int rate = config.audio.sample_rate_hz;
+  const auto runs = sound_runs(stereo, rate);
+  ASSERT_GE(runs.size(), 3u);
+
+  // Label changes of the walk, in seconds from its first frame.
+  const std::vector<Label> labels = read_labels(walk);
+  double warning_s = -1, danger_s = -1, safe_again_s = -1;
+  for (const Label& l : labels) {
+    const double t = static_cast<double>(l.t_ns - labels.front().t_ns) / 1e9;
+    if (l.state == DropOffState::kWarning && warning_s < 0)
+      warning_s = t;
+    if (l.state == DropOffState::kDanger && danger_s < 0)
+      danger_s = t;
+    if (l.state == DropOffState::kSafe && danger_s >= 0 && safe_again_s < 0)
+      safe_again_s = t;
+  }
+  ASSERT_GT(warning_s, 1.0);
+  ASSERT_GT(danger_s, warning_s);
+  ASSERT_GT(safe_again_s, danger_s);
+  const auto at_s = [&](std::size_t frame) { return static_cast<double>(frame) / rate; };
+
+  std::printf("labels: warning %.2f s, danger %.2f s, safe again %.2f s\n", warning_s, danger_s,
+              safe_again_s);
+  for (const SoundRun& r : runs) {
+    std::printf("sound %.2f-%.2f s, %.0f Hz\n", at_s(r.first), at_s(r.end),
+                zero_crossing_hz(stereo, r, rate));
+  }
+  // Silence on the safe floor before the curb.
+  EXPECT_GT(at_s(runs[0].first), warning_s - 0.2) << "a sound on the safe floor";
+  // The warning beep, at a pitch between far and near, within a second.
+  EXPECT_LT(at_s(runs[0].first), warning_s + 1.0);
+  const double warning_hz = zero_crossing_hz(stereo, runs[0], rate);
+  EXPECT_GT(warning_hz, config.audio.far_tone_hz * 0.97);
+  EXPECT_LT(warning_hz, config.audio.near_tone_hz);
+  // The danger: the spoken phrase (a long sound) within a second of the label.
+  const auto phrase = std::find_if(runs.begin(), runs.end(),
+                                   [&](const SoundRun& r) { return at_s(r.end - r.first) > 0.4; });
+  ASSERT_NE(phrase, runs.end());
+  EXPECT_GT(at_s(phrase->first), danger_s - 0.2);
+  EXPECT_LT(at_s(phrase->first), danger_s + 1.0);
+  // Then beeps, higher than the warning's: the edge is nearer.
+  ASSERT_NE(phrase + 1, runs.end());
+  EXPECT_GT(zero_crossing_hz(stereo, *(phrase + 1), rate), warning_hz);
+  // Silence once the floor is safe again (after the cue's hold).
+  EXPECT_LT(at_s(runs.back().end), safe_again_s + config.arbiter.hold_s + 0.5);
+  EXPECT_GT(at_s(stereo.size() / 2), safe_again_s + 2.0) << "the stream ran to the walk's end";
+}
+
+}  // namespace
+}  // namespace stepguard::testing
