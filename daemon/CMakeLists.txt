@@ -1,6 +1,7 @@
 # daemon/: main(), the command line, wiring of stages from config, logging.
 add_library(stepguard_daemon STATIC
   alert_stage.cpp
+  audio_bench.cpp
   bench.cpp
   eval.cpp
   eval_report.cpp

@@ -9,6 +9,7 @@
 #include <exception>
 
 #include "daemon/alert_stage.h"
+#include "daemon/audio_bench.h"
 #include "daemon/logger.h"
 #include "daemon/service.h"
 #include "drivers/replay_source.h"
@@ -94,6 +95,9 @@ int run_bench(const Config& config, const BenchRequest& request) {
     if (!WIFEXITED(child_status) || WEXITSTATUS(child_status) != 0) {
       status = 1;
     }
+  }
+  if (request.audio_cues > 0 && run_audio_bench(config, request.audio_cues) != 0) {
+    status = 1;
   }
   return status;
 }

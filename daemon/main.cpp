@@ -123,6 +123,9 @@ int main_with_exceptions(int argc, char** argv) {
                    "102x76 320x240 640x480)")
       ->allow_extra_args(false);
   bench->add_option("--frames", bench_request.fast_frames, "frames of the fast pass (0 = all)");
+  bench->add_option("--audio-cues", bench_request.audio_cues,
+                    "then play N cue changes through audio.device and measure the delay from "
+                    "each to its first sample out");
   bench->add_option("--paced-frames", bench_request.paced_frames,
                     "frames of the paced pass (0 = skip it)");
 
