@@ -2,6 +2,8 @@
 add_library(stepguard_alerts STATIC
   arbiter.cpp
   audio_cue_player.cpp
+  haptic_pattern.cpp
+  haptic_player.cpp
   tone.cpp
 )
 target_link_libraries(stepguard_alerts PUBLIC stepguard_pipeline)

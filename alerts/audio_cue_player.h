@@ -12,6 +12,7 @@
 
 #include "alerts/audio_params.h"
 #include "alerts/cue.h"
+#include "alerts/cue_output.h"
 #include "alerts/pcm_output.h"
 #include "pipeline/latency_recorder.h"
 
@@ -35,14 +36,14 @@ struct CuePhrases {
 // device or, for a device that does not block, by the clock, which keeps the delay to the
 // first sample of a new cue at about two periods. A device that fails is reported through
 // on_device and reopened every second; nothing else stops.
-class AudioCuePlayer {
+class AudioCuePlayer : public CueOutput {
  public:
   // on_device(message, working): the device failed (working = false) or came back.
   using DeviceReport = std::function<void(std::string_view message, bool working)>;
 
   AudioCuePlayer(const AudioParams& params, PcmOutput& output, CuePhrases phrases,
                  DeviceReport on_device);
-  ~AudioCuePlayer();
+  ~AudioCuePlayer() override;
 
   AudioCuePlayer(const AudioCuePlayer&) = delete;
   AudioCuePlayer& operator=(const AudioCuePlayer&) = delete;
@@ -51,9 +52,9 @@ class AudioCuePlayer {
   void stop();
 
   // A cue change, from the alert thread at now_mono_ns; returns at once.
-  void on_cue(const CueEvent& event, std::int64_t now_mono_ns);
+  void on_cue(const CueEvent& event, std::int64_t now_mono_ns) override;
   // The current hazard's distance and side, each frame: later beeps follow them.
-  void on_hazard(double distance_m, Side side);
+  void on_hazard(double distance_m, Side side) override;
 
   // From a cue change to its first sample leaving the device (write time plus what was
   // queued ahead of it). Read after stop().

@@ -5,6 +5,7 @@
 
 #include "alerts/arbiter_params.h"
 #include "alerts/audio_params.h"
+#include "alerts/haptic_params.h"
 #include "drivers/recording_params.h"
 #include "pipeline/dropoff_params.h"
 #include "pipeline/matcher_params.h"
@@ -45,6 +46,7 @@ struct Config {
   DropOffParams dropoff;
   ArbiterParams arbiter;
   AudioParams audio;
+  HapticParams haptics;
   RuntimeParams runtime;
   LogParams log;
 };

@@ -177,6 +177,7 @@ constexpr std::array kSections{
     SectionSpec{"arbiter", "How per-frame states become cues: k of the last n frames, then held."},
     SectionSpec{"audio",
                 "Cues as sound: beeps by distance and side, phrases for dangers and faults."},
+    SectionSpec{"haptics", "Vibration motors on GPIO lines: which lines, and the pulse rates."},
     SectionSpec{"runtime", "How the stage threads are joined."},
     SectionSpec{"log", "Logging."},
 };
@@ -301,6 +302,25 @@ constexpr std::array kParameters{
     text<&Config::audio, &AudioParams::fault_phrase>("audio.fault_phrase",
                                                      "Said when the device cannot see"),
 
+    boolean<&Config::haptics, &HapticParams::enabled>(
+        "haptics.enabled", "Drive the motors (stepguard replay only with --haptics)"),
+    text<&Config::haptics, &HapticParams::chip>("haptics.chip",
+                                                "GPIO chip: name, number or /dev/gpiochipN"),
+    integer<&Config::haptics, &HapticParams::left_line>("haptics.left_line", "", -1, 1023,
+                                                        "Line offset of the left motor; -1 = none"),
+    integer<&Config::haptics, &HapticParams::centre_line>(
+        "haptics.centre_line", "", -1, 1023, "Line offset of the centre motor; -1 = none"),
+    integer<&Config::haptics, &HapticParams::right_line>(
+        "haptics.right_line", "", -1, 1023, "Line offset of the right motor; -1 = none"),
+    boolean<&Config::haptics, &HapticParams::active_low>("haptics.active_low",
+                                                         "A motor runs when its line is low"),
+    real<&Config::haptics, &HapticParams::pulse_s>("haptics.pulse_s", "s", 0.02, 0.5,
+                                                   "Length of one warning pulse"),
+    real<&Config::haptics, &HapticParams::near_period_s>(
+        "haptics.near_period_s", "s", 0.1, 5.0, "Warning pulse period at the danger distance"),
+    real<&Config::haptics, &HapticParams::far_period_s>(
+        "haptics.far_period_s", "s", 0.1, 5.0, "Warning pulse period at the warning distance"),
+
     integer<&Config::runtime, &RuntimeParams::queue_capacity>(
         "runtime.queue_capacity", "frames", 1, 16, "Frames waiting between two stages"),
     integer<&Config::runtime, &RuntimeParams::opencv_threads>(
@@ -317,6 +337,7 @@ constexpr std::array kCrossRules{
     CrossRule{"arbiter.confirm_n", Relation::kGreaterOrEqual, "arbiter.confirm_k"},
     CrossRule{"audio.danger_repeat_s", Relation::kGreater, "audio.beep_s"},
     CrossRule{"audio.warning_repeat_s", Relation::kGreater, "audio.beep_s"},
+    CrossRule{"haptics.far_period_s", Relation::kGreaterOrEqual, "haptics.near_period_s"},
 };
 
 }  // namespace

@@ -125,6 +125,27 @@ audio:
   # Said when the device cannot see [text]
   fault_phrase: "camera fault"
 
+# Vibration motors on GPIO lines: which lines, and the pulse rates.
+haptics:
+  # Drive the motors (stepguard replay only with --haptics) [true or false]
+  enabled: true
+  # GPIO chip: name, number or /dev/gpiochipN [text]
+  chip: "gpiochip0"
+  # Line offset of the left motor; -1 = none [-1 .. 1023]
+  left_line: -1
+  # Line offset of the centre motor; -1 = none [-1 .. 1023]
+  centre_line: -1
+  # Line offset of the right motor; -1 = none [-1 .. 1023]
+  right_line: -1
+  # A motor runs when its line is low [true or false]
+  active_low: false
+  # Length of one warning pulse [s, 0.02 .. 0.5]
+  pulse_s: 0.1
+  # Warning pulse period at the danger distance [s, 0.1 .. 5]
+  near_period_s: 0.25
+  # Warning pulse period at the warning distance [s, 0.1 .. 5]
+  far_period_s: 0.8
+
 # How the stage threads are joined.
 runtime:
   # Frames waiting between two stages [frames, 1 .. 16]

@@ -26,12 +26,12 @@ const char* cue_phrase(Cue cue) {
 }  // namespace
 
 AlertStage::AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console,
-                       std::FILE* json, AudioCuePlayer* audio)
+                       std::FILE* json, std::vector<CueOutput*> outputs)
     : arbiter_(params),
       logger_(logger),
       console_(console),
       json_(json),
-      audio_(audio),
+      outputs_(std::move(outputs)),
       last_report_mono_ns_(monotonic_ns()) {}
 
 void AlertStage::on_idle(std::int64_t now_mono_ns) {
@@ -47,8 +47,10 @@ void AlertStage::on_report(const HazardReport& report) {
     first_t_ns_ = report.t_ns;
   }
   const std::optional<CueEvent> event = arbiter_.update(report, now);
-  if (audio_ != nullptr && report.dropoff.distance_m >= 0.0) {
-    audio_->on_hazard(report.dropoff.distance_m, report.dropoff.side);
+  if (report.dropoff.distance_m >= 0.0) {
+    for (CueOutput* output : outputs_) {
+      output->on_hazard(report.dropoff.distance_m, report.dropoff.side);
+    }
   }
   if (event) {
     announce(*event, now);
@@ -72,8 +74,8 @@ void AlertStage::on_report(const HazardReport& report) {
 }
 
 void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
-  if (audio_ != nullptr) {
-    audio_->on_cue(event, now_mono_ns);
+  for (CueOutput* output : outputs_) {
+    output->on_cue(event, now_mono_ns);
   }
   ++cue_changes_;
   const double t_s = first_t_ns_ < 0 ? 0.0 : static_cast<double>(event.t_ns - first_t_ns_) / 1e9;

@@ -2,8 +2,10 @@
 
 #include <cstdio>
 
+#include <vector>
 #include "alerts/arbiter.h"
-#include "alerts/audio_cue_player.h"
+
+#include "alerts/cue_output.h"
 #include "daemon/logger.h"
 #include "pipeline/report_sink.h"
 
@@ -12,13 +14,14 @@ namespace stepguard {
 // What the alert thread does with each report: the arbiter decides the cue; each change is
 // logged with journald fields (HAZARD=, CUE=, FRAME=, DISTANCE_M=, LATENCY_MS=) and, for a
 // person watching a replay, printed as a line on the console; optionally every frame is
-// written as one JSON line for scripts and tests; each change is handed to the audio
-// player when there is one, and every frame's hazard distance and side with it, so beeps
-// follow the edge. Formatting uses fixed buffers: a frame allocates nothing here.
+// written as one JSON line for scripts and tests; each change is handed to the outputs the
+// user feels and hears (audio, motors), and every frame's hazard distance and side with
+// it, so beeps and pulses follow the edge. Formatting uses fixed buffers: a frame allocates nothing
+// here.
 class AlertStage : public ReportSink {
  public:
   AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console, std::FILE* json,
-             AudioCuePlayer* audio = nullptr);
+             std::vector<CueOutput*> outputs = {});
 
   void on_report(const HazardReport& report) override;
   void on_idle(std::int64_t now_mono_ns) override;
@@ -33,7 +36,7 @@ class AlertStage : public ReportSink {
   Logger& logger_;
   std::FILE* console_;
   std::FILE* json_;
-  AudioCuePlayer* audio_;
+  std::vector<CueOutput*> outputs_;  // borrowed
   std::int64_t first_t_ns_ = -1;
   std::int64_t last_report_mono_ns_;  // when the last report (or the stage) came
   std::uint64_t cue_changes_ = 0;

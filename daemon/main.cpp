@@ -92,7 +92,10 @@ int main_with_exceptions(int argc, char** argv) {
   replay->add_option("--width", width, "working width, px");
   replay->add_option("--height", height, "working height, px");
   replay->add_flag("-q,--quiet", quiet, "do not print cue changes");
-  bool replay_audio = false;
+  bool replay_audio = false, replay_haptics = false;
+  replay->add_flag("--haptics", replay_haptics,
+                   "drive the motors on haptics.chip as the service does (off by default for a "
+                   "replay)");
   replay->add_flag("--audio", replay_audio,
                    "play the cues through audio.device as the service does (off by default for "
                    "a replay)");
@@ -285,6 +288,7 @@ int main_with_exceptions(int argc, char** argv) {
   outputs.console = replay->parsed() && !quiet && json != stdout ? stdout : nullptr;
   outputs.json = json;
   outputs.audio = run->parsed() || replay_audio;
+  outputs.haptics = run->parsed() || replay_haptics;
   run_service(config, outputs, logger);
   return 0;
 }

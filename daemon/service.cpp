@@ -6,9 +6,11 @@
 #include <string>
 
 #include "alerts/audio_cue_player.h"
+#include "alerts/haptic_player.h"
 #include "daemon/alert_stage.h"
 #include "drivers/alsa_playback.h"
 #include "drivers/calibration_io.h"
+#include "drivers/gpiod_motor_lines.h"
 #include "drivers/replay_source.h"
 #include "drivers/speech_synth.h"
 
@@ -81,6 +83,25 @@ AudioPath make_audio(const AudioParams& params, Logger& logger) {
   return path;
 }
 
+// The motors: their lines and the player on them. Lines that cannot be had are a startup
+// error (the person must not believe in motors that will never run).
+struct HapticPath {
+  std::unique_ptr<GpiodMotorLines> lines;
+  std::unique_ptr<HapticPlayer> player;
+};
+
+HapticPath make_haptics(const Config& config, Logger& logger) {
+  HapticPath path;
+  path.lines = std::make_unique<GpiodMotorLines>(config.haptics);
+  path.player = std::make_unique<HapticPlayer>(
+      config.haptics,
+      PulseRange{config.dropoff.danger_distance_m, config.dropoff.warning_distance_m}, *path.lines,
+      [&logger](std::string_view message) {
+        logger.error(message, {{"FAULT", "haptics"}});
+      });
+  return path;
+}
+
 }  // namespace
 
 void apply_process_settings(const Config& config) {
@@ -110,7 +131,33 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
     audio = make_audio(config.audio, logger);
     audio.player->start();
   }
-  AlertStage alerts(config.arbiter, logger, outputs.console, outputs.json, audio.player.get());
+  HapticPath haptics;
+  const bool motors_configured = config.haptics.left_line >= 0 || config.haptics.centre_line >= 0 ||
+                                 config.haptics.right_line >= 0;
+  if (outputs.haptics && config.haptics.enabled && !motors_configured) {
+    logger.warning(
+        "haptics: no motor line configured (haptics.left_line, centre_line, "
+        "right_line); cues are heard only");
+  }
+  if (outputs.haptics && config.haptics.enabled && motors_configured) {
+    try {
+      haptics = make_haptics(config, logger);
+    } catch (const GpioError&) {
+      if (audio.player) {
+        audio.player->stop();
+      }
+      throw;
+    }
+    haptics.player->start();
+  }
+  std::vector<CueOutput*> cue_outputs;
+  for (CueOutput* output : {static_cast<CueOutput*>(audio.player.get()),
+                            static_cast<CueOutput*>(haptics.player.get())}) {
+    if (output != nullptr) {
+      cue_outputs.push_back(output);
+    }
+  }
+  AlertStage alerts(config.arbiter, logger, outputs.console, outputs.json, cue_outputs);
   StereoPipeline pipeline(source, alerts, pipeline_params(config, calibration));
   const DisparityRange& range = pipeline.matcher().range();
   const RectifiedGeometry& g = pipeline.geometry();
@@ -147,6 +194,13 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
     logger.info("audio stopped", {{"SOUNDS", std::to_string(audio.player->sounds_started())},
                                   {"CUE_TO_SOUND_MEDIAN_MS", std::to_string(latency.median_ms)},
                                   {"CUE_TO_SOUND_P99_MS", std::to_string(latency.p99_ms)}});
+  }
+  if (haptics.player) {
+    haptics.player->stop();
+    const LatencySummary latency = haptics.player->latency();
+    logger.info("haptics stopped", {{"REALTIME", haptics.player->realtime() ? "yes" : "no"},
+                                    {"CUE_TO_EDGE_MEDIAN_MS", std::to_string(latency.median_ms)},
+                                    {"CUE_TO_EDGE_P99_MS", std::to_string(latency.p99_ms)}});
   }
   const PipelineStats stats = pipeline.stats();
   const ReplayStats& replay = source.stats();

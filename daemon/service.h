@@ -14,6 +14,7 @@ struct RunOutputs {
   std::FILE* console = nullptr;  // cue changes as lines a person reads
   std::FILE* json = nullptr;     // one JSON line per frame
   bool audio = false;            // play cues through audio.device (when audio.enabled)
+  bool haptics = false;          // drive the motors on haptics.chip (when haptics.enabled)
 };
 
 // Builds the source, the stages and the alert sink from config, runs until the source ends

@@ -1,4 +1,5 @@
-# drivers/: frame sources (recorded sequences now; cameras later). Knows nothing of hazards.
+# drivers/: devices: frame sources (recorded sequences now; cameras later), ALSA playback,
+# espeak-ng phrases, GPIO motor lines. Knows no hazard logic.
 add_library(stepguard_drivers STATIC
   alsa_playback.cpp
   calibration_io.cpp
@@ -6,8 +7,9 @@ add_library(stepguard_drivers STATIC
   euroc_imu.cpp
   labels_csv.cpp
   euroc_index.cpp
+  gpiod_motor_lines.cpp
   replay_source.cpp
   speech_synth.cpp
 )
 target_link_libraries(stepguard_drivers PUBLIC stepguard_alerts stepguard_pipeline yaml-cpp PkgConfig::ALSA
-                                               PkgConfig::ESPEAK_NG)
+                                               PkgConfig::ESPEAK_NG PkgConfig::GPIOD)

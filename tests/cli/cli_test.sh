@@ -105,6 +105,17 @@ check "a missing audio device does not stop the service" test $? -eq 0
 check "a missing audio device is an error naming it" \
   grep -q "error: audio device no_such_pcm: cannot open" "$work/no-audio.err"
 
+# Haptics: no GPIO chip exists in this container (the system-test VM has one); the errors
+# a user meets must still be clear.
+"$stepguard" replay --fast --haptics -q "$walk" 2> "$work/no-motors.err"
+check "haptics without motor lines runs on" test $? -eq 0
+check "haptics without motor lines says so" grep -q "no motor line configured" "$work/no-motors.err"
+"$stepguard" replay --fast --haptics --set haptics.left_line=3 --set haptics.chip=stepguard-no-chip \
+  -q "$walk" 2> "$work/no-chip.err"
+check "a missing GPIO chip is a startup error" test $? -eq 1
+check "a missing GPIO chip is named" \
+  grep -q "haptics: GPIO chip stepguard-no-chip: cannot open" "$work/no-chip.err"
+
 broken=$work/broken
 rm -rf "$broken" && cp -r "$walk" "$broken"
 victim=$(sed -n 12p "$broken/mav0/cam1/data.csv" | cut -d, -f2)

@@ -55,6 +55,11 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(audio, warning_repeat_s), STEPGUARD_FIELD(audio, fault_repeat_s),
       STEPGUARD_FIELD(audio, speak), STEPGUARD_FIELD(audio, language),
       STEPGUARD_FIELD(audio, danger_phrase), STEPGUARD_FIELD(audio, fault_phrase),
+      STEPGUARD_FIELD(haptics, enabled), STEPGUARD_FIELD(haptics, chip),
+      STEPGUARD_FIELD(haptics, left_line), STEPGUARD_FIELD(haptics, centre_line),
+      STEPGUARD_FIELD(haptics, right_line), STEPGUARD_FIELD(haptics, active_low),
+      STEPGUARD_FIELD(haptics, pulse_s), STEPGUARD_FIELD(haptics, near_period_s),
+      STEPGUARD_FIELD(haptics, far_period_s),
       STEPGUARD_FIELD(runtime, queue_capacity),
       STEPGUARD_FIELD(runtime, opencv_threads),
       STEPGUARD_FIELD(log, level),
@@ -175,7 +180,8 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
       {"mount", field_count<Mount>()},           {"rectifier", field_count<RectifierParams>()},
       {"matcher", field_count<MatcherParams>()}, {"dropoff", field_count<DropOffParams>()},
       {"arbiter", field_count<ArbiterParams>()}, {"audio", field_count<AudioParams>()},
-      {"runtime", field_count<RuntimeParams>()}, {"log", field_count<LogParams>()},
+      {"haptics", field_count<HapticParams>()},  {"runtime", field_count<RuntimeParams>()},
+      {"log", field_count<LogParams>()},
   };
   ASSERT_EQ(counts.size(), sections().size());
   for (std::size_t i = 0; i < counts.size(); ++i) {
@@ -298,6 +304,16 @@ audio:
   language: de
   danger_phrase: "Stufe"
   fault_phrase: Kamerafehler
+haptics:
+  enabled: false
+  chip: /dev/gpiochip2
+  left_line: 17
+  centre_line: 18
+  right_line: 27
+  active_low: true
+  pulse_s: 0.05
+  near_period_s: 0.2
+  far_period_s: 1.0
 runtime: {queue_capacity: 4, opencv_threads: 2}
 log: {level: debug}
 )",
@@ -322,6 +338,9 @@ log: {level: debug}
                     .danger_repeat_s = 0.25, .warning_repeat_s = 1.0, .fault_repeat_s = 6.0,
                     .speak = false, .language = "de", .danger_phrase = "Stufe",
                     .fault_phrase = "Kamerafehler"};
+  expected.haptics = {.enabled = false, .chip = "/dev/gpiochip2", .left_line = 17,
+                      .centre_line = 18, .right_line = 27, .active_low = true, .pulse_s = 0.05,
+                      .near_period_s = 0.2, .far_period_s = 1.0};
   expected.runtime = {.queue_capacity = 4, .opencv_threads = 2};
   expected.log = {.level = LogLevel::kDebug};
   // clang-format on

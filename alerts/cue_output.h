@@ -1,0 +1,21 @@
+#pragma once
+
+#include <cstdint>
+
+#include "alerts/cue.h"
+
+namespace stepguard {
+
+// What the user feels or hears a cue through (the audio player, the motors). Both calls
+// come from the alert thread and must return at once.
+class CueOutput {
+ public:
+  virtual ~CueOutput() = default;
+
+  // The cue changed at now_mono_ns.
+  virtual void on_cue(const CueEvent& event, std::int64_t now_mono_ns) = 0;
+  // The current hazard's distance and side, each frame that has one.
+  virtual void on_hazard(double distance_m, Side side) = 0;
+};
+
+}  // namespace stepguard

@@ -1,0 +1,79 @@
+#include "alerts/haptic_pattern.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace stepguard {
+
+namespace {
+
+constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+
+}  // namespace
+
+std::uint8_t motors_for(Side side, std::uint8_t fitted) {
+  std::uint8_t wanted = 0;
+  switch (side) {
+    case Side::kLeft:
+      wanted = kLeftMotor;
+      break;
+    case Side::kRight:
+      wanted = kRightMotor;
+      break;
+    case Side::kCentre:
+      wanted = (fitted & kCentreMotor) != 0 ? kCentreMotor : (kLeftMotor | kRightMotor);
+      break;
+    case Side::kNone:
+      wanted = fitted;
+      break;
+  }
+  // A rig without that side's motor still feels the hazard, on whatever is fitted.
+  return (wanted & fitted) != 0 ? static_cast<std::uint8_t>(wanted & fitted) : fitted;
+}
+
+double warning_period_s(const HapticParams& params, const PulseRange& range, double distance_m) {
+  if (!(distance_m >= 0.0) || distance_m >= range.far_m) {
+    return params.far_period_s;
+  }
+  if (distance_m <= range.near_m) {
+    return params.near_period_s;
+  }
+  const double share = (distance_m - range.near_m) / (range.far_m - range.near_m);
+  return params.near_period_s + (params.far_period_s - params.near_period_s) * share;
+}
+
+MotorState motor_state(const HapticParams& params, const PulseRange& range, std::uint8_t fitted,
+                       const HapticCommand& command, std::int64_t t_ns) {
+  const std::int64_t since = std::max<std::int64_t>(0, t_ns - command.start_ns);
+  switch (command.cue) {
+    case Cue::kNone:
+      return {0, kNever};
+    case Cue::kDanger:
+      return {motors_for(command.side, fitted), kNever};
+    case Cue::kWarning: {
+      const auto period =
+          static_cast<std::int64_t>(1e9 * warning_period_s(params, range, command.distance_m));
+      const auto pulse = std::min(period / 2, static_cast<std::int64_t>(1e9 * params.pulse_s));
+      const std::int64_t phase = since % period;
+      const std::int64_t cycle_start = t_ns - phase;
+      if (phase < pulse) {
+        return {motors_for(command.side, fitted), cycle_start + pulse};
+      }
+      return {0, cycle_start + period};
+    }
+    case Cue::kFault: {
+      const std::int64_t cycle = 6 * kFaultBuzzNs + kFaultPauseNs;
+      const std::int64_t phase = since % cycle;
+      const std::int64_t cycle_start = t_ns - phase;
+      if (phase >= 6 * kFaultBuzzNs) {
+        return {0, cycle_start + cycle};
+      }
+      const std::int64_t slot = phase / kFaultBuzzNs;  // even: buzz, odd: gap
+      return {slot % 2 == 0 ? fitted : std::uint8_t{0}, cycle_start + (slot + 1) * kFaultBuzzNs};
+    }
+  }
+  return {0, kNever};
+}
+
+}  // namespace stepguard

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <cstdint>
+
+#include "alerts/cue.h"
+#include "alerts/haptic_params.h"
+
+namespace stepguard {
+
+// The motors a pattern can drive, as bits of a mask.
+enum MotorBit : std::uint8_t { kLeftMotor = 1, kCentreMotor = 2, kRightMotor = 4 };
+
+// What the motors are told: a cue, where its hazard is, and since when.
+struct HapticCommand {
+  Cue cue = Cue::kNone;
+  Side side = Side::kNone;
+  double distance_m = -1.0;
+  std::int64_t start_ns = 0;  // the pattern's phase starts here
+};
+
+// The motors at one instant, and when that next changes (INT64_MAX: never).
+struct MotorState {
+  std::uint8_t on = 0;
+  std::int64_t next_change_ns = 0;
+};
+
+// The distances between which a warning's pulse period runs from near to far: the
+// drop-off classifier's bands.
+struct PulseRange {
+  double near_m = 1.00;
+  double far_m = 1.69;
+};
+
+// The fault's rhythm: three short buzzes, then a pause (1.18 s a cycle), on every motor.
+inline constexpr std::int64_t kFaultBuzzNs = 80'000'000;
+inline constexpr std::int64_t kFaultPauseNs = 700'000'000;
+
+// Which motors a hazard on `side` drives, of the `fitted` ones.
+std::uint8_t motors_for(Side side, std::uint8_t fitted);
+
+// The warning's pulse period at a distance: near_period_s at range.near_m, far_period_s at
+// range.far_m and beyond (or an unknown distance), linear between.
+double warning_period_s(const HapticParams& params, const PulseRange& range, double distance_m);
+
+// The pattern of a command at t_ns (pure: the player thread asks it for every edge).
+MotorState motor_state(const HapticParams& params, const PulseRange& range, std::uint8_t fitted,
+                       const HapticCommand& command, std::int64_t t_ns);
+
+}  // namespace stepguard

@@ -1,0 +1,75 @@
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string_view>
+#include <thread>
+
+#include "alerts/cue.h"
+#include "alerts/cue_output.h"
+#include "alerts/haptic_params.h"
+#include "alerts/haptic_pattern.h"
+#include "alerts/motor_lines.h"
+#include "pipeline/latency_recorder.h"
+
+namespace stepguard {
+
+// Runs the motor patterns (alerts/haptic_pattern.h) on a thread of its own, asking for
+// real-time priority (SCHED_FIFO) so that vision cannot delay an edge; it sleeps until the
+// pattern's next edge or a new cue, whichever comes first. A new cue takes over at once.
+// The motors stop when the player stops. A line that fails is reported through on_error
+// (once until it works again); the player goes on trying at every edge.
+class HapticPlayer : public CueOutput {
+ public:
+  using ErrorReport = std::function<void(std::string_view message)>;
+
+  HapticPlayer(const HapticParams& params, const PulseRange& range, MotorLines& lines,
+               ErrorReport on_error);
+  ~HapticPlayer() override;
+
+  HapticPlayer(const HapticPlayer&) = delete;
+  HapticPlayer& operator=(const HapticPlayer&) = delete;
+
+  void start();
+  void stop();
+
+  // A cue change, from the alert thread at now_mono_ns; returns at once.
+  void on_cue(const CueEvent& event, std::int64_t now_mono_ns) override;
+  // The current hazard's distance and side, each frame: a warning's pulse rate follows.
+  void on_hazard(double distance_m, Side side) override;
+
+  // From a cue change to the motors' first edge for it. Read after stop().
+  LatencySummary latency() const { return latency_.summarise(); }
+  // Whether the thread got SCHED_FIFO (needs CAP_SYS_NICE, which the unit file grants).
+  bool realtime() const { return realtime_; }
+
+ private:
+  void run();
+  void drive(std::uint8_t on);
+
+  HapticParams params_;
+  PulseRange range_;
+  MotorLines& lines_;
+  ErrorReport on_error_;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<CueEvent> pending_;  // guarded by mutex_
+  std::int64_t pending_mono_ns_ = 0;
+  bool running_ = false;
+  std::atomic<double> distance_m_{-1.0};
+  std::atomic<Side> side_{Side::kNone};
+
+  // Player thread only.
+  std::uint8_t driven_ = 0;
+  bool failing_ = false;
+  std::atomic<bool> realtime_{false};
+  LatencyRecorder latency_{1024};
+  std::thread thread_;
+};
+
+}  // namespace stepguard
