@@ -72,6 +72,13 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
     blind_since_ns_ = report.t_ns;
   }
 
+  // Frames in a row that could be read and call for less than the current cue.
+  const bool calls_for_less =
+      state != DropOffState::kUnknown &&
+      (cue_ == Cue::kFault || (cue_ == Cue::kDanger && state != DropOffState::kDanger) ||
+       (cue_ == Cue::kWarning && state == DropOffState::kSafe));
+  clean_run_ = calls_for_less ? clean_run_ + 1 : 0;
+
   Cue wanted = cue_;
   bool evidence = true;
   if (confirmed(danger)) {
@@ -94,7 +101,8 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   }
   const bool raise = urgency(wanted) > urgency(cue_);
   if (!raise && !released_ &&
-      static_cast<double>(report.t_ns - confirmed_ns_) < params_.hold_s * 1e9) {
+      (static_cast<double>(report.t_ns - confirmed_ns_) < params_.hold_s * 1e9 ||
+       clean_run_ < params_.release_m)) {
     return std::nullopt;
   }
   released_ = false;
@@ -129,6 +137,7 @@ CueEvent Arbiter::change(Cue wanted, const HazardReport& report, std::int64_t no
   event.side = report.dropoff.side;
   cue_ = wanted;
   confirmed_ns_ = report.t_ns;
+  clean_run_ = 0;
   return event;
 }
 

@@ -15,10 +15,11 @@ namespace stepguard {
 // A cue is raised once confirm_k of the last confirm_n frames call for it or for something
 // more urgent; frames without readable depth (unknown) do not vote, so when depth drops out
 // a majority of at least two readable frames confirms too. One noisy frame neither raises a
-// danger nor, because a cue is held for hold_s after it was last confirmed by evidence,
-// clears one. A window with fewer than confirm_k readable frames for fault_after_s raises
-// a fault ("cannot see"), and so does a pipeline that stops delivering frames; a fault
-// clears once confirm_k readable frames say what lies ahead.
+// danger nor, because a cue is held for hold_s after it was last confirmed by evidence
+// and lowered only after release_m readable frames in a row call for less, clears one. A window
+// with fewer than confirm_k readable frames for fault_after_s raises a fault ("cannot see"), and so
+// does a pipeline that stops delivering frames; a fault clears once confirm_k readable frames say
+// what lies ahead.
 //
 // Pure logic over the time passed in: tests drive the clock.
 class Arbiter {
@@ -46,6 +47,7 @@ class Arbiter {
   std::int64_t confirmed_ns_ = 0;     // sensor time the current cue was last confirmed
   std::int64_t blind_since_ns_ = -1;  // sensor time the window became blind, -1 when not
   bool released_ = false;             // a stall fault: released without a hold time
+  int clean_run_ = 0;                 // readable frames in a row calling for less than cue_
   std::uint64_t last_frame_index_ = 0;
   std::int64_t last_t_ns_ = 0;
 };

@@ -3,12 +3,14 @@
 namespace stepguard {
 
 // How per-frame drop-off states become cues the user feels and hears: a cue is raised
-// when k of the last n frames call for it, and held at least hold_s after it was last
-// confirmed, so one noisy frame neither raises nor clears a danger.
+// when k of the last n frames call for it, and lowered only once it has been held hold_s
+// since it was last confirmed and release_m readable frames in a row have called for
+// less, so one noisy frame neither raises nor clears a danger.
 struct ArbiterParams {
   int confirm_k = 3;           // frames of the window that must agree to raise a cue
   int confirm_n = 5;           // length of the confirmation window, frames
   double hold_s = 0.6;         // minimum time a cue stays on after its last confirmation
+  int release_m = 3;           // readable frames in a row calling for less, to lower a cue
   double fault_after_s = 1.0;  // unknown depth for this long becomes a "cannot see" fault
 };
 

@@ -104,8 +104,13 @@ void AudioCuePlayer::start_sound(std::int64_t start_ns, bool first) {
   double repeat_s = 0.0;
   switch (cue_) {
     case Cue::kDanger:
-      if (first && params_.speak) {
+      // A danger that flickers off and on is not announced again each time: the phrase
+      // is rationed by phrase_cooldown_s, the beeps are not.
+      if (first && params_.speak &&
+          (danger_phrase_ns_ < 0 ||
+           static_cast<double>(start_ns - danger_phrase_ns_) >= params_.phrase_cooldown_s * 1e9)) {
         clip_frames_ = render_phrase(phrases_.danger, params_.volume, clip);
+        danger_phrase_ns_ = start_ns;
       }
       clip_frames_ = append_tone(clip_frames_, pitch, params_.beep_s, pan);
       repeat_s = params_.danger_repeat_s;

@@ -25,7 +25,8 @@ struct CuePhrases {
 };
 
 // Plays cues on a thread of its own (navigation-assistance-rgbd.txt, section 6):
-//   danger:  the danger phrase, then a beep every danger_repeat_s while it lasts;
+//   danger:  the danger phrase (unless said less than phrase_cooldown_s ago), then a beep
+//            every danger_repeat_s while it lasts;
 //   warning: a beep every warning_repeat_s;
 //   fault:   a falling two-tone and the fault phrase, again every fault_repeat_s until it
 //            clears, so a device that cannot see never sounds like a quiet, safe floor;
@@ -88,9 +89,10 @@ class AudioCuePlayer : public CueOutput {
   std::size_t clip_at_ = 0;           // next frame of clip_ to write
   std::vector<std::int16_t> period_;  // one period of output
   std::size_t period_frames_ = 0;
-  std::int64_t next_sound_ns_ = 0;  // when the current cue sounds again
-  std::int64_t cue_mono_ns_ = -1;   // when the cue whose first sample is due changed
-  std::int64_t stream_ns_ = 0;      // clock time the next period is due to be heard
+  std::int64_t next_sound_ns_ = 0;      // when the current cue sounds again
+  std::int64_t cue_mono_ns_ = -1;       // when the cue whose first sample is due changed
+  std::int64_t stream_ns_ = 0;          // clock time the next period is due to be heard
+  std::int64_t danger_phrase_ns_ = -1;  // stream time the danger phrase was last said
   LatencyRecorder latency_{1024};
   std::uint64_t sounds_started_ = 0;
   std::thread thread_;

@@ -22,6 +22,7 @@ struct AudioParams {
   double warning_repeat_s = 1.20;  // beep period while a warning lasts
   double fault_repeat_s = 4.0;     // a fault is told again this often until it clears
   bool speak = true;               // say the phrases below (else beeps only)
+  double phrase_cooldown_s = 5.0;  // a danger back sooner than this after its phrase beeps only
   std::string language = "en";     // espeak-ng voice
   std::string danger_phrase = "step down ahead";
   std::string fault_phrase = "camera fault";

@@ -174,7 +174,9 @@ constexpr std::array kSections{
     SectionSpec{"rectifier", "The working resolution the pipeline matches and classifies at."},
     SectionSpec{"matcher", "SAD block matching; the disparity range follows from the depths."},
     SectionSpec{"dropoff", "The drop-off classifier: floor bands in metres and thresholds."},
-    SectionSpec{"arbiter", "How per-frame states become cues: k of the last n frames, then held."},
+    SectionSpec{
+        "arbiter",
+        "How per-frame states become cues: k of the last n to raise, held, m clean to lower."},
     SectionSpec{"audio",
                 "Cues as sound: beeps by distance and side, phrases for dangers and faults."},
     SectionSpec{"haptics", "Vibration motors on GPIO lines: which lines, and the pulse rates."},
@@ -266,6 +268,9 @@ constexpr std::array kParameters{
     real<&Config::arbiter, &ArbiterParams::hold_s>(
         "arbiter.hold_s", "s", 0.0, 10.0,
         "Minimum time a cue stays on after its last confirmation"),
+    integer<&Config::arbiter, &ArbiterParams::release_m>(
+        "arbiter.release_m", "frames", 1, 30,
+        "Readable frames in a row calling for less before a cue is lowered"),
     real<&Config::arbiter, &ArbiterParams::fault_after_s>(
         "arbiter.fault_after_s", "s", 0.1, 30.0,
         "Unknown depth for this long becomes a \"cannot see\" fault"),
@@ -295,6 +300,9 @@ constexpr std::array kParameters{
         "audio.fault_repeat_s", "s", 1.0, 60.0, "A fault is told again this often until it clears"),
     boolean<&Config::audio, &AudioParams::speak>("audio.speak",
                                                  "Say phrases for dangers and faults"),
+    real<&Config::audio, &AudioParams::phrase_cooldown_s>(
+        "audio.phrase_cooldown_s", "s", 0.0, 600.0,
+        "A danger back sooner than this after its phrase beeps only"),
     text<&Config::audio, &AudioParams::language>("audio.language",
                                                  "espeak-ng voice, e.g. en, de, fr"),
     text<&Config::audio, &AudioParams::danger_phrase>("audio.danger_phrase",

@@ -79,7 +79,7 @@ dropoff:
   # A row whose below-ground share reaches this is past the edge [share, 0 .. 1]
   edge_row_share: 0.25
 
-# How per-frame states become cues: k of the last n frames, then held.
+# How per-frame states become cues: k of the last n to raise, held, m clean to lower.
 arbiter:
   # Frames of the window that must agree to raise a cue [frames, 1 .. 30]
   confirm_k: 3
@@ -87,6 +87,8 @@ arbiter:
   confirm_n: 5
   # Minimum time a cue stays on after its last confirmation [s, 0 .. 10]
   hold_s: 0.6
+  # Readable frames in a row calling for less before a cue is lowered [frames, 1 .. 30]
+  release_m: 3
   # Unknown depth for this long becomes a "cannot see" fault [s, 0.1 .. 30]
   fault_after_s: 1.0
 
@@ -118,6 +120,8 @@ audio:
   fault_repeat_s: 4.0
   # Say phrases for dangers and faults [true or false]
   speak: true
+  # A danger back sooner than this after its phrase beeps only [s, 0 .. 600]
+  phrase_cooldown_s: 5.0
   # espeak-ng voice, e.g. en, de, fr [text]
   language: "en"
   # Said when a danger is raised [text]

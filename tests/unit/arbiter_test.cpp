@@ -150,6 +150,59 @@ TEST(Arbiter, FramesThatStopComingRaiseAFaultAndRecoveryNeedsAFreshWindow) {
   EXPECT_EQ(cues[2], Cue::kNone);
 }
 
+// Table-driven: a state sequence and the cue after each frame (N none, W warning,
+// D danger, F fault), at 20 Hz with the default window (3 of 5).
+struct ArbiterCase {
+  const char* name;
+  double hold_s;
+  int release_m;
+  std::vector<DropOffState> states;
+  const char* cues;
+};
+
+Cue cue_of(char c) {
+  switch (c) {
+    case 'W':
+      return Cue::kWarning;
+    case 'D':
+      return Cue::kDanger;
+    case 'F':
+      return Cue::kFault;
+    default:
+      return Cue::kNone;
+  }
+}
+
+TEST(Arbiter, RaisesAndReleasesAsTheTableSays) {
+  const std::vector<ArbiterCase> cases = {
+      // Once k frames can be read, k of them must call for danger.
+      {"k of n", 0.0, 1, {S, D, D, D}, "NNND"},
+      // With release_m 1 a danger drops at the first frame the window stops confirming it.
+      {"release at once", 0.0, 1, {D, D, D, S, S, D, S, S, S}, "NDDDDDNNN"},
+      // With release_m 3 it waits for three clean frames in a row; the danger frame in
+      // the middle starts the count again.
+      {"release after three clean", 0.0, 3, {D, D, D, S, S, D, S, S, S}, "NDDDDDDDN"},
+      // An unreadable frame breaks the count: only readable frames say the floor is clear.
+      {"unknown is not clean", 0.0, 3, {D, D, D, S, S, D, S, U, S, S, S}, "NDDDDDDDDDN"},
+      // A warning is lowered the same way, and escalation is never delayed.
+      {"warning then danger", 0.0, 3, {W, W, W, D, D, D, S, S, S, S}, "NWWWWDDDNN"},
+      // The hold time still applies: 0.3 s (6 frames) after the last confirmation.
+      {"hold and release", 0.3, 3, {D, D, D, S, S, S, S, S, S, S, S, S}, "NDDDDDDDDDNN"},
+  };
+  for (const ArbiterCase& c : cases) {
+    ArbiterParams params;
+    params.hold_s = c.hold_s;
+    params.release_m = c.release_m;
+    Arbiter arbiter(params);
+    std::int64_t t = 0;
+    const std::vector<Cue> cues = drive(arbiter, c.states, &t);
+    ASSERT_EQ(cues.size(), std::string(c.cues).size()) << c.name;
+    for (std::size_t i = 0; i < cues.size(); ++i) {
+      EXPECT_EQ(cues[i], cue_of(c.cues[i])) << c.name << ", frame " << i;
+    }
+  }
+}
+
 TEST(Arbiter, FlappingInputDoesNotFlapTheCue) {
   Arbiter arbiter(ArbiterParams{});
   std::int64_t t = 0;

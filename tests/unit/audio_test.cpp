@@ -259,6 +259,32 @@ TEST_F(AlsaFile, AFaultCutsOffAPhraseAndIsToldAgainUntilItClears) {
   EXPECT_GT(stream_s - last_sound_end_s, 0.9) << "silent after the fault cleared";
 }
 
+TEST_F(AlsaFile, ADangerBackSoonIsNotAnnouncedAgain) {
+  AudioParams params;
+  params.phrase_cooldown_s = 5.0;
+  CuePhrases phrases;
+  phrases.danger.assign(static_cast<std::size_t>(0.5 * kRate), 0);
+  for (std::size_t i = 0; i < phrases.danger.size(); ++i) {
+    phrases.danger[i] = static_cast<std::int16_t>(i % 50 < 25 ? 8000 : -8000);  // 441 Hz
+  }
+  {
+    AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    player.start();
+    for (const Cue c : {Cue::kDanger, Cue::kNone, Cue::kDanger}) {
+      player.on_cue(cue(c, 0.5), monotonic_ns());
+      std::this_thread::sleep_for(std::chrono::milliseconds(c == Cue::kNone ? 200 : 800));
+    }
+    player.stop();
+  }
+  const std::vector<std::int16_t> samples = played();
+  int phrases_heard = 0;
+  for (const auto& [from, to] : sounds(samples)) {
+    phrases_heard += static_cast<double>(to - from) / kRate > 0.4;
+  }
+  EXPECT_EQ(phrases_heard, 1) << "the second danger, 1 s after the first, beeps only";
+}
+
 TEST(Speech, EspeakSpeaksAPhraseAheadOfTime) {
   const auto phrase = synthesise_phrase("step down ahead", "en", kRate);
   const double seconds = static_cast<double>(phrase.size()) / kRate;

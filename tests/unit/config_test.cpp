@@ -46,14 +46,16 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(dropoff, min_valid_share), STEPGUARD_FIELD(dropoff, histogram_bin_m),
       STEPGUARD_FIELD(dropoff, edge_row_share),
       STEPGUARD_FIELD(arbiter, confirm_k), STEPGUARD_FIELD(arbiter, confirm_n),
-      STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, fault_after_s),
+      STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, release_m),
+      STEPGUARD_FIELD(arbiter, fault_after_s),
       STEPGUARD_FIELD(audio, enabled), STEPGUARD_FIELD(audio, device),
       STEPGUARD_FIELD(audio, sample_rate_hz), STEPGUARD_FIELD(audio, period_ms),
       STEPGUARD_FIELD(audio, volume), STEPGUARD_FIELD(audio, safety_distance_m),
       STEPGUARD_FIELD(audio, near_tone_hz), STEPGUARD_FIELD(audio, far_tone_hz),
       STEPGUARD_FIELD(audio, beep_s), STEPGUARD_FIELD(audio, danger_repeat_s),
       STEPGUARD_FIELD(audio, warning_repeat_s), STEPGUARD_FIELD(audio, fault_repeat_s),
-      STEPGUARD_FIELD(audio, speak), STEPGUARD_FIELD(audio, language),
+      STEPGUARD_FIELD(audio, speak), STEPGUARD_FIELD(audio, phrase_cooldown_s),
+      STEPGUARD_FIELD(audio, language),
       STEPGUARD_FIELD(audio, danger_phrase), STEPGUARD_FIELD(audio, fault_phrase),
       STEPGUARD_FIELD(haptics, enabled), STEPGUARD_FIELD(haptics, chip),
       STEPGUARD_FIELD(haptics, left_line), STEPGUARD_FIELD(haptics, centre_line),
@@ -286,7 +288,7 @@ dropoff:
   min_valid_share: 0.5
   histogram_bin_m: 0.02
   edge_row_share: 0.3
-arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, fault_after_s: 2.5}
+arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, release_m: 5, fault_after_s: 2.5}
 audio:
   enabled: false
   device: "plughw:1,0"
@@ -301,6 +303,7 @@ audio:
   warning_repeat_s: 1.0
   fault_repeat_s: 6
   speak: false
+  phrase_cooldown_s: 10
   language: de
   danger_phrase: "Stufe"
   fault_phrase: Kamerafehler
@@ -331,12 +334,13 @@ log: {level: debug}
   expected.dropoff = {.danger_distance_m = 1.2, .warning_distance_m = 2.0, .t_gl_margin_m = 0.05,
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
-  expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .fault_after_s = 2.5};
+  expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .release_m = 5,
+                      .fault_after_s = 2.5};
   expected.audio = {.enabled = false, .device = "plughw:1,0", .sample_rate_hz = 48000,
                     .period_ms = 5, .volume = 0.4, .safety_distance_m = 3.0,
                     .near_tone_hz = 2000.0, .far_tone_hz = 400.0, .beep_s = 0.05,
                     .danger_repeat_s = 0.25, .warning_repeat_s = 1.0, .fault_repeat_s = 6.0,
-                    .speak = false, .language = "de", .danger_phrase = "Stufe",
+                    .speak = false, .phrase_cooldown_s = 10.0, .language = "de", .danger_phrase = "Stufe",
                     .fault_phrase = "Kamerafehler"};
   expected.haptics = {.enabled = false, .chip = "/dev/gpiochip2", .left_line = 17,
                       .centre_line = 18, .right_line = 27, .active_low = true, .pulse_s = 0.05,
