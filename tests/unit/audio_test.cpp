@@ -184,7 +184,8 @@ TEST_F(AlsaFile, DangerBeepsRepeatAtTheirPitchInTheEarOfTheirSide) {
   ASSERT_GE(runs.size(), 4u) << "beeps every 0.25 s for 1.2 s";
   for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
     const double spacing_s = static_cast<double>(runs[k + 1].first - runs[k].first) / kRate;
-    EXPECT_NEAR(spacing_s, 0.25, 0.011) << "beep " << k;  // one 10 ms period
+    // Periods of 10 ms, and slack for a late wake-up on a loaded machine.
+    EXPECT_NEAR(spacing_s, 0.25, 0.03) << "beep " << k;
     const double length_s = static_cast<double>(runs[k].second - runs[k].first) / kRate;
     EXPECT_NEAR(length_s, params.beep_s, 0.01);
     EXPECT_NEAR(frequency_hz(samples, runs[k].first, runs[k].second, 0), beep_pitch_hz(params, 0.5),

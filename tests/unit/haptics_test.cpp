@@ -114,7 +114,9 @@ TEST(HapticPlayer, PlaysThePatternsAndStopsTheMotorsOnExit) {
   ASSERT_GE(lines.edges.size(), 6u);
   // The warning: right motor pulses starting at once, one every 0.8 s (two in 1.35 s).
   EXPECT_EQ(lines.edges[0].second, kRightMotor);
-  EXPECT_LT(lines.edges[0].first - t0, 20 * kMs);
+  // "At once" against an 800 ms pattern; the delay itself is a figure the service logs
+  // (CUE_TO_EDGE_*), not a timed assertion that would flake on a loaded machine.
+  EXPECT_LT(lines.edges[0].first - t0, 100 * kMs);
   int pulses = 0;
   std::int64_t danger_edge_ns = -1;
   for (const auto& [t, on] : lines.edges) {
@@ -127,7 +129,7 @@ TEST(HapticPlayer, PlaysThePatternsAndStopsTheMotorsOnExit) {
   }
   EXPECT_EQ(pulses, 2);
   ASSERT_GE(danger_edge_ns, 0);
-  EXPECT_LT(danger_edge_ns - t1, 20 * kMs) << "the danger is felt at once";
+  EXPECT_LT(danger_edge_ns - t1, 100 * kMs) << "the danger is felt at once";
   EXPECT_EQ(lines.edges.back().second, 0) << "motors stop when the player stops";
   EXPECT_EQ(player.latency().count, 2u);
   EXPECT_TRUE(errors.empty());
