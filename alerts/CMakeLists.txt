@@ -1,4 +1,6 @@
-# alerts/: the arbiter (what to tell the user, when) and the cue vocabulary.
+# alerts/: what the user is told and how: the arbiter (what, when), the cue vocabulary,
+# tone synthesis and motor patterns (pure), and the audio and haptic player threads, which
+# reach devices only through the PcmOutput and MotorLines interfaces drivers/ implements.
 add_library(stepguard_alerts STATIC
   arbiter.cpp
   audio_cue_player.cpp
