@@ -1,7 +1,6 @@
 # daemon/: main(), the command line, wiring of stages from config, logging.
 add_library(stepguard_daemon STATIC
   alert_stage.cpp
-  audio_bench.cpp
   bench.cpp
   eval.cpp
   eval_report.cpp
@@ -10,6 +9,7 @@ add_library(stepguard_daemon STATIC
   svg_plot.cpp
   worst_frames.cpp
   labelled_replay.cpp
+  output_bench.cpp
   train.cpp
   logger.cpp
   service.cpp

@@ -9,8 +9,8 @@
 #include <exception>
 
 #include "daemon/alert_stage.h"
-#include "daemon/audio_bench.h"
 #include "daemon/logger.h"
+#include "daemon/output_bench.h"
 #include "daemon/service.h"
 #include "drivers/replay_source.h"
 
@@ -97,6 +97,9 @@ int run_bench(const Config& config, const BenchRequest& request) {
     }
   }
   if (request.audio_cues > 0 && run_audio_bench(config, request.audio_cues) != 0) {
+    status = 1;
+  }
+  if (request.haptic_cues > 0 && run_haptic_bench(config, request.haptic_cues) != 0) {
     status = 1;
   }
   return status;

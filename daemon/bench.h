@@ -13,6 +13,7 @@ struct BenchRequest {
   std::uint64_t fast_frames = 0;     // frames of the as-fast-as-possible pass; 0 = all
   std::uint64_t paced_frames = 100;  // frames of the pass paced at the recorded rate; 0 = none
   std::uint64_t audio_cues = 0;      // cue changes played through audio.device; 0 = none
+  std::uint64_t haptic_cues = 0;     // cue changes played on the motors; 0 = none
 };
 
 // Runs the pipeline over the configured recording at each resolution, each in a child

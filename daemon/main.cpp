@@ -129,6 +129,9 @@ int main_with_exceptions(int argc, char** argv) {
   bench->add_option("--audio-cues", bench_request.audio_cues,
                     "then play N cue changes through audio.device and measure the delay from "
                     "each to its first sample out");
+  bench->add_option("--haptic-cues", bench_request.haptic_cues,
+                    "then play N cue changes on the motors (haptics.chip and lines) and measure "
+                    "the delay from each to its first line edge");
   bench->add_option("--paced-frames", bench_request.paced_frames,
                     "frames of the paced pass (0 = skip it)");
 

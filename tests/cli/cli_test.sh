@@ -116,6 +116,11 @@ check "a missing GPIO chip is a startup error" test $? -eq 1
 check "a missing GPIO chip is named" \
   grep -q "haptics: GPIO chip stepguard-no-chip: cannot open" "$work/no-chip.err"
 
+"$stepguard" bench --frames 5 --paced-frames 0 --haptic-cues 4 --set haptics.left_line=1 \
+  --set haptics.chip=stepguard-no-chip "$walk" > /dev/null 2> "$work/bench-haptics.err"
+check "bench --haptic-cues names a missing chip" \
+  grep -q "bench: haptics: GPIO chip stepguard-no-chip: cannot open" "$work/bench-haptics.err"
+
 broken=$work/broken
 rm -rf "$broken" && cp -r "$walk" "$broken"
 victim=$(sed -n 12p "$broken/mav0/cam1/data.csv" | cut -d, -f2)

@@ -12,4 +12,9 @@ namespace stepguard {
 // and p99. Returns the exit status.
 int run_audio_bench(const Config& config, std::uint64_t cue_changes);
 
+// The same for the motors on haptics.chip: the delay from each cue change to the first
+// line edge for it (warning, danger, fault, none in turn). Returns the exit status (1 when
+// the lines cannot be had, with the reason on stderr).
+int run_haptic_bench(const Config& config, std::uint64_t cue_changes);
+
 }  // namespace stepguard
