@@ -49,6 +49,7 @@ GpiodMotorLines::GpiodMotorLines(const HapticParams& params) : chip_name_(params
     }
     if (gpiod_line_request_output_flags(line, kConsumer, flags, 0) != 0) {
       const int error = errno;
+      gpiod_line_update(line);  // the holder, as the kernel has it now
       const char* holder = gpiod_line_consumer(line);
       std::string message = what + ": cannot request it";
       if (error == EBUSY) {

@@ -53,3 +53,12 @@ add_test(NAME report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test
                              $<TARGET_FILE:stepguard> $<TARGET_FILE:stepguard-scenegen>
                              ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report)
 set_tests_properties(report PROPERTIES TIMEOUT 600 LABELS integration)
+
+# The motors on a real GPIO chip in a qemu VM (tests/vm/run_gpio_vm.sh): the release build's
+# unit-test binary, run in the guest on the host's tree.
+if(NOT STEPGUARD_SANITIZE)
+  add_test(NAME gpio_vm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vm/run_gpio_vm.sh
+                                ${PROJECT_SOURCE_DIR} $<TARGET_FILE:stepguard_unit_tests>
+                                ${CMAKE_CURRENT_BINARY_DIR}/vm)
+  set_tests_properties(gpio_vm PROPERTIES TIMEOUT 1200 LABELS "integration;vm")
+endif()

@@ -1,0 +1,188 @@
+// The motors on a real GPIO chip, through the kernel's character device and libgpiod: run
+// in the system-test VM (tests/vm/run_gpio_vm.sh), where the gpio_recorder module logs
+// every line change with its CLOCK_MONOTONIC time to the kernel log. Elsewhere there is no
+// chip and the tests are skipped (STEPGUARD_GPIO_CHIP unset).
+#include <fcntl.h>
+#include <gpiod.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "alerts/haptic_player.h"
+#include "drivers/gpiod_motor_lines.h"
+#include "pipeline/clock.h"
+
+namespace stepguard {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+struct Edge {
+  unsigned line = 0;
+  int value = 0;
+  std::int64_t t_ns = 0;
+};
+
+// The recorder's lines from the kernel log since it was opened.
+class KernelLog {
+ public:
+  KernelLog() : fd_(open("/dev/kmsg", O_RDONLY | O_NONBLOCK)) {
+    lseek(fd_, 0, SEEK_END);  // only what comes from now on
+  }
+  ~KernelLog() {
+    if (fd_ >= 0) {
+      close(fd_);
+    }
+  }
+  std::vector<Edge> edges() {
+    std::vector<Edge> out;
+    char record[1024];
+    for (;;) {
+      const ssize_t n = read(fd_, record, sizeof record - 1);
+      if (n <= 0) {
+        break;
+      }
+      record[n] = '\0';
+      const char* at = std::strstr(record, "gpio_recorder: line ");
+      Edge e;
+      long long t = 0;
+      if (at != nullptr &&
+          std::sscanf(at, "gpio_recorder: line %u = %d at %lld ns", &e.line, &e.value, &t) == 3) {
+        e.t_ns = t;
+        out.push_back(e);
+      }
+    }
+    return out;
+  }
+  bool ok() const { return fd_ >= 0; }
+
+ private:
+  int fd_;
+};
+
+const char* chip_name() {
+  return std::getenv("STEPGUARD_GPIO_CHIP");
+}
+
+HapticParams recorder_params() {
+  HapticParams p;
+  p.chip = chip_name();
+  p.left_line = 0;
+  p.centre_line = 1;
+  p.right_line = 2;
+  return p;
+}
+
+TEST(GpioChip, MotorPatternsReachTheLinesOnTime) {
+  if (chip_name() == nullptr) {
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+  }
+  KernelLog log;
+  ASSERT_TRUE(log.ok());
+  const HapticParams params = recorder_params();
+  std::vector<std::int64_t> cue_ns;
+  std::vector<std::int64_t> delays_ns;
+  {
+    GpiodMotorLines lines(params);
+    ASSERT_EQ(lines.fitted(), kLeftMotor | kCentreMotor | kRightMotor);
+    HapticPlayer player(params, PulseRange{1.0, 1.69}, lines, [](std::string_view) {});
+    player.start();
+    CueEvent e;
+    e.side = Side::kRight;
+    e.distance_m = 1.69;
+    for (const Cue c : {Cue::kWarning, Cue::kDanger, Cue::kFault, Cue::kNone}) {
+      e.cue = c;
+      cue_ns.push_back(monotonic_ns());
+      player.on_cue(e, cue_ns.back());
+      std::this_thread::sleep_for(std::chrono::milliseconds(c == Cue::kWarning ? 1750 : 1300));
+    }
+    player.stop();
+    const LatencySummary s = player.latency();
+    std::printf("player's own measure, cue to line set: median %.3f ms, p99 %.3f ms (%llu)\n",
+                s.median_ms, s.p99_ms, static_cast<unsigned long long>(s.count));
+  }
+  const std::vector<Edge> edges = log.edges();
+  ASSERT_FALSE(edges.empty());
+  for (const Edge& e : edges) {
+    std::printf("line %u = %d at +%.1f ms\n", e.line, e.value,
+                static_cast<double>(e.t_ns - cue_ns[0]) / 1e6);
+  }
+  const auto rising = [&](unsigned line, std::int64_t from, std::int64_t to) {
+    std::vector<std::int64_t> t;
+    for (const Edge& e : edges) {
+      if (e.line == line && e.value == 1 && e.t_ns >= from && e.t_ns < to) {
+        t.push_back(e.t_ns);
+      }
+    }
+    return t;
+  };
+  // Warning at 1.69 m on the right: the right motor pulses every 0.8 s (0, 0.8, 1.6 s).
+  const auto warning = rising(2, cue_ns[0], cue_ns[1]);
+  ASSERT_EQ(warning.size(), 3u);
+  EXPECT_NEAR(static_cast<double>(warning[1] - warning[0]) / 1e6, 800.0, 30.0);
+  EXPECT_NEAR(static_cast<double>(warning[2] - warning[1]) / 1e6, 800.0, 30.0);
+  EXPECT_TRUE(rising(0, cue_ns[0], cue_ns[2]).empty()) << "nothing on the left";
+  // The fault: three buzzes on every motor, 160 ms apart.
+  const auto fault = rising(0, cue_ns[2], cue_ns[3]);
+  ASSERT_GE(fault.size(), 3u);
+  EXPECT_NEAR(static_cast<double>(fault[1] - fault[0]) / 1e6, 160.0, 30.0);
+  EXPECT_EQ(rising(1, cue_ns[2], cue_ns[3]).size(), fault.size());
+  // Every line ends low.
+  for (unsigned line = 0; line < 3; ++line) {
+    int last = 0;
+    for (const Edge& e : edges) {
+      last = e.line == line ? e.value : last;
+    }
+    EXPECT_EQ(last, 0) << "line " << line;
+  }
+  // The delay from each cue to its first edge on the line, by the kernel's own clock.
+  for (std::size_t c = 0; c < 3; ++c) {
+    const unsigned line = c == 2 ? 0 : 2;
+    const auto first = rising(line, cue_ns[c], cue_ns[c + 1]);
+    if (c == 1 && first.empty()) {
+      continue;  // the danger came while a warning pulse already ran the motor
+    }
+    ASSERT_FALSE(first.empty()) << "cue " << c;
+    delays_ns.push_back(first[0] - cue_ns[c]);
+  }
+  std::sort(delays_ns.begin(), delays_ns.end());
+  std::printf("cue to first motor edge (kernel time): min %.3f ms, max %.3f ms over %zu cues\n",
+              static_cast<double>(delays_ns.front()) / 1e6,
+              static_cast<double>(delays_ns.back()) / 1e6, delays_ns.size());
+  EXPECT_LT(delays_ns.back(), 100 * kMs);
+}
+
+TEST(GpioChip, ALineHeldByAnotherProgramIsAClearStartupError) {
+  if (chip_name() == nullptr) {
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+  }
+  gpiod_chip* chip = gpiod_chip_open_lookup(chip_name());
+  ASSERT_NE(chip, nullptr);
+  gpiod_line* line = gpiod_chip_get_line(chip, 1);
+  ASSERT_EQ(gpiod_line_request_output(line, "other-program", 0), 0);
+  try {
+    GpiodMotorLines lines(recorder_params());
+    FAIL() << "took a line another program holds";
+  } catch (const GpioError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 1 (centre motor): cannot request it: held by "
+                                         "other-program"),
+              std::string::npos)
+        << e.what();
+  }
+  gpiod_line_release(line);
+  gpiod_chip_close(chip);
+  // Once released, the service takes it.
+  EXPECT_NO_THROW(GpiodMotorLines{recorder_params()});
+}
+
+}  // namespace
+}  // namespace stepguard
