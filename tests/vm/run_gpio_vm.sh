@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The motors on a real GPIO chip. Debian 12's kernel has no gpio-sim, so this boots that
+# The motors on a real GPIO chip, and the sounds on a real sound card (snd-aloop). Debian
+# 12's kernel has no gpio-sim, so this boots that
 # kernel under qemu (TCG: no KVM needed) with the host's root file system shared read-only
 # over 9p, loads tests/vm/gpio_recorder.ko (built here against the kernel's headers: a
 # GPIO chip that logs every line change with its time) and runs the GpioChip tests of the
-# unit-test binary on it, through the character device and libgpiod as on the board.
+# unit-test binary on it, through the character device and libgpiod as on the board, and
+# the AlsaLoopback test on the loopback card.
 #   run_gpio_vm.sh SOURCE_DIR UNIT_TEST_BINARY WORK_DIR
 set -euo pipefail
 source_dir=$1 unit_tests=$(realpath "$2") work=$3
@@ -41,6 +43,7 @@ modules=(  # each after what it depends on (its modinfo "depends=")
   drivers/virtio/virtio_ring drivers/virtio/virtio drivers/virtio/virtio_pci_legacy_dev
   drivers/virtio/virtio_pci_modern_dev drivers/virtio/virtio_pci fs/netfs/netfs
   fs/fscache/fscache net/9p/9pnet net/9p/9pnet_virtio fs/9p/9p
+  sound/soundcore sound/core/snd sound/core/snd-timer sound/core/snd-pcm sound/drivers/snd-aloop
 )
 for m in "${modules[@]}"; do
   cp "$kernel/lib/modules/$version/kernel/$m.ko" "$initramfs/modules/"
@@ -56,7 +59,9 @@ mount -t proc proc /host/proc && mount -t sysfs sys /host/sys && mount -t devtmp
 mount -t tmpfs tmp /host/tmp
 insmod /modules/gpio_recorder.ko
 echo "init: GPIO chips: \$(ls /dev/gpiochip*)"
-chroot /host /usr/bin/env STEPGUARD_GPIO_CHIP=gpio-recorder "$unit_tests" --gtest_color=no --gtest_filter='GpioChip*'
+echo "init: sound cards: \$(cat /proc/asound/cards | tr -s ' ' | head -1)"
+chroot /host /usr/bin/env STEPGUARD_GPIO_CHIP=gpio-recorder STEPGUARD_ALSA_LOOPBACK=Loopback \\
+  "$unit_tests" --gtest_color=no --gtest_filter='GpioChip*:AlsaLoopback*'
 echo "init: tests exited \$?"
 echo o > /proc/sysrq-trigger
 sleep 10
@@ -69,5 +74,5 @@ timeout 900 qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 2 -nographic -no
   -append "console=ttyS0 panic=-1 loglevel=4" \
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on \
   > "$work/console.log" 2>&1 || true
-tr -d '\r' < "$work/console.log" | grep -E "^(\[|line |cue to|player|init:)" | grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
-grep -q "init: tests exited 0" "$work/console.log" && grep -q "\[  PASSED  \] 2 tests" "$work/console.log"
+tr -d '\r' < "$work/console.log" | grep -E "^(\[|cue to|player|init:)" | grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
+grep -q "init: tests exited 0" "$work/console.log" && grep -q "\[  PASSED  \] 3 tests" "$work/console.log"

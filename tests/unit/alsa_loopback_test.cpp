@@ -1,0 +1,134 @@
+// Cue sounds through a real sound card: the kernel's snd-aloop, in the system-test VM
+// (tests/vm/run_gpio_vm.sh loads it). What the player writes to the loopback's playback
+// side is captured from its other side, so the delay from a cue change to its first sound
+// is measured on the card's own clock, buffer included. Skipped where there is no loopback
+// card (STEPGUARD_ALSA_LOOPBACK unset).
+#include <alsa/asoundlib.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "alerts/audio_cue_player.h"
+#include "drivers/alsa_playback.h"
+#include "pipeline/clock.h"
+
+namespace stepguard {
+namespace {
+
+constexpr int kRate = 22050;
+
+TEST(AlsaLoopback, CueToFirstSoundOnARealCard) {
+  const char* card = std::getenv("STEPGUARD_ALSA_LOOPBACK");
+  if (card == nullptr) {
+    GTEST_SKIP() << "no loopback card here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+  }
+  const std::string playback_device = std::string("hw:") + card + ",0,0";
+  const std::string capture_device = std::string("hw:") + card + ",1,0";
+  snd_pcm_t* capture = nullptr;
+  ASSERT_EQ(snd_pcm_open(&capture, capture_device.c_str(), SND_PCM_STREAM_CAPTURE, 0), 0);
+  ASSERT_EQ(snd_pcm_set_params(capture, SND_PCM_FORMAT_S16_LE, SND_PCM_ACCESS_RW_INTERLEAVED, 2,
+                               kRate, 0, 40000),
+            0);
+  // snd_pcm_set_params leaves the start threshold at the whole buffer, which reads of 5 ms
+  // never reach: start the capture by hand.
+  ASSERT_EQ(snd_pcm_start(capture), 0);
+  // Capture: the monotonic time at which each loud run of samples began.
+  std::atomic<bool> capturing{true};
+  std::mutex mutex;
+  std::vector<std::int64_t> onsets_ns;
+  std::int64_t frames_read = 0, read_errors = 0;
+  int first_error = 0;
+  int peak = 0;
+  std::thread reader([&] {
+    std::vector<std::int16_t> chunk(2 * 110);  // 5 ms
+    bool loud = false;
+    std::int64_t quiet_frames = 0;
+    while (capturing) {
+      const snd_pcm_sframes_t n = snd_pcm_readi(capture, chunk.data(), 110);
+      if (n < 0) {
+        first_error = read_errors++ == 0 ? static_cast<int>(n) : first_error;
+        snd_pcm_recover(capture, static_cast<int>(n), 1);  // an overrun: prepared again,
+        snd_pcm_start(capture);                            // and started again
+        continue;
+      }
+      frames_read += n;
+      snd_pcm_sframes_t delay = 0;
+      snd_pcm_delay(capture, &delay);  // frames captured but not yet read
+      const std::int64_t now = monotonic_ns();
+      for (snd_pcm_sframes_t i = 0; i < n; ++i) {
+        const int v = std::abs(chunk[static_cast<std::size_t>(2 * i)]);
+        peak = std::max(peak, v);
+        const bool sound = v > 300;
+        if (sound && !loud) {
+          const std::int64_t behind = (n - i) + delay;  // frames captured after this one
+          std::lock_guard lock(mutex);
+          onsets_ns.push_back(now - behind * 1'000'000'000 / kRate);
+        }
+        quiet_frames = sound ? 0 : quiet_frames + 1;
+        loud = sound || (loud && quiet_frames < kRate / 20);
+      }
+    }
+  });
+
+  AudioParams params;
+  params.speak = false;
+  params.warning_repeat_s = 5.0;  // one beep per cue
+  AlsaPlayback playback(playback_device, kRate, params.period_ms);
+  std::string failure;
+  AudioCuePlayer player(params, playback, {}, [&](std::string_view m, bool working) {
+    if (!working) {
+      failure = std::string(m);
+    }
+  });
+  player.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::vector<std::int64_t> cues_ns;
+  CueEvent e;
+  e.distance_m = 1.5;
+  for (int i = 0; i < 20; ++i) {
+    e.cue = i % 2 == 0 ? Cue::kWarning : Cue::kNone;
+    const std::int64_t t = monotonic_ns();
+    player.on_cue(e, t);
+    if (e.cue == Cue::kWarning) {
+      cues_ns.push_back(t);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(230 + (i * 37) % 100));
+  }
+  player.stop();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  capturing = false;
+  reader.join();
+  snd_pcm_close(capture);
+  ASSERT_TRUE(failure.empty()) << failure;
+  std::printf("captured %lld frames (%.1f s), %lld read errors (first: %s), peak %d, %zu onsets\n",
+              static_cast<long long>(frames_read), static_cast<double>(frames_read) / kRate,
+              static_cast<long long>(read_errors), first_error ? snd_strerror(first_error) : "-",
+              peak, onsets_ns.size());
+
+  std::vector<double> delays_ms;
+  std::lock_guard lock(mutex);
+  for (const std::int64_t cue : cues_ns) {
+    const auto onset = std::find_if(onsets_ns.begin(), onsets_ns.end(),
+                                    [&](std::int64_t t) { return t >= cue - 5'000'000; });
+    ASSERT_NE(onset, onsets_ns.end()) << "a cue was never heard";
+    delays_ms.push_back(static_cast<double>(*onset - cue) / 1e6);
+  }
+  std::sort(delays_ms.begin(), delays_ms.end());
+  std::printf(
+      "cue to first sound on the card (%s, %d ms periods): median %.1f ms, max %.1f ms "
+      "over %zu cues\n",
+      playback_device.c_str(), params.period_ms, delays_ms[delays_ms.size() / 2], delays_ms.back(),
+      delays_ms.size());
+  EXPECT_EQ(delays_ms.size(), 10u);
+  EXPECT_LT(delays_ms[delays_ms.size() / 2], 200.0);
+}
+
+}  // namespace
+}  // namespace stepguard
