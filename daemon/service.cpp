@@ -129,7 +129,6 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
   AudioPath audio;
   if (outputs.audio && config.audio.enabled) {
     audio = make_audio(config.audio, logger);
-    audio.player->start();
   }
   HapticPath haptics;
   const bool motors_configured = config.haptics.left_line >= 0 || config.haptics.centre_line >= 0 ||
@@ -140,15 +139,7 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
         "right_line); cues are heard only");
   }
   if (outputs.haptics && config.haptics.enabled && motors_configured) {
-    try {
-      haptics = make_haptics(config, logger);
-    } catch (const GpioError&) {
-      if (audio.player) {
-        audio.player->stop();
-      }
-      throw;
-    }
-    haptics.player->start();
+    haptics = make_haptics(config, logger);  // lines that cannot be had: a startup error
   }
   std::vector<CueOutput*> cue_outputs;
   for (CueOutput* output : {static_cast<CueOutput*>(audio.player.get()),
@@ -173,6 +164,14 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
                          std::to_string(range.min_disparity_px + range.num_disparities - 1)},
        {"BLOCK_PX", std::to_string(range.block_size_px)}});
 
+  // The outputs start with the pipeline, not before: the audio stream's first sample and
+  // the replay's first frame share one moment (setting up the stages can take seconds).
+  if (audio.player) {
+    audio.player->start();
+  }
+  if (haptics.player) {
+    haptics.player->start();
+  }
   pipeline.start();
   sigset_t set;
   sigemptyset(&set);
