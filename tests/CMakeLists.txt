@@ -15,6 +15,7 @@ gtest_discover_tests(stepguard_unit_tests DISCOVERY_TIMEOUT 60)
 # rendered once into build/generated and kept, shared by the release and sanitizer builds.
 add_executable(stepguard_integration_tests
   integration/audio_walk_test.cpp
+  integration/haptic_walk_test.cpp
   integration/walk_fixture.cpp
   integration/walk_test.cpp
 )
@@ -59,6 +60,9 @@ set_tests_properties(report PROPERTIES TIMEOUT 600 LABELS integration)
 if(NOT STEPGUARD_SANITIZE)
   add_test(NAME gpio_vm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vm/run_gpio_vm.sh
                                 ${PROJECT_SOURCE_DIR} $<TARGET_FILE:stepguard_unit_tests>
+                                $<TARGET_FILE:stepguard_integration_tests>
                                 ${CMAKE_CURRENT_BINARY_DIR}/vm)
-  set_tests_properties(gpio_vm PROPERTIES TIMEOUT 1200 LABELS "integration;vm")
+  # The guest sees the host's tree read-only: the walk it replays must be rendered first.
+  set_tests_properties(gpio_vm PROPERTIES TIMEOUT 1200 LABELS "integration;vm"
+                                          DEPENDS AudioWalk.SoundsFollowTheLabelsOfACurbWalk)
 endif()

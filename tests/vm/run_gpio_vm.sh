@@ -6,9 +6,9 @@
 # GPIO chip that logs every line change with its time) and runs the GpioChip tests of the
 # unit-test binary on it, through the character device and libgpiod as on the board, and
 # the AlsaLoopback test on the loopback card.
-#   run_gpio_vm.sh SOURCE_DIR UNIT_TEST_BINARY WORK_DIR
+#   run_gpio_vm.sh SOURCE_DIR UNIT_TEST_BINARY INTEGRATION_TEST_BINARY WORK_DIR
 set -euo pipefail
-source_dir=$1 unit_tests=$(realpath "$2") work=$3
+source_dir=$1 unit_tests=$(realpath "$2") integration_tests=$(realpath "$3") work=$4
 mkdir -p "$work"
 work=$(realpath "$work")
 
@@ -63,6 +63,9 @@ echo "init: sound cards: \$(cat /proc/asound/cards | tr -s ' ' | head -1)"
 chroot /host /usr/bin/env STEPGUARD_GPIO_CHIP=gpio-recorder STEPGUARD_ALSA_LOOPBACK=Loopback \\
   "$unit_tests" --gtest_color=no --gtest_filter='GpioChip*:AlsaLoopback*'
 echo "init: tests exited \$?"
+chroot /host /usr/bin/env STEPGUARD_GPIO_CHIP=gpio-recorder \\
+  "$integration_tests" --gtest_color=no --gtest_filter='HapticWalk*'
+echo "init: walk exited \$?"
 echo o > /proc/sysrq-trigger
 sleep 10
 INIT
@@ -74,5 +77,6 @@ timeout 900 qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 2 -nographic -no
   -append "console=ttyS0 panic=-1 loglevel=4" \
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on \
   > "$work/console.log" 2>&1 || true
-tr -d '\r' < "$work/console.log" | grep -E "^(\[|cue to|player|init:)" | grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
-grep -q "init: tests exited 0" "$work/console.log" && grep -q "\[  PASSED  \] 3 tests" "$work/console.log"
+tr -d '\r' < "$work/console.log" | grep -E "^(\[|cue to|player|init:|centre motor)" | grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
+grep -q "init: tests exited 0" "$work/console.log" && grep -q "\[  PASSED  \] 3 tests" "$work/console.log" &&
+  grep -q "init: walk exited 0" "$work/console.log" && grep -q "\[  PASSED  \] 1 test" "$work/console.log"

@@ -1,0 +1,88 @@
+// A walk replayed paced through the service with the motors on a real GPIO chip (the
+// system-test VM's gpio_recorder, which logs each line change with its time) and the audio
+// into an ALSA file PCM: the motors must follow the labels like the sounds do. Skipped
+// where there is no chip (STEPGUARD_GPIO_CHIP unset).
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+#include "daemon/logger.h"
+#include "daemon/service.h"
+#include "pipeline/clock.h"
+#include "walk_fixture.h"
+
+namespace stepguard::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(HapticWalk, MotorsFollowTheLabelsOfACurbWalk) {
+  const char* chip = std::getenv("STEPGUARD_GPIO_CHIP");
+  if (chip == nullptr) {
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+  }
+  const fs::path walk = generated_walk("curb-12cm", 640, 480);
+  const int kmsg = open("/dev/kmsg", O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(kmsg, 0);
+  lseek(kmsg, 0, SEEK_END);
+
+  Config config;
+  config.source.path = walk.string();
+  config.source.realtime = true;
+  config.haptics.chip = chip;
+  config.haptics.centre_line = 1;  // the curb is dead ahead: the centre motor
+  config.audio.enabled = false;
+  RunOutputs outputs;
+  outputs.haptics = true;
+  Logger logger(LogLevel::kWarning);
+  block_stop_signals();
+  const std::int64_t start_ns = monotonic_ns();
+  run_service(config, outputs, logger);
+
+  std::vector<std::pair<double, int>> edges;  // seconds from start, value
+  char record[1024];
+  for (ssize_t n; (n = read(kmsg, record, sizeof record - 1)) > 0;) {
+    record[n] = '\0';
+    unsigned line = 0;
+    int value = 0;
+    long long t = 0;
+    const char* at = std::strstr(record, "gpio_recorder: line ");
+    if (at != nullptr &&
+        std::sscanf(at, "gpio_recorder: line %u = %d at %lld ns", &line, &value, &t) == 3 &&
+        line == 1) {
+      edges.emplace_back(static_cast<double>(t - start_ns) / 1e9, value);
+    }
+  }
+  close(kmsg);
+  for (const auto& [t, v] : edges) {
+    std::printf("centre motor %s at %.2f s\n", v ? "on " : "off", t);
+  }
+  ASSERT_GE(edges.size(), 2u);
+  // The walk: safe until 2.85 s, warning until 3.55 s, danger until 6.55 s, then safe.
+  // Setting up the stages happens before the replay's clock starts, and an emulated VM
+  // runs the pipeline far slower than the board (frames are dropped, cues come late), so
+  // times are counted generously; the order and the shape are what must hold.
+  EXPECT_GT(edges.front().first, 2.85 - 0.2) << "the motor ran on the safe floor";
+  EXPECT_EQ(edges.front().second, 1);
+  // The warning comes first, as pulses (0.1 s on), before the danger's long stretch.
+  ASSERT_EQ(edges[1].second, 0);
+  EXPECT_LT(edges[1].first - edges[0].first, 0.2);
+  // The danger holds the motor on for the seconds it lasts: a stretch of at least 2 s on.
+  double longest_on = 0.0;
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
+    if (edges[i].second == 1 && edges[i + 1].second == 0) {
+      longest_on = std::max(longest_on, edges[i + 1].first - edges[i].first);
+    }
+  }
+  EXPECT_GT(longest_on, 2.0);
+  EXPECT_EQ(edges.back().second, 0) << "the motor stops";
+}
+
+}  // namespace
+}  // namespace stepguard::testing
