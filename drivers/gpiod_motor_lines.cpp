@@ -2,7 +2,9 @@
 
 #include <gpiod.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 
 #include "alerts/haptic_pattern.h"
@@ -14,6 +16,24 @@ namespace {
 constexpr const char* kConsumer = "stepguard";
 constexpr std::uint8_t kBits[3] = {kLeftMotor, kCentreMotor, kRightMotor};
 constexpr const char* kNames[3] = {"left", "centre", "right"};
+
+// The motor lines of the process, for the fatal-signal handler: a crash must not leave a
+// motor running. Setting a line is one ioctl on the line's file descriptor, which a
+// signal handler may do.
+std::atomic<std::array<gpiod_line*, 3>*> g_crash_lines{nullptr};
+constexpr int kFatalSignals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
+
+extern "C" void stop_motors_and_die(int signal) {
+  if (std::array<gpiod_line*, 3>* lines = g_crash_lines.load()) {
+    for (gpiod_line* line : *lines) {
+      if (line != nullptr) {
+        gpiod_line_set_value(line, 0);
+      }
+    }
+  }
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
 
 }  // namespace
 
@@ -63,6 +83,10 @@ GpiodMotorLines::GpiodMotorLines(const HapticParams& params) : chip_name_(params
     lines_[m] = line;
     fitted_ = static_cast<std::uint8_t>(fitted_ | kBits[m]);
   }
+  g_crash_lines.store(&lines_);
+  for (const int signal : kFatalSignals) {
+    std::signal(signal, &stop_motors_and_die);
+  }
 }
 
 GpiodMotorLines::~GpiodMotorLines() {
@@ -70,6 +94,12 @@ GpiodMotorLines::~GpiodMotorLines() {
 }
 
 void GpiodMotorLines::release() {
+  std::array<gpiod_line*, 3>* mine = &lines_;
+  if (g_crash_lines.compare_exchange_strong(mine, nullptr)) {
+    for (const int signal : kFatalSignals) {
+      std::signal(signal, SIG_DFL);
+    }
+  }
   for (gpiod_line*& line : lines_) {
     if (line != nullptr) {
       gpiod_line_set_value(line, 0);

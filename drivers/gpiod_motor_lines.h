@@ -15,7 +15,9 @@ namespace stepguard {
 // number or path, each fitted motor's line requested as an output with consumer
 // "stepguard", low (motor off) at first, active-low when the config says so. A line
 // another program holds is a GpioError naming it and its holder. The lines are driven low
-// and released on destruction.
+// and released on destruction, and driven low by a handler of the fatal signals (SIGSEGV,
+// SIGBUS, SIGFPE, SIGILL, SIGABRT) before the process dies of one. One instance per
+// process holds the handler.
 class GpiodMotorLines : public MotorLines {
  public:
   explicit GpiodMotorLines(const HapticParams& params);

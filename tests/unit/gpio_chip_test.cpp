@@ -161,6 +161,34 @@ TEST(GpioChip, MotorPatternsReachTheLinesOnTime) {
   EXPECT_LT(delays_ns.back(), 100 * kMs);
 }
 
+TEST(GpioChip, AServiceThatCrashesLeavesNoMotorRunning) {
+  if (chip_name() == nullptr) {
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+  }
+  KernelLog log;
+  ASSERT_TRUE(log.ok());
+  EXPECT_DEATH(
+      {
+        GpiodMotorLines lines(recorder_params());
+        lines.set(kLeftMotor | kCentreMotor | kRightMotor);
+        std::abort();
+      },
+      "");
+  const std::vector<Edge> edges = log.edges();
+  for (unsigned line = 0; line < 3; ++line) {
+    int last = -1;
+    bool ran = false;
+    for (const Edge& e : edges) {
+      if (e.line == line) {
+        last = e.value;
+        ran = ran || e.value == 1;
+      }
+    }
+    EXPECT_TRUE(ran) << "line " << line << " was never on";
+    EXPECT_EQ(last, 0) << "line " << line << " left on by the crash";
+  }
+}
+
 TEST(GpioChip, ALineHeldByAnotherProgramIsAClearStartupError) {
   if (chip_name() == nullptr) {
     GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";

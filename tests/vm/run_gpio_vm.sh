@@ -78,5 +78,5 @@ timeout 900 qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 2 -nographic -no
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on \
   > "$work/console.log" 2>&1 || true
 tr -d '\r' < "$work/console.log" | grep -E "^(\[|cue to|player|init:|centre motor)" | grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
-grep -q "init: tests exited 0" "$work/console.log" && grep -q "\[  PASSED  \] 3 tests" "$work/console.log" &&
+grep -q "init: tests exited 0" "$work/console.log" && grep -q "\[  PASSED  \] 4 tests" "$work/console.log" &&
   grep -q "init: walk exited 0" "$work/console.log" && grep -q "\[  PASSED  \] 1 test" "$work/console.log"
