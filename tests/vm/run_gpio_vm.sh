@@ -56,14 +56,16 @@ mount -t proc proc /proc && mount -t sysfs sys /sys && mount -t devtmpfs dev /de
 for m in ${modules[*]##*/}; do insmod /modules/\$m.ko || echo "init: cannot load \$m"; done
 mount -t 9p -o trans=virtio,version=9p2000.L,ro host /host
 mount -t proc proc /host/proc && mount -t sysfs sys /host/sys && mount -t devtmpfs dev /host/dev
-mount -t tmpfs tmp /host/tmp
+# Scratch space in the guest: not over /tmp, where the build being tested may live.
+mkdir -p /host/dev/shm && mount -t tmpfs shm /host/dev/shm
 insmod /modules/gpio_recorder.ko
 echo "init: GPIO chips: \$(ls /dev/gpiochip*)"
 echo "init: sound cards: \$(cat /proc/asound/cards | tr -s ' ' | head -1)"
-chroot /host /usr/bin/env STEPGUARD_GPIO_CHIP=gpio-recorder STEPGUARD_ALSA_LOOPBACK=Loopback \\
+chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ \\
+  STEPGUARD_GPIO_CHIP=gpio-recorder STEPGUARD_ALSA_LOOPBACK=Loopback \\
   "$unit_tests" --gtest_color=no --gtest_filter='GpioChip*:AlsaLoopback*'
 echo "init: tests exited \$?"
-chroot /host /usr/bin/env STEPGUARD_GPIO_CHIP=gpio-recorder \\
+chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_GPIO_CHIP=gpio-recorder \\
   "$integration_tests" --gtest_color=no --gtest_filter='HapticWalk*'
 echo "init: walk exited \$?"
 echo o > /proc/sysrq-trigger
