@@ -14,6 +14,23 @@
 
 namespace stepguard {
 
+namespace {
+
+// Plays cue changes on an output: warning, danger, fault, none in turn, 230..329 ms apart,
+// so that changes fall at every phase of a device's periods and a pattern's cycle.
+void play_cue_changes(CueOutput& output, std::uint64_t cue_changes, double distance_m) {
+  const Cue order[] = {Cue::kWarning, Cue::kDanger, Cue::kFault, Cue::kNone};
+  for (std::uint64_t i = 0; i < cue_changes; ++i) {
+    CueEvent event;
+    event.cue = order[i % 4];
+    event.distance_m = distance_m;
+    output.on_cue(event, monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(230 + static_cast<int>((i * 37) % 100)));
+  }
+}
+
+}  // namespace
+
 int run_audio_bench(const Config& config, std::uint64_t cue_changes) {
   const AudioParams& params = config.audio;
   AlsaPlayback playback(params.device, params.sample_rate_hz, params.period_ms);
@@ -25,16 +42,8 @@ int run_audio_bench(const Config& config, std::uint64_t cue_changes) {
     }
   });
   player.start();
-  const Cue order[] = {Cue::kWarning, Cue::kDanger, Cue::kFault, Cue::kNone};
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the stream is running
-  for (std::uint64_t i = 0; i < cue_changes; ++i) {
-    CueEvent event;
-    event.cue = order[i % 4];
-    event.distance_m = 1.0;
-    player.on_cue(event, monotonic_ns());
-    // 230..329 ms apart, so that changes fall at every phase of the device's periods.
-    std::this_thread::sleep_for(std::chrono::milliseconds(230 + static_cast<int>((i * 37) % 100)));
-  }
+  play_cue_changes(player, cue_changes, 1.0);
   player.stop();
   if (!failure.empty()) {
     std::fprintf(stderr, "stepguard bench: %s\n", failure.c_str());
@@ -67,14 +76,7 @@ int run_haptic_bench(const Config& config, std::uint64_t cue_changes) {
         }
       });
   player.start();
-  const Cue order[] = {Cue::kWarning, Cue::kDanger, Cue::kFault, Cue::kNone};
-  for (std::uint64_t i = 0; i < cue_changes; ++i) {
-    CueEvent event;
-    event.cue = order[i % 4];
-    event.distance_m = 1.2;
-    player.on_cue(event, monotonic_ns());
-    std::this_thread::sleep_for(std::chrono::milliseconds(230 + static_cast<int>((i * 37) % 100)));
-  }
+  play_cue_changes(player, cue_changes, 1.2);
   player.stop();
   if (!failure.empty()) {
     std::fprintf(stderr, "stepguard bench: %s\n", failure.c_str());

@@ -27,6 +27,19 @@ BinaryCounts score(std::span<const TrainingScene> scenes, const Thresholds& t,
   return c;
 }
 
+// The lower band's threshold `swept` at each of `values`, the others as in `base`.
+std::vector<OperatingPoint> sweep(std::span<const TrainingScene> scenes, const Thresholds& base,
+                                  const TrainingParams& params, BinaryProblem problem,
+                                  std::span<const double> values, double BandThresholds::*swept) {
+  std::vector<OperatingPoint> points;
+  for (const double value : values) {
+    Thresholds t = base;
+    t.lower.*swept = value;
+    points.push_back({value, score(scenes, t, params, problem)});
+  }
+  return points;
+}
+
 }  // namespace
 
 CurveSummary summarise_curve(std::span<const OperatingPoint> points) {
@@ -79,25 +92,13 @@ CurveSummary summarise_curve(std::span<const OperatingPoint> points) {
 std::vector<OperatingPoint> sweep_ratio(std::span<const TrainingScene> scenes,
                                         const Thresholds& base, const TrainingParams& params,
                                         BinaryProblem problem, std::span<const double> ratios) {
-  std::vector<OperatingPoint> points;
-  for (const double ratio : ratios) {
-    Thresholds t = base;
-    t.lower.ratio = ratio;
-    points.push_back({ratio, score(scenes, t, params, problem)});
-  }
-  return points;
+  return sweep(scenes, base, params, problem, ratios, &BandThresholds::ratio);
 }
 
 std::vector<OperatingPoint> sweep_margin(std::span<const TrainingScene> scenes,
                                          const Thresholds& base, const TrainingParams& params,
                                          BinaryProblem problem, std::span<const double> margins_m) {
-  std::vector<OperatingPoint> points;
-  for (const double margin : margins_m) {
-    Thresholds t = base;
-    t.lower.margin_m = margin;
-    points.push_back({margin, score(scenes, t, params, problem)});
-  }
-  return points;
+  return sweep(scenes, base, params, problem, margins_m, &BandThresholds::margin_m);
 }
 
 std::vector<double> roc_ratio_grid(int steps) {
