@@ -4,12 +4,14 @@
 // chip and the tests are skipped (STEPGUARD_GPIO_CHIP unset).
 #include <fcntl.h>
 #include <gpiod.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -167,13 +169,17 @@ TEST(GpioChip, AServiceThatCrashesLeavesNoMotorRunning) {
   }
   KernelLog log;
   ASSERT_TRUE(log.ok());
-  EXPECT_DEATH(
-      {
-        GpiodMotorLines lines(recorder_params());
-        lines.set(kLeftMotor | kCentreMotor | kRightMotor);
-        std::abort();
-      },
-      "");
+  // A child process that takes the lines, runs every motor and aborts. (Not a gtest death
+  // test: those capture output into /tmp, which the VM's guest cannot write.)
+  const pid_t child = fork();
+  if (child == 0) {
+    GpiodMotorLines lines(recorder_params());
+    lines.set(kLeftMotor | kCentreMotor | kRightMotor);
+    std::abort();
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGABRT) << "status " << status;
   const std::vector<Edge> edges = log.edges();
   for (unsigned line = 0; line < 3; ++line) {
     int last = -1;
