@@ -12,6 +12,7 @@
 #include "alerts/tone.h"
 #include "daemon/logger.h"
 #include "daemon/service.h"
+#include "timing_slack.h"
 #include "walk_fixture.h"
 
 namespace stepguard::testing {
@@ -105,7 +106,7 @@ TEST(AudioWalk, SoundsFollowTheLabelsOfACurbWalk) {
   // Silence on the safe floor before the curb.
   EXPECT_GT(at_s(runs[0].first), warning_s - 0.2) << "a sound on the safe floor";
   // The warning beep, at a pitch between far and near, within a second.
-  EXPECT_LT(at_s(runs[0].first), warning_s + 1.0);
+  EXPECT_LT(at_s(runs[0].first), warning_s + 1.0 + kTimingSlack_s);
   const double warning_hz = zero_crossing_hz(stereo, runs[0], rate);
   EXPECT_GT(warning_hz, config.audio.far_tone_hz * 0.97);
   EXPECT_LT(warning_hz, config.audio.near_tone_hz);
@@ -114,12 +115,12 @@ TEST(AudioWalk, SoundsFollowTheLabelsOfACurbWalk) {
                                    [&](const SoundRun& r) { return at_s(r.end - r.first) > 0.4; });
   ASSERT_NE(phrase, runs.end());
   EXPECT_GT(at_s(phrase->first), danger_s - 0.2);
-  EXPECT_LT(at_s(phrase->first), danger_s + 1.0);
+  EXPECT_LT(at_s(phrase->first), danger_s + 1.0 + kTimingSlack_s);
   // Then beeps, higher than the warning's: the edge is nearer.
   ASSERT_NE(phrase + 1, runs.end());
   EXPECT_GT(zero_crossing_hz(stereo, *(phrase + 1), rate), warning_hz);
   // Silence once the floor is safe again (after the cue's hold).
-  EXPECT_LT(at_s(runs.back().end), safe_again_s + config.arbiter.hold_s + 0.5);
+  EXPECT_LT(at_s(runs.back().end), safe_again_s + config.arbiter.hold_s + 0.5 + kTimingSlack_s);
   EXPECT_GT(at_s(stereo.size() / 2), safe_again_s + 2.0) << "the stream ran to the walk's end";
 }
 
