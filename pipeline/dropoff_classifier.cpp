@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -67,42 +66,14 @@ DropOffState predict(bool lower_positive, bool lower_readable, bool upper_positi
 
 DropOffClassifier::DropOffClassifier(const DropOffParams& params, const RectifiedGeometry& geometry,
                                      const Mount& mount)
-    : params_(params),
-      geometry_(geometry),
-      t_gl_m_(mount.camera_height_m + params.t_gl_margin_m),
-      t_gu_m_(mount.camera_height_m + params.t_gu_margin_m) {
-  const int rows = geometry.size.height;
-  const double theta = mount.tilt_deg * std::numbers::pi / 180.0;
-  const double f_t = geometry.fx_px * geometry.baseline_m;
-  height_coefficient_.resize(static_cast<std::size_t>(rows));
-  row_floor_distance_m_.resize(static_cast<std::size_t>(rows));
-  row_valid_.resize(static_cast<std::size_t>(rows));
-  row_below_.resize(static_cast<std::size_t>(rows));
-
-  // Rows run from far (top) to near (bottom); the bands are contiguous.
-  upper_first_ = upper_end_ = lower_first_ = lower_end_ = -1;
-  for (int v = 0; v < rows; ++v) {
-    const auto i = static_cast<std::size_t>(v);
-    // Eqs. 1 and 6 inverted: height = Z (((v - cy) / fy) cos(theta) + sin(theta)), Z = fT/d.
-    height_coefficient_[i] = static_cast<float>(
-        f_t * ((v - geometry.cy_px) / geometry.fy_px * std::cos(theta) + std::sin(theta)));
-    const double distance = floor_distance_for_row(v, geometry, mount);
-    row_floor_distance_m_[i] = distance;
-    if (distance < params.danger_distance_m) {
-      if (lower_first_ < 0) {
-        lower_first_ = v;
-      }
-      lower_end_ = v + 1;
-    } else if (distance < params.warning_distance_m) {
-      if (upper_first_ < 0) {
-        upper_first_ = v;
-      }
-      upper_end_ = v + 1;
-    }
-  }
-  const auto band_rows = [](int first, int end) { return first < 0 ? 0 : end - first; };
-  if (band_rows(lower_first_, lower_end_) < kMinBandRows ||
-      band_rows(upper_first_, upper_end_) < kMinBandRows) {
+    : params_(params), geometry_(geometry) {
+  const auto rows = static_cast<std::size_t>(geometry.size.height);
+  height_coefficient_.resize(rows);
+  row_floor_distance_m_.resize(rows);
+  row_valid_.resize(rows);
+  row_below_.resize(rows);
+  if (!set_mount(mount)) {
+    const auto band_rows = [](int first, int end) { return first < 0 ? 0 : end - first; };
     throw std::invalid_argument(
         "at camera height " + std::to_string(mount.camera_height_m) + " m and tilt " +
         std::to_string(mount.tilt_deg) + " deg the image holds " +
@@ -112,10 +83,60 @@ DropOffClassifier::DropOffClassifier(const DropOffParams& params, const Rectifie
         std::to_string(params.warning_distance_m) +
         " m; each band needs at least 3: adjust the mount or dropoff distances");
   }
-  const auto bins = static_cast<std::size_t>(
-      std::ceil((mount.camera_height_m + kHistogramDepthBelowFloorM) / params.histogram_bin_m));
+  // Deep enough for the highest camera the tracker may report.
+  const auto bins = static_cast<std::size_t>(std::ceil(
+      (2.0 * mount.camera_height_m + kHistogramDepthBelowFloorM) / params.histogram_bin_m));
   lower_.counts.assign(bins, 0);
   upper_.counts.assign(bins, 0);
+}
+
+bool DropOffClassifier::set_mount(const Mount& mount) {
+  const int rows = geometry_.size.height;
+  const cv::Vec3d down = floor_down(mount);
+  const double f_t = geometry_.fx_px * geometry_.baseline_m;
+  // Rows run from far (top) to near (bottom); the bands are contiguous.
+  int upper_first = -1, upper_end = -1, lower_first = -1, lower_end = -1;
+  for (int v = 0; v < rows; ++v) {
+    const auto i = static_cast<std::size_t>(v);
+    const double distance = floor_distance_for_row(v, geometry_, mount);
+    row_floor_distance_m_[i] = distance;
+    if (distance < params_.danger_distance_m) {
+      if (lower_first < 0) {
+        lower_first = v;
+      }
+      lower_end = v + 1;
+    } else if (distance < params_.warning_distance_m) {
+      if (upper_first < 0) {
+        upper_first = v;
+      }
+      upper_end = v + 1;
+    }
+  }
+  const auto band_rows = [](int first, int end) { return first < 0 ? 0 : end - first; };
+  if (band_rows(lower_first, lower_end) < kMinBandRows ||
+      band_rows(upper_first, upper_end) < kMinBandRows) {
+    if (!configured_) {  // the constructor's call: keep what was found for its message
+      lower_first_ = lower_first, lower_end_ = lower_end;
+      upper_first_ = upper_first, upper_end_ = upper_end;
+    }
+    return false;
+  }
+  upper_first_ = upper_first, upper_end_ = upper_end;
+  lower_first_ = lower_first, lower_end_ = lower_end;
+  // Eqs. 1 and 6 inverted, with roll: height below the camera along the floor normal n is
+  // Z (n . r) = f T (n . r) / d for the pixel's ray r = ((u - cx) / fx, (v - cy) / fy, 1);
+  // n . r is a per-row constant plus a per-column slope.
+  column_slope_ = static_cast<float>(f_t * down[0] / geometry_.fx_px);
+  for (int v = 0; v < rows; ++v) {
+    height_coefficient_[static_cast<std::size_t>(v)] =
+        static_cast<float>(f_t * (down[1] * (v - geometry_.cy_px) / geometry_.fy_px + down[2] -
+                                  down[0] * geometry_.cx_px / geometry_.fx_px));
+  }
+  t_gl_m_ = mount.camera_height_m + params_.t_gl_margin_m;
+  t_gu_m_ = mount.camera_height_m + params_.t_gu_margin_m;
+  mount_ = mount;
+  configured_ = true;
+  return true;
 }
 
 DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::Rect& roi,
@@ -139,6 +160,7 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
     HeightHistogram& band = lower ? lower_ : upper_;
     const auto t_g = static_cast<float>(lower ? t_gl_m_ : t_gu_m_);
     const float coefficient = height_coefficient_[i] * 16.0F;
+    const float slope = column_slope_ * 16.0F;
     const short* row = disparity16.ptr<short>(v);
     std::uint32_t valid = 0, below = 0;
     double column_sum = 0.0;
@@ -148,7 +170,7 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
         continue;
       }
       ++valid;
-      const float height = coefficient / static_cast<float>(d16);
+      const float height = (coefficient + slope * static_cast<float>(u)) / static_cast<float>(d16);
       const int bin = std::clamp(static_cast<int>(height * inverse_bin), 0, last_bin);
       ++band.counts[static_cast<std::size_t>(bin)];
       if (height > t_g) {

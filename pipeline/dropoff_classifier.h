@@ -52,6 +52,13 @@ class DropOffClassifier {
   DropOffClassifier(const DropOffParams& params, const RectifiedGeometry& geometry,
                     const Mount& mount);
 
+  // Moves the floor to a new camera pose (the ground tracker's estimate for the next
+  // frame): the bands follow the floor distances and heights are taken along the new
+  // normal. Returns false, keeping the previous pose, when a band would be too thin.
+  // Allocates nothing.
+  bool set_mount(const Mount& mount);
+  const Mount& mount() const { return mount_; }
+
   // disparity16 is CV_16S in 1/16 px at the geometry's size; pixels below
   // min_valid_disparity16 carry no depth; only columns and rows inside roi are read.
   DropOffResult classify(const cv::Mat& disparity16, const cv::Rect& roi,
@@ -76,7 +83,11 @@ class DropOffClassifier {
   double t_gl_m_ = 0.0;
   double t_gu_m_ = 0.0;
   int upper_first_ = 0, upper_end_ = 0, lower_first_ = 0, lower_end_ = 0;
-  std::vector<float> height_coefficient_;  // per row: height = coefficient * 16 / disparity16
+  Mount mount_;
+  bool configured_ = false;
+  // height = (coefficient[v] + column_slope * u) * 16 / disparity16
+  std::vector<float> height_coefficient_;
+  float column_slope_ = 0.0F;
   std::vector<double> row_floor_distance_m_;
   std::vector<std::uint32_t> row_valid_;
   std::vector<std::uint32_t> row_below_;
