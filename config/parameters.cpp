@@ -170,7 +170,7 @@ constexpr std::array<std::string_view, 4> kLogLevelNames{"debug", "info", "warni
 constexpr std::array kSections{
     SectionSpec{"source", "Where the frames of `stepguard run` come from."},
     SectionSpec{"recording", "Reading EuRoC/ASL-layout recordings."},
-    SectionSpec{"mount", "Where the stereo rig sits: height above the floor and downward tilt."},
+    SectionSpec{"mount", "Where the stereo rig sits: height above the floor, downward tilt and roll (the ground tracker's initial guess and fallback)."},
     SectionSpec{"rectifier", "The working resolution the pipeline matches and classifies at."},
     SectionSpec{"matcher", "SAD block matching; the disparity range follows from the depths."},
     SectionSpec{"dropoff", "The drop-off classifier: floor bands in metres and thresholds."},
@@ -207,6 +207,9 @@ constexpr std::array kParameters{
         "Height of the left camera's optical centre above the floor"),
     real<&Config::mount, &Mount::tilt_deg>("mount.tilt_deg", "deg", 0.0, 90.0,
                                            "Optical axis below the horizontal, positive down"),
+    real<&Config::mount, &Mount::roll_deg>(
+        "mount.roll_deg", "deg", -30.0, 30.0,
+        "Roll about the optical axis, positive when down leans to the image's right"),
 
     integer<&Config::rectifier, &RectifierParams::width_px>("rectifier.width_px", "px", 51, 1280,
                                                             "Working image width"),

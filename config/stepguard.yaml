@@ -25,12 +25,14 @@ recording:
   # What to do with an unusable frame: stop, or skip and count it [one of: fail, skip]
   on_bad_frame: fail
 
-# Where the stereo rig sits: height above the floor and downward tilt.
+# Where the stereo rig sits: height above the floor, downward tilt and roll (the ground tracker's initial guess and fallback).
 mount:
   # Height of the left camera's optical centre above the floor [m, 0.2 .. 2.5]
   camera_height_m: 0.78
   # Optical axis below the horizontal, positive down [deg, 0 .. 90]
   tilt_deg: 38.0
+  # Roll about the optical axis, positive when down leans to the image's right [deg, -30 .. 30]
+  roll_deg: 0.0
 
 # The working resolution the pipeline matches and classifies at.
 rectifier:

@@ -35,6 +35,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(source, loop),
       STEPGUARD_FIELD(recording, pair_tolerance_ms), STEPGUARD_FIELD(recording, on_bad_frame),
       STEPGUARD_FIELD(mount, camera_height_m), STEPGUARD_FIELD(mount, tilt_deg),
+      STEPGUARD_FIELD(mount, roll_deg),
       STEPGUARD_FIELD(rectifier, width_px), STEPGUARD_FIELD(rectifier, height_px),
       STEPGUARD_FIELD(matcher, block_size_px), STEPGUARD_FIELD(matcher, min_depth_m),
       STEPGUARD_FIELD(matcher, max_depth_m), STEPGUARD_FIELD(matcher, uniqueness_ratio),
@@ -268,6 +269,7 @@ recording: {pair_tolerance_ms: 5.5, on_bad_frame: skip}
 mount:
   camera_height_m: 1.1
   tilt_deg: 45
+  roll_deg: -2.5
 rectifier: {width_px: 640, height_px: 480}
 matcher:
   block_size_px: 9
@@ -326,7 +328,7 @@ log: {level: debug}
   expected.source = {.type = SourceType::kReplay, .path = "/data/MH_01_easy",
                      .calibration_file = "cal/stereo rig.yaml", .realtime = false, .loop = true};
   expected.recording = {.pair_tolerance_ms = 5.5, .on_bad_frame = BadFramePolicy::kSkip};
-  expected.mount = {.camera_height_m = 1.1, .tilt_deg = 45.0};
+  expected.mount = {.camera_height_m = 1.1, .tilt_deg = 45.0, .roll_deg = -2.5};
   expected.rectifier = {.width_px = 640, .height_px = 480};
   expected.matcher = {.block_size_px = 9, .min_depth_m = 0.4, .max_depth_m = 8.5,
                       .uniqueness_ratio = 15, .texture_threshold = 20, .prefilter_cap = 63,
