@@ -6,6 +6,7 @@ add_library(stepguard_pipeline STATIC
   disparity_metrics.cpp
   dropoff_classifier.cpp
   ground_geometry.cpp
+  ground_plane_fitter.cpp
   hazard_report.cpp
   latency_recorder.cpp
   stereo_matcher.cpp
