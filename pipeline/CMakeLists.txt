@@ -7,6 +7,7 @@ add_library(stepguard_pipeline STATIC
   dropoff_classifier.cpp
   ground_geometry.cpp
   ground_plane_fitter.cpp
+  gait_model.cpp
   hazard_report.cpp
   latency_recorder.cpp
   stereo_matcher.cpp
