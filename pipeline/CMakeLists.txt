@@ -8,6 +8,7 @@ add_library(stepguard_pipeline STATIC
   ground_geometry.cpp
   ground_plane_fitter.cpp
   gait_model.cpp
+  ground_tracker.cpp
   hazard_report.cpp
   latency_recorder.cpp
   stereo_matcher.cpp

@@ -1,0 +1,79 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "pipeline/gait_model.h"
+#include "pipeline/ground_plane_fitter.h"
+#include "pipeline/ground_tracker_params.h"
+#include "pipeline/mount.h"
+
+namespace stepguard {
+
+// Where the ground estimate of a frame came from.
+enum class GroundState : std::uint8_t {
+  kFixed,      // tracking is off: the configured mount
+  kTracked,    // this frame's fit was fused
+  kPredicted,  // no usable fit: carried by the motion model from the last one
+  kLost,       // no usable fit for lost_after_s: the configured mount again
+};
+
+std::string_view to_string(GroundState state);
+
+// The ground a frame is classified against, and how it was found.
+struct GroundEstimate {
+  GroundState state = GroundState::kFixed;
+  Mount mount;                // the camera's pose over the floor for this frame
+  bool fit_found = false;     // this frame's fit found a floor
+  bool fit_rejected = false;  // ... but it jumped further than walking can
+  GroundFitRefusal refusal = GroundFitRefusal::kNone;  // why no floor was found
+  double inlier_share = 0.0;
+  GaitState gait = GaitState::kUnknown;
+  double lost_s = 0.0;  // total time spent lost since the start
+};
+
+// Dynamic ground plane recalibration (robotic-sensing-partially-sighted.txt, section 3.2):
+// each frame's RANSAC fit, when there is one, corrects a Kalman filter over the camera's
+// height, tilt and roll; a fit that jumps further than walking can is rejected; when no
+// fit can be used the estimate is predicted from the motion model (the gait model of
+// section 2 while walking, constant rates otherwise) and, after lost_after_s, falls back
+// to the configured mount. Each axis is its own position-rate filter: the axes' noises
+// are independent, and 2x2 filters cost a Cortex-A8 nothing. Allocates nothing per frame.
+class GroundTracker {
+ public:
+  GroundTracker(const GroundTrackerParams& params, const Mount& configured);
+
+  // The pose the motion model expects at t_ns (for choosing the fit's region).
+  Mount predict(std::int64_t t_ns) const;
+
+  // Fuses one frame's fit (found or not) taken at t_ns; returns the frame's estimate.
+  const GroundEstimate& update(std::int64_t t_ns, const GroundFit& fit);
+
+  const GroundEstimate& estimate() const { return estimate_; }
+  const GaitModel& gait() const { return gait_; }
+
+ private:
+  // One axis: value and rate, with covariance.
+  struct Axis {
+    Eigen::Vector2d x = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d p = Eigen::Matrix2d::Zero();
+  };
+  void reset(std::int64_t t_ns);
+  static void predict_axis(Axis& axis, double dt_s, double accel);
+  static bool gate(const Axis& axis, double measured, double noise, double sigmas);
+  static void correct(Axis& axis, double measured, double noise);
+  Mount mount_of(const Axis& height, const Axis& tilt, const Axis& roll) const;
+
+  GroundTrackerParams params_;
+  Mount configured_;
+  GaitModel gait_;
+  Axis height_, tilt_, roll_;
+  std::int64_t t_ns_ = 0;           // time of the filter's state
+  std::int64_t last_fused_ns_ = 0;  // time of the last fused fit
+  bool started_ = false;
+  GroundEstimate estimate_;
+};
+
+}  // namespace stepguard

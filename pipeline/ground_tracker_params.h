@@ -1,0 +1,23 @@
+#pragma once
+
+#include "pipeline/gait_params.h"
+#include "pipeline/ground_fit_params.h"
+
+namespace stepguard {
+
+// Parameters of ground tracking: the per-frame fit, the Kalman filter over the camera's
+// height, tilt and roll that fuses the fits with the motion model, and the gait model.
+struct GroundTrackerParams {
+  bool enabled = true;              // off: every frame uses the configured mount
+  double height_noise_m = 0.005;    // standard deviation of one fit's height
+  double angle_noise_deg = 0.5;     // of one fit's tilt and roll
+  double height_accel_mps2 = 1.0;   // walking's vertical acceleration (process noise)
+  double angle_accel_dps2 = 150.0;  // walking's angular acceleration (process noise)
+  double gate_sigma = 4.0;    // a fit further than this many sigma is a jump walking cannot make
+  double lost_after_s = 1.0;  // no usable fit for this long: lost, back to the mount
+  bool use_gait = true;       // predict tilt and roll with the gait model while walking
+  GroundFitParams fit;
+  GaitParams gait;
+};
+
+}  // namespace stepguard
