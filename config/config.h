@@ -8,6 +8,9 @@
 #include "alerts/haptic_params.h"
 #include "drivers/recording_params.h"
 #include "pipeline/dropoff_params.h"
+#include "pipeline/gait_params.h"
+#include "pipeline/ground_fit_params.h"
+#include "pipeline/ground_tracker_params.h"
 #include "pipeline/matcher_params.h"
 #include "pipeline/mount.h"
 #include "pipeline/rectifier_params.h"
@@ -44,6 +47,9 @@ struct Config {
   RectifierParams rectifier;
   MatcherParams matcher;
   DropOffParams dropoff;
+  GroundTrackerParams ground;
+  GroundFitParams ground_fit;
+  GaitParams gait;
   ArbiterParams arbiter;
   AudioParams audio;
   HapticParams haptics;

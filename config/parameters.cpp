@@ -174,6 +174,14 @@ constexpr std::array kSections{
     SectionSpec{"rectifier", "The working resolution the pipeline matches and classifies at."},
     SectionSpec{"matcher", "SAD block matching; the disparity range follows from the depths."},
     SectionSpec{"dropoff", "The drop-off classifier: floor bands in metres and thresholds."},
+    SectionSpec{"ground",
+                "Ground tracking: a Kalman filter over camera height, tilt and roll fusing each "
+                "frame's fit with the motion model."},
+    SectionSpec{"ground_fit",
+                "The per-frame ground fit: RANSAC on the floor region, limits of a plausible "
+                "floor."},
+    SectionSpec{"gait",
+                "The walking-rhythm model that predicts tilt and roll while the ground is unseen."},
     SectionSpec{
         "arbiter",
         "How per-frame states become cues: k of the last n to raise, held, m clean to lower."},
@@ -263,6 +271,82 @@ constexpr std::array kParameters{
         "dropoff.edge_row_share", "share", 0.0, 1.0,
         "A row whose below-ground share reaches this is past the edge"),
 
+    boolean<&Config::ground, &GroundTrackerParams::enabled>(
+        "ground.enabled", "Track the ground per frame; off: every frame uses the mount"),
+    real<&Config::ground, &GroundTrackerParams::height_noise_m>(
+        "ground.height_noise_m", "m", 0.0005, 0.1, "Standard deviation of one fit's height"),
+    real<&Config::ground, &GroundTrackerParams::angle_noise_deg>(
+        "ground.angle_noise_deg", "deg", 0.01, 10.0,
+        "Standard deviation of one fit's tilt and roll"),
+    real<&Config::ground, &GroundTrackerParams::height_accel_mps2>(
+        "ground.height_accel_mps2", "m/s^2", 0.01, 20.0,
+        "Vertical acceleration walking gives the camera (process noise)"),
+    real<&Config::ground, &GroundTrackerParams::angle_accel_dps2>(
+        "ground.angle_accel_dps2", "deg/s^2", 1.0, 5000.0,
+        "Angular acceleration walking gives the camera (process noise)"),
+    real<&Config::ground, &GroundTrackerParams::gate_sigma>(
+        "ground.gate_sigma", "sigma", 1.0, 20.0,
+        "A fit further than this from the prediction is a jump walking cannot make"),
+    real<&Config::ground, &GroundTrackerParams::lost_after_s>(
+        "ground.lost_after_s", "s", 0.05, 30.0,
+        "Without a usable fit this long the ground is lost and the mount used"),
+    boolean<&Config::ground, &GroundTrackerParams::use_gait>(
+        "ground.use_gait", "Predict tilt and roll with the gait model while walking"),
+
+    real<&Config::ground_fit, &GroundFitParams::contamination>(
+        "ground_fit.contamination", "share", 0.0, 0.95,
+        "Eq. 3's epsilon: the worst share of points off the floor"),
+    real<&Config::ground_fit, &GroundFitParams::confidence>(
+        "ground_fit.confidence", "share", 0.5, 0.9999,
+        "Eq. 3's Upsilon: chance of drawing one all-floor sample"),
+    real<&Config::ground_fit, &GroundFitParams::inlier_tolerance_m>(
+        "ground_fit.inlier_tolerance_m", "m", 0.001, 0.2,
+        "A point within this height of the plane supports it"),
+    real<&Config::ground_fit, &GroundFitParams::min_inlier_share>(
+        "ground_fit.min_inlier_share", "share", 0.05, 1.0,
+        "Less support than this among the region's points is no fit"),
+    integer<&Config::ground_fit, &GroundFitParams::min_points>(
+        "ground_fit.min_points", "points", 3, 100000,
+        "Fewer valid points in the region is no fit"),
+    integer<&Config::ground_fit, &GroundFitParams::max_points>(
+        "ground_fit.max_points", "points", 10, 100000,
+        "The region is sampled on a grid down to this many points"),
+    real<&Config::ground_fit, &GroundFitParams::region_distance_m>(
+        "ground_fit.region_distance_m", "m", 0.2, 10.0,
+        "Floor nearer than this is where ground is expected"),
+    real<&Config::ground_fit, &GroundFitParams::max_height_change_m>(
+        "ground_fit.max_height_change_m", "m", 0.005, 1.0,
+        "A fitted height this far from the mount's is not the user's floor"),
+    real<&Config::ground_fit, &GroundFitParams::max_tilt_change_deg>(
+        "ground_fit.max_tilt_change_deg", "deg", 0.5, 45.0,
+        "A fitted tilt this far from the mount's is not the user's floor"),
+    real<&Config::ground_fit, &GroundFitParams::max_roll_change_deg>(
+        "ground_fit.max_roll_change_deg", "deg", 0.5, 45.0,
+        "A fitted roll this far from the mount's is not the user's floor"),
+
+    real<&Config::gait, &GaitParams::window_s>("gait.window_s", "s", 1.0, 20.0,
+                                              "The rhythm is read from this much recent motion"),
+    real<&Config::gait, &GaitParams::min_frequency_hz>(
+        "gait.min_frequency_hz", "Hz", 0.1, 5.0, "Slowest stride (roll) frequency looked for"),
+    real<&Config::gait, &GaitParams::max_frequency_hz>(
+        "gait.max_frequency_hz", "Hz", 0.1, 5.0, "Fastest stride (roll) frequency looked for"),
+    real<&Config::gait, &GaitParams::frequency_step_hz>(
+        "gait.frequency_step_hz", "Hz", 0.001, 0.5, "Grid step of the frequency search"),
+    integer<&Config::gait, &GaitParams::pitch_harmonic>(
+        "gait.pitch_harmonic", "", 1, 4,
+        "Pitch frequency over roll frequency (2 on a body, as in the paper)"),
+    real<&Config::gait, &GaitParams::min_explained_share>(
+        "gait.min_explained_share", "share", 0.0, 1.0,
+        "The rhythm must explain this share of the motion to count as walking"),
+    real<&Config::gait, &GaitParams::still_amplitude_deg>(
+        "gait.still_amplitude_deg", "deg", 0.0, 10.0,
+        "Motion below this (standard deviation over 1 s) is standing still"),
+    real<&Config::gait, &GaitParams::fit_interval_s>("gait.fit_interval_s", "s", 0.0, 1.0,
+                                                    "The rhythm is re-read at most this often"),
+    real<&Config::gait, &GaitParams::max_rate_hz>(
+        "gait.max_rate_hz", "Hz", 1.0, 2000.0,
+        "Fastest motion sample stream (sizes the window's buffer)"),
+
     integer<&Config::arbiter, &ArbiterParams::confirm_k>(
         "arbiter.confirm_k", "frames", 1, 30,
         "Frames of the window that must agree to raise a cue"),
@@ -346,6 +430,8 @@ constexpr std::array kCrossRules{
     CrossRule{"matcher.max_depth_m", Relation::kGreater, "matcher.min_depth_m"},
     CrossRule{"dropoff.warning_distance_m", Relation::kGreater, "dropoff.danger_distance_m"},
     CrossRule{"arbiter.confirm_n", Relation::kGreaterOrEqual, "arbiter.confirm_k"},
+    CrossRule{"ground_fit.max_points", Relation::kGreaterOrEqual, "ground_fit.min_points"},
+    CrossRule{"gait.max_frequency_hz", Relation::kGreater, "gait.min_frequency_hz"},
     CrossRule{"audio.danger_repeat_s", Relation::kGreater, "audio.beep_s"},
     CrossRule{"audio.warning_repeat_s", Relation::kGreater, "audio.beep_s"},
     CrossRule{"haptics.far_period_s", Relation::kGreaterOrEqual, "haptics.near_period_s"},

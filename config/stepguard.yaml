@@ -81,6 +81,69 @@ dropoff:
   # A row whose below-ground share reaches this is past the edge [share, 0 .. 1]
   edge_row_share: 0.25
 
+# Ground tracking: a Kalman filter over camera height, tilt and roll fusing each frame's fit with the motion model.
+ground:
+  # Track the ground per frame; off: every frame uses the mount [true or false]
+  enabled: true
+  # Standard deviation of one fit's height [m, 5e-04 .. 0.1]
+  height_noise_m: 0.005
+  # Standard deviation of one fit's tilt and roll [deg, 0.01 .. 10]
+  angle_noise_deg: 0.5
+  # Vertical acceleration walking gives the camera (process noise) [m/s^2, 0.01 .. 20]
+  height_accel_mps2: 1.0
+  # Angular acceleration walking gives the camera (process noise) [deg/s^2, 1 .. 5000]
+  angle_accel_dps2: 150.0
+  # A fit further than this from the prediction is a jump walking cannot make [sigma, 1 .. 20]
+  gate_sigma: 4.0
+  # Without a usable fit this long the ground is lost and the mount used [s, 0.05 .. 30]
+  lost_after_s: 1.0
+  # Predict tilt and roll with the gait model while walking [true or false]
+  use_gait: true
+
+# The per-frame ground fit: RANSAC on the floor region, limits of a plausible floor.
+ground_fit:
+  # Eq. 3's epsilon: the worst share of points off the floor [share, 0 .. 0.95]
+  contamination: 0.75
+  # Eq. 3's Upsilon: chance of drawing one all-floor sample [share, 0.5 .. 0.9999]
+  confidence: 0.99
+  # A point within this height of the plane supports it [m, 0.001 .. 0.2]
+  inlier_tolerance_m: 0.02
+  # Less support than this among the region's points is no fit [share, 0.05 .. 1]
+  min_inlier_share: 0.35
+  # Fewer valid points in the region is no fit [points, 3 .. 1e+05]
+  min_points: 50
+  # The region is sampled on a grid down to this many points [points, 10 .. 1e+05]
+  max_points: 1200
+  # Floor nearer than this is where ground is expected [m, 0.2 .. 10]
+  region_distance_m: 1.2
+  # A fitted height this far from the mount's is not the user's floor [m, 0.005 .. 1]
+  max_height_change_m: 0.08
+  # A fitted tilt this far from the mount's is not the user's floor [deg, 0.5 .. 45]
+  max_tilt_change_deg: 15.0
+  # A fitted roll this far from the mount's is not the user's floor [deg, 0.5 .. 45]
+  max_roll_change_deg: 15.0
+
+# The walking-rhythm model that predicts tilt and roll while the ground is unseen.
+gait:
+  # The rhythm is read from this much recent motion [s, 1 .. 20]
+  window_s: 4.0
+  # Slowest stride (roll) frequency looked for [Hz, 0.1 .. 5]
+  min_frequency_hz: 0.6
+  # Fastest stride (roll) frequency looked for [Hz, 0.1 .. 5]
+  max_frequency_hz: 1.4
+  # Grid step of the frequency search [Hz, 0.001 .. 0.5]
+  frequency_step_hz: 0.02
+  # Pitch frequency over roll frequency (2 on a body, as in the paper) [1 .. 4]
+  pitch_harmonic: 2
+  # The rhythm must explain this share of the motion to count as walking [share, 0 .. 1]
+  min_explained_share: 0.5
+  # Motion below this (standard deviation over 1 s) is standing still [deg, 0 .. 10]
+  still_amplitude_deg: 0.4
+  # The rhythm is re-read at most this often [s, 0 .. 1]
+  fit_interval_s: 0.05
+  # Fastest motion sample stream (sizes the window's buffer) [Hz, 1 .. 2000]
+  max_rate_hz: 200.0
+
 # How per-frame states become cues: k of the last n to raise, held, m clean to lower.
 arbiter:
   # Frames of the window that must agree to raise a cue [frames, 1 .. 30]

@@ -78,7 +78,8 @@ std::string replay_labelled(const Config& config, const std::string& dir,
   source.path = dir;
   const StereoCalibration calibration = calibration_for(source);
   ReplaySource replay(dir, config.recording, ReplayOptions{false, false, 0});
-  StereoStages stages(calibration, config.rectifier, config.matcher, config.mount, config.dropoff);
+  StereoStages stages(calibration, config.rectifier, config.matcher, config.mount, config.dropoff,
+                      config.ground, config.ground_fit, config.gait);
   StereoFrame frame;
   DisparityFrame disparity;
   HazardReport report;

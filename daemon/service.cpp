@@ -39,6 +39,9 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   params.matcher = config.matcher;
   params.mount = config.mount;
   params.dropoff = config.dropoff;
+  params.ground = config.ground;
+  params.ground_fit = config.ground_fit;
+  params.gait = config.gait;
   params.runtime = config.runtime;
   // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts.
   params.drop_policy = config.source.realtime ? DropPolicy::kNewestWins : DropPolicy::kLossless;

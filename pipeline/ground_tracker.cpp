@@ -28,8 +28,9 @@ std::string_view to_string(GroundState state) {
   return "?";
 }
 
-GroundTracker::GroundTracker(const GroundTrackerParams& params, const Mount& configured)
-    : params_(params), configured_(configured), gait_(params.gait) {
+GroundTracker::GroundTracker(const GroundTrackerParams& params, const GaitParams& gait,
+                             const Mount& configured)
+    : params_(params), configured_(configured), gait_(gait) {
   estimate_.mount = configured;
   estimate_.state = params.enabled ? GroundState::kLost : GroundState::kFixed;
   reset(0);

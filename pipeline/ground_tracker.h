@@ -6,33 +6,12 @@
 #include <Eigen/Core>
 
 #include "pipeline/gait_model.h"
+#include "pipeline/ground_estimate.h"
 #include "pipeline/ground_plane_fitter.h"
 #include "pipeline/ground_tracker_params.h"
 #include "pipeline/mount.h"
 
 namespace stepguard {
-
-// Where the ground estimate of a frame came from.
-enum class GroundState : std::uint8_t {
-  kFixed,      // tracking is off: the configured mount
-  kTracked,    // this frame's fit was fused
-  kPredicted,  // no usable fit: carried by the motion model from the last one
-  kLost,       // no usable fit for lost_after_s: the configured mount again
-};
-
-std::string_view to_string(GroundState state);
-
-// The ground a frame is classified against, and how it was found.
-struct GroundEstimate {
-  GroundState state = GroundState::kFixed;
-  Mount mount;                // the camera's pose over the floor for this frame
-  bool fit_found = false;     // this frame's fit found a floor
-  bool fit_rejected = false;  // ... but it jumped further than walking can
-  GroundFitRefusal refusal = GroundFitRefusal::kNone;  // why no floor was found
-  double inlier_share = 0.0;
-  GaitState gait = GaitState::kUnknown;
-  double lost_s = 0.0;  // total time spent lost since the start
-};
 
 // Dynamic ground plane recalibration (robotic-sensing-partially-sighted.txt, section 3.2):
 // each frame's RANSAC fit, when there is one, corrects a Kalman filter over the camera's
@@ -43,7 +22,8 @@ struct GroundEstimate {
 // are independent, and 2x2 filters cost a Cortex-A8 nothing. Allocates nothing per frame.
 class GroundTracker {
  public:
-  GroundTracker(const GroundTrackerParams& params, const Mount& configured);
+  GroundTracker(const GroundTrackerParams& params, const GaitParams& gait,
+                const Mount& configured);
 
   // The pose the motion model expects at t_ns (for choosing the fit's region).
   Mount predict(std::int64_t t_ns) const;

@@ -1,12 +1,9 @@
 #pragma once
 
-#include "pipeline/gait_params.h"
-#include "pipeline/ground_fit_params.h"
-
 namespace stepguard {
 
-// Parameters of ground tracking: the per-frame fit, the Kalman filter over the camera's
-// height, tilt and roll that fuses the fits with the motion model, and the gait model.
+// Parameters of ground tracking: the Kalman filter over the camera's height, tilt and roll
+// that fuses the per-frame fits (GroundFitParams) with the motion model (GaitParams).
 struct GroundTrackerParams {
   bool enabled = true;              // off: every frame uses the configured mount
   double height_noise_m = 0.005;    // standard deviation of one fit's height
@@ -16,8 +13,6 @@ struct GroundTrackerParams {
   double gate_sigma = 4.0;    // a fit further than this many sigma is a jump walking cannot make
   double lost_after_s = 1.0;  // no usable fit for this long: lost, back to the mount
   bool use_gait = true;       // predict tilt and roll with the gait model while walking
-  GroundFitParams fit;
-  GaitParams gait;
 };
 
 }  // namespace stepguard

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include "pipeline/ground_estimate.h"
+
 namespace stepguard {
 
 // The seed classifier's three classes (Algorithm 2), plus unknown for a frame whose
@@ -34,6 +36,7 @@ struct HazardReport {
   std::int64_t match_ns = 0;     // time spent rectifying and matching this frame
   std::int64_t perceive_ns = 0;  // time spent classifying it
   DropOffResult dropoff;
+  GroundEstimate ground;           // the floor the frame was classified against
   double valid_depth_share = 0.0;  // share of the classified view with valid depth
 };
 

@@ -9,7 +9,8 @@ namespace stepguard {
 StereoPipeline::StereoPipeline(FrameSource& source, ReportSink& sink, const PipelineParams& params)
     : source_(source),
       sink_(sink),
-      stages_(params.calibration, params.rectifier, params.matcher, params.mount, params.dropoff),
+      stages_(params.calibration, params.rectifier, params.matcher, params.mount, params.dropoff,
+              params.ground, params.ground_fit, params.gait),
       captured_(static_cast<std::size_t>(params.runtime.queue_capacity), params.drop_policy,
                 [size = source.frame_size()](StereoFrame& f) {
                   f.left.create(size, CV_8UC1);

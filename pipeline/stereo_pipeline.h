@@ -34,6 +34,9 @@ struct PipelineParams {
   MatcherParams matcher;
   Mount mount;
   DropOffParams dropoff;
+  GroundTrackerParams ground;
+  GroundFitParams ground_fit;
+  GaitParams gait;
   RuntimeParams runtime;
   DropPolicy drop_policy = DropPolicy::kNewestWins;
 };

@@ -6,10 +6,14 @@ namespace stepguard {
 
 StereoStages::StereoStages(const StereoCalibration& calibration, const RectifierParams& rectifier,
                            const MatcherParams& matcher, const Mount& mount,
-                           const DropOffParams& dropoff)
+                           const DropOffParams& dropoff, const GroundTrackerParams& ground,
+                           const GroundFitParams& ground_fit, const GaitParams& gait)
     : rectifier_(std::make_unique<StereoRectifier>(calibration, rectifier)),
       matcher_(std::make_unique<StereoMatcher>(matcher, rectifier_->geometry())),
-      classifier_(std::make_unique<DropOffClassifier>(dropoff, rectifier_->geometry(), mount)) {
+      classifier_(std::make_unique<DropOffClassifier>(dropoff, rectifier_->geometry(), mount)),
+      fitter_(std::make_unique<GroundPlaneFitter>(ground_fit, rectifier_->geometry(), mount)),
+      tracker_(std::make_unique<GroundTracker>(ground, gait, mount)),
+      track_ground_(ground.enabled) {
   rectified_left_.create(rectifier_->geometry().size, CV_8UC1);
   rectified_right_.create(rectifier_->geometry().size, CV_8UC1);
 }
@@ -26,8 +30,20 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
 
 void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
   const std::int64_t start = monotonic_ns();
-  out.dropoff = classifier_->classify(in.disparity16, matcher_->valid_roi(),
-                                      matcher_->range().min_disparity_px * 16);
+  const int min_d16 = matcher_->range().min_disparity_px * 16;
+  if (track_ground_) {
+    // Dynamic ground plane recalibration: fit where the motion model expects the floor,
+    // fuse, and classify against the result (robotic-sensing section 3.2).
+    const GroundFit& fit =
+        fitter_->fit(in.disparity16, matcher_->valid_roi(), min_d16, tracker_->predict(in.t_ns));
+    out.ground = tracker_->update(in.t_ns, fit);
+    if (!classifier_->set_mount(out.ground.mount)) {
+      out.ground.mount = classifier_->mount();  // a pose whose bands would vanish: keep the last
+    }
+  } else {
+    out.ground = tracker_->estimate();
+  }
+  out.dropoff = classifier_->classify(in.disparity16, matcher_->valid_roi(), min_d16);
   const HeightHistogram& lower = classifier_->lower_histogram();
   const HeightHistogram& upper = classifier_->upper_histogram();
   const std::uint32_t pixels = lower.pixels + upper.pixels;

@@ -5,6 +5,9 @@
 #include "pipeline/disparity_frame.h"
 #include "pipeline/dropoff_classifier.h"
 #include "pipeline/dropoff_params.h"
+#include "pipeline/ground_plane_fitter.h"
+#include "pipeline/ground_tracker.h"
+#include "pipeline/ground_tracker_params.h"
 #include "pipeline/hazard_report.h"
 #include "pipeline/matcher_params.h"
 #include "pipeline/mount.h"
@@ -17,14 +20,17 @@
 namespace stepguard {
 
 // The algorithms of one frame, in order, without threads: match (rectify, reduce to the
-// working resolution, disparity) and perceive (drop-off classification). The threaded
+// working resolution, disparity) and perceive (ground fit and tracking, then drop-off
+// classification against the tracked floor). The threaded
 // runtime calls match() and perceive() on two stage threads; evaluation calls them in one.
 // Each method is used by one thread at a time; none allocates once warmed up (but for
 // StereoBM's own buffers).
 class StereoStages {
  public:
   StereoStages(const StereoCalibration& calibration, const RectifierParams& rectifier,
-               const MatcherParams& matcher, const Mount& mount, const DropOffParams& dropoff);
+               const MatcherParams& matcher, const Mount& mount, const DropOffParams& dropoff,
+               const GroundTrackerParams& ground, const GroundFitParams& ground_fit,
+               const GaitParams& gait);
 
   void match(const StereoFrame& in, DisparityFrame& out);
   void perceive(const DisparityFrame& in, HazardReport& out);
@@ -32,6 +38,8 @@ class StereoStages {
   const RectifiedGeometry& geometry() const { return rectifier_->geometry(); }
   const StereoMatcher& matcher() const { return *matcher_; }
   const DropOffClassifier& classifier() const { return *classifier_; }
+  const GroundPlaneFitter& ground_fitter() const { return *fitter_; }
+  const GroundTracker& ground_tracker() const { return *tracker_; }
   // The rectified left image of the last match(), at the working resolution.
   const cv::Mat& rectified_left() const { return rectified_left_; }
 
@@ -39,6 +47,9 @@ class StereoStages {
   std::unique_ptr<StereoRectifier> rectifier_;
   std::unique_ptr<StereoMatcher> matcher_;
   std::unique_ptr<DropOffClassifier> classifier_;
+  std::unique_ptr<GroundPlaneFitter> fitter_;
+  std::unique_ptr<GroundTracker> tracker_;
+  bool track_ground_;
   cv::Mat rectified_left_, rectified_right_;
 };
 

@@ -46,6 +46,22 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(dropoff, t_rl), STEPGUARD_FIELD(dropoff, t_ru),
       STEPGUARD_FIELD(dropoff, min_valid_share), STEPGUARD_FIELD(dropoff, histogram_bin_m),
       STEPGUARD_FIELD(dropoff, edge_row_share),
+      STEPGUARD_FIELD(ground, enabled), STEPGUARD_FIELD(ground, height_noise_m),
+      STEPGUARD_FIELD(ground, angle_noise_deg), STEPGUARD_FIELD(ground, height_accel_mps2),
+      STEPGUARD_FIELD(ground, angle_accel_dps2), STEPGUARD_FIELD(ground, gate_sigma),
+      STEPGUARD_FIELD(ground, lost_after_s), STEPGUARD_FIELD(ground, use_gait),
+      STEPGUARD_FIELD(ground_fit, contamination), STEPGUARD_FIELD(ground_fit, confidence),
+      STEPGUARD_FIELD(ground_fit, inlier_tolerance_m), STEPGUARD_FIELD(ground_fit, min_inlier_share),
+      STEPGUARD_FIELD(ground_fit, min_points), STEPGUARD_FIELD(ground_fit, max_points),
+      STEPGUARD_FIELD(ground_fit, region_distance_m),
+      STEPGUARD_FIELD(ground_fit, max_height_change_m),
+      STEPGUARD_FIELD(ground_fit, max_tilt_change_deg),
+      STEPGUARD_FIELD(ground_fit, max_roll_change_deg),
+      STEPGUARD_FIELD(gait, window_s), STEPGUARD_FIELD(gait, min_frequency_hz),
+      STEPGUARD_FIELD(gait, max_frequency_hz), STEPGUARD_FIELD(gait, frequency_step_hz),
+      STEPGUARD_FIELD(gait, pitch_harmonic), STEPGUARD_FIELD(gait, min_explained_share),
+      STEPGUARD_FIELD(gait, still_amplitude_deg), STEPGUARD_FIELD(gait, fit_interval_s),
+      STEPGUARD_FIELD(gait, max_rate_hz),
       STEPGUARD_FIELD(arbiter, confirm_k), STEPGUARD_FIELD(arbiter, confirm_n),
       STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, release_m),
       STEPGUARD_FIELD(arbiter, fault_after_s),
@@ -182,6 +198,8 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
       {"source", field_count<SourceParams>()},   {"recording", field_count<RecordingParams>()},
       {"mount", field_count<Mount>()},           {"rectifier", field_count<RectifierParams>()},
       {"matcher", field_count<MatcherParams>()}, {"dropoff", field_count<DropOffParams>()},
+      {"ground", field_count<GroundTrackerParams>()},
+      {"ground_fit", field_count<GroundFitParams>()}, {"gait", field_count<GaitParams>()},
       {"arbiter", field_count<ArbiterParams>()}, {"audio", field_count<AudioParams>()},
       {"haptics", field_count<HapticParams>()},  {"runtime", field_count<RuntimeParams>()},
       {"log", field_count<LogParams>()},
@@ -290,6 +308,29 @@ dropoff:
   min_valid_share: 0.5
   histogram_bin_m: 0.02
   edge_row_share: 0.3
+ground:
+  enabled: false
+  height_noise_m: 0.008
+  angle_noise_deg: 0.7
+  height_accel_mps2: 2.0
+  angle_accel_dps2: 200.0
+  gate_sigma: 5.0
+  lost_after_s: 2.0
+  use_gait: false
+ground_fit:
+  contamination: 0.6
+  confidence: 0.995
+  inlier_tolerance_m: 0.03
+  min_inlier_share: 0.4
+  min_points: 80
+  max_points: 2000
+  region_distance_m: 1.4
+  max_height_change_m: 0.1
+  max_tilt_change_deg: 12.0
+  max_roll_change_deg: 10.0
+gait: {window_s: 5.0, min_frequency_hz: 0.5, max_frequency_hz: 1.6, frequency_step_hz: 0.01,
+       pitch_harmonic: 1, min_explained_share: 0.6, still_amplitude_deg: 0.5,
+       fit_interval_s: 0.1, max_rate_hz: 400.0}
 arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, release_m: 5, fault_after_s: 2.5}
 audio:
   enabled: false
@@ -336,6 +377,16 @@ log: {level: debug}
   expected.dropoff = {.danger_distance_m = 1.2, .warning_distance_m = 2.0, .t_gl_margin_m = 0.05,
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
+  expected.ground = {.enabled = false, .height_noise_m = 0.008, .angle_noise_deg = 0.7,
+                     .height_accel_mps2 = 2.0, .angle_accel_dps2 = 200.0, .gate_sigma = 5.0,
+                     .lost_after_s = 2.0, .use_gait = false};
+  expected.ground_fit = {.contamination = 0.6, .confidence = 0.995, .inlier_tolerance_m = 0.03,
+                         .min_inlier_share = 0.4, .min_points = 80, .max_points = 2000,
+                         .region_distance_m = 1.4, .max_height_change_m = 0.1,
+                         .max_tilt_change_deg = 12.0, .max_roll_change_deg = 10.0};
+  expected.gait = {.window_s = 5.0, .min_frequency_hz = 0.5, .max_frequency_hz = 1.6,
+                   .frequency_step_hz = 0.01, .pitch_harmonic = 1, .min_explained_share = 0.6,
+                   .still_amplitude_deg = 0.5, .fit_interval_s = 0.1, .max_rate_hz = 400.0};
   expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .release_m = 5,
                       .fault_after_s = 2.5};
   expected.audio = {.enabled = false, .device = "plughw:1,0", .sample_rate_hz = 48000,

@@ -51,7 +51,7 @@ class GroundTrackerTest : public ::testing::Test {
 };
 
 TEST_F(GroundTrackerTest, FollowsAWalkersPitchAndRoll) {
-  GroundTracker tracker(GroundTrackerParams{}, Mount{});
+  GroundTracker tracker(GroundTrackerParams{}, GaitParams{}, Mount{});
   double worst_tilt = 0.0, worst_height = 0.0;
   for (double t = 0.0; t < 10.0; t += kFrameS) {
     const GroundEstimate& e = tracker.update(ns(t), noisy_fit(t));
@@ -70,7 +70,7 @@ TEST_F(GroundTrackerTest, FollowsAWalkersPitchAndRoll) {
 }
 
 TEST_F(GroundTrackerTest, AJumpWalkingCannotMakeIsRejected) {
-  GroundTracker tracker(GroundTrackerParams{}, Mount{});
+  GroundTracker tracker(GroundTrackerParams{}, GaitParams{}, Mount{});
   double t = 0.0;
   for (; t < 3.0; t += kFrameS) {
     tracker.update(ns(t), fit_of(Mount{}));
@@ -91,7 +91,7 @@ TEST_F(GroundTrackerTest, TheGaitModelCarriesTheGroundThroughAGap) {
   for (const bool use_gait : {true, false}) {
     GroundTrackerParams params;
     params.use_gait = use_gait;
-    GroundTracker tracker(params, Mount{});
+    GroundTracker tracker(params, GaitParams{}, Mount{});
     double t = 0.0;
     for (; t < 8.0; t += kFrameS) {
       tracker.update(ns(t), noisy_fit(t));
@@ -116,7 +116,7 @@ TEST_F(GroundTrackerTest, TheGaitModelCarriesTheGroundThroughAGap) {
 
 TEST_F(GroundTrackerTest, LongWithoutGroundIsLostAndFallsBackToTheMount) {
   Mount configured;
-  GroundTracker tracker(GroundTrackerParams{}, configured);
+  GroundTracker tracker(GroundTrackerParams{}, GaitParams{}, configured);
   Mount pitched = configured;
   pitched.tilt_deg = 42.0;
   double t = 0.0;
@@ -141,7 +141,7 @@ TEST_F(GroundTrackerTest, OffMeansTheConfiguredMount) {
   GroundTrackerParams params;
   params.enabled = false;
   Mount configured;
-  GroundTracker tracker(params, configured);
+  GroundTracker tracker(params, GaitParams{}, configured);
   Mount pitched = configured;
   pitched.tilt_deg = 44.0;
   const GroundEstimate& e = tracker.update(ns(0.0), fit_of(pitched));
