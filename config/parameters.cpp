@@ -170,7 +170,9 @@ constexpr std::array<std::string_view, 4> kLogLevelNames{"debug", "info", "warni
 constexpr std::array kSections{
     SectionSpec{"source", "Where the frames of `stepguard run` come from."},
     SectionSpec{"recording", "Reading EuRoC/ASL-layout recordings."},
-    SectionSpec{"mount", "Where the stereo rig sits: height above the floor, downward tilt and roll (the ground tracker's initial guess and fallback)."},
+    SectionSpec{"mount",
+                "Where the stereo rig sits: height above the floor, downward tilt and roll (the "
+                "ground tracker's initial guess and fallback)."},
     SectionSpec{"rectifier", "The working resolution the pipeline matches and classifies at."},
     SectionSpec{"matcher", "SAD block matching; the disparity range follows from the depths."},
     SectionSpec{"dropoff", "The drop-off classifier: floor bands in metres and thresholds."},
@@ -284,6 +286,9 @@ constexpr std::array kParameters{
     real<&Config::ground, &GroundTrackerParams::angle_accel_dps2>(
         "ground.angle_accel_dps2", "deg/s^2", 1.0, 5000.0,
         "Angular acceleration walking gives the camera (process noise)"),
+    real<&Config::ground, &GroundTrackerParams::rate_decay_s>(
+        "ground.rate_decay_s", "s", 0.01, 10.0,
+        "A rate is forgotten over this time, so gaps are held rather than extrapolated"),
     real<&Config::ground, &GroundTrackerParams::gate_sigma>(
         "ground.gate_sigma", "sigma", 1.0, 20.0,
         "A fit further than this from the prediction is a jump walking cannot make"),
@@ -306,8 +311,7 @@ constexpr std::array kParameters{
         "ground_fit.min_inlier_share", "share", 0.05, 1.0,
         "Less support than this among the region's points is no fit"),
     integer<&Config::ground_fit, &GroundFitParams::min_points>(
-        "ground_fit.min_points", "points", 3, 100000,
-        "Fewer valid points in the region is no fit"),
+        "ground_fit.min_points", "points", 3, 100000, "Fewer valid points in the region is no fit"),
     integer<&Config::ground_fit, &GroundFitParams::max_points>(
         "ground_fit.max_points", "points", 10, 100000,
         "The region is sampled on a grid down to this many points"),
@@ -325,13 +329,13 @@ constexpr std::array kParameters{
         "A fitted roll this far from the mount's is not the user's floor"),
 
     real<&Config::gait, &GaitParams::window_s>("gait.window_s", "s", 1.0, 20.0,
-                                              "The rhythm is read from this much recent motion"),
+                                               "The rhythm is read from this much recent motion"),
     real<&Config::gait, &GaitParams::min_frequency_hz>(
         "gait.min_frequency_hz", "Hz", 0.1, 5.0, "Slowest stride (roll) frequency looked for"),
     real<&Config::gait, &GaitParams::max_frequency_hz>(
         "gait.max_frequency_hz", "Hz", 0.1, 5.0, "Fastest stride (roll) frequency looked for"),
-    real<&Config::gait, &GaitParams::frequency_step_hz>(
-        "gait.frequency_step_hz", "Hz", 0.001, 0.5, "Grid step of the frequency search"),
+    real<&Config::gait, &GaitParams::frequency_step_hz>("gait.frequency_step_hz", "Hz", 0.001, 0.5,
+                                                        "Grid step of the frequency search"),
     integer<&Config::gait, &GaitParams::pitch_harmonic>(
         "gait.pitch_harmonic", "", 1, 4,
         "Pitch frequency over roll frequency (2 on a body, as in the paper)"),
@@ -342,7 +346,7 @@ constexpr std::array kParameters{
         "gait.still_amplitude_deg", "deg", 0.0, 10.0,
         "Motion below this (standard deviation over 1 s) is standing still"),
     real<&Config::gait, &GaitParams::fit_interval_s>("gait.fit_interval_s", "s", 0.0, 1.0,
-                                                    "The rhythm is re-read at most this often"),
+                                                     "The rhythm is re-read at most this often"),
     real<&Config::gait, &GaitParams::max_rate_hz>(
         "gait.max_rate_hz", "Hz", 1.0, 2000.0,
         "Fastest motion sample stream (sizes the window's buffer)"),
@@ -431,6 +435,10 @@ constexpr std::array kCrossRules{
     CrossRule{"dropoff.warning_distance_m", Relation::kGreater, "dropoff.danger_distance_m"},
     CrossRule{"arbiter.confirm_n", Relation::kGreaterOrEqual, "arbiter.confirm_k"},
     CrossRule{"ground_fit.max_points", Relation::kGreaterOrEqual, "ground_fit.min_points"},
+    // The tracker must never take a level lower than the detection margin for the user's
+    // floor: that level would hide the drop the margin is there to see.
+    CrossRule{"dropoff.t_gl_margin_m", Relation::kGreater, "ground_fit.max_height_change_m"},
+    CrossRule{"dropoff.t_gu_margin_m", Relation::kGreater, "ground_fit.max_height_change_m"},
     CrossRule{"gait.max_frequency_hz", Relation::kGreater, "gait.min_frequency_hz"},
     CrossRule{"audio.danger_repeat_s", Relation::kGreater, "audio.beep_s"},
     CrossRule{"audio.warning_repeat_s", Relation::kGreater, "audio.beep_s"},

@@ -93,6 +93,8 @@ ground:
   height_accel_mps2: 1.0
   # Angular acceleration walking gives the camera (process noise) [deg/s^2, 1 .. 5000]
   angle_accel_dps2: 150.0
+  # A rate is forgotten over this time, so gaps are held rather than extrapolated [s, 0.01 .. 10]
+  rate_decay_s: 0.3
   # A fit further than this from the prediction is a jump walking cannot make [sigma, 1 .. 20]
   gate_sigma: 4.0
   # Without a usable fit this long the ground is lost and the mount used [s, 0.05 .. 30]
@@ -117,7 +119,7 @@ ground_fit:
   # Floor nearer than this is where ground is expected [m, 0.2 .. 10]
   region_distance_m: 1.2
   # A fitted height this far from the mount's is not the user's floor [m, 0.005 .. 1]
-  max_height_change_m: 0.08
+  max_height_change_m: 0.03
   # A fitted tilt this far from the mount's is not the user's floor [deg, 0.5 .. 45]
   max_tilt_change_deg: 15.0
   # A fitted roll this far from the mount's is not the user's floor [deg, 0.5 .. 45]

@@ -47,11 +47,14 @@ void GroundTracker::reset(std::int64_t t_ns) {
   t_ns_ = t_ns;
 }
 
-void GroundTracker::predict_axis(Axis& axis, double dt_s, double accel) {
-  // Constant rate with a white-noise acceleration of spectral density accel^2 (the
-  // standard discrete model: Q = q [dt^3/3 dt^2/2; dt^2/2 dt]).
+void GroundTracker::predict_axis(Axis& axis, double dt_s, double accel) const {
+  // A rate that fades (first-order Gauss-Markov, time constant tau) driven by white-noise
+  // acceleration of spectral density accel^2; Q is the constant-rate model's,
+  // q [dt^3/3 dt^2/2; dt^2/2 dt], a close bound for dt << tau.
+  const double tau = params_.rate_decay_s;
+  const double fade = std::exp(-dt_s / tau);
   Eigen::Matrix2d f;
-  f << 1.0, dt_s, 0.0, 1.0;
+  f << 1.0, tau * (1.0 - fade), 0.0, fade;
   const double q = accel * accel;
   Eigen::Matrix2d noise;
   noise << q * dt_s * dt_s * dt_s / 3.0, q * dt_s * dt_s / 2.0, q * dt_s * dt_s / 2.0, q * dt_s;

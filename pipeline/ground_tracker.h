@@ -17,13 +17,13 @@ namespace stepguard {
 // each frame's RANSAC fit, when there is one, corrects a Kalman filter over the camera's
 // height, tilt and roll; a fit that jumps further than walking can is rejected; when no
 // fit can be used the estimate is predicted from the motion model (the gait model of
-// section 2 while walking, constant rates otherwise) and, after lost_after_s, falls back
-// to the configured mount. Each axis is its own position-rate filter: the axes' noises
+// section 2 while walking, otherwise rates that fade over rate_decay_s, so that a gap is
+// bridged by holding rather than by extrapolating noise) and, after lost_after_s, falls
+// back to the configured mount. Each axis is its own position-rate filter: the axes' noises
 // are independent, and 2x2 filters cost a Cortex-A8 nothing. Allocates nothing per frame.
 class GroundTracker {
  public:
-  GroundTracker(const GroundTrackerParams& params, const GaitParams& gait,
-                const Mount& configured);
+  GroundTracker(const GroundTrackerParams& params, const GaitParams& gait, const Mount& configured);
 
   // The pose the motion model expects at t_ns (for choosing the fit's region).
   Mount predict(std::int64_t t_ns) const;
@@ -41,7 +41,7 @@ class GroundTracker {
     Eigen::Matrix2d p = Eigen::Matrix2d::Zero();
   };
   void reset(std::int64_t t_ns);
-  static void predict_axis(Axis& axis, double dt_s, double accel);
+  void predict_axis(Axis& axis, double dt_s, double accel) const;
   static bool gate(const Axis& axis, double measured, double noise, double sigmas);
   static void correct(Axis& axis, double measured, double noise);
   Mount mount_of(const Axis& height, const Axis& tilt, const Axis& roll) const;

@@ -10,6 +10,7 @@ struct GroundTrackerParams {
   double angle_noise_deg = 0.5;     // of one fit's tilt and roll
   double height_accel_mps2 = 1.0;   // walking's vertical acceleration (process noise)
   double angle_accel_dps2 = 150.0;  // walking's angular acceleration (process noise)
+  double rate_decay_s = 0.3;        // a rate is forgotten over this time (no long extrapolation)
   double gate_sigma = 4.0;    // a fit further than this many sigma is a jump walking cannot make
   double lost_after_s = 1.0;  // no usable fit for this long: lost, back to the mount
   bool use_gait = true;       // predict tilt and roll with the gait model while walking

@@ -48,7 +48,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(dropoff, edge_row_share),
       STEPGUARD_FIELD(ground, enabled), STEPGUARD_FIELD(ground, height_noise_m),
       STEPGUARD_FIELD(ground, angle_noise_deg), STEPGUARD_FIELD(ground, height_accel_mps2),
-      STEPGUARD_FIELD(ground, angle_accel_dps2), STEPGUARD_FIELD(ground, gate_sigma),
+      STEPGUARD_FIELD(ground, angle_accel_dps2), STEPGUARD_FIELD(ground, rate_decay_s),
+      STEPGUARD_FIELD(ground, gate_sigma),
       STEPGUARD_FIELD(ground, lost_after_s), STEPGUARD_FIELD(ground, use_gait),
       STEPGUARD_FIELD(ground_fit, contamination), STEPGUARD_FIELD(ground_fit, confidence),
       STEPGUARD_FIELD(ground_fit, inlier_tolerance_m), STEPGUARD_FIELD(ground_fit, min_inlier_share),
@@ -195,13 +196,19 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
 
   EXPECT_EQ(field_count<Config>(), sections().size());
   const std::vector<std::pair<std::string_view, std::size_t>> counts = {
-      {"source", field_count<SourceParams>()},   {"recording", field_count<RecordingParams>()},
-      {"mount", field_count<Mount>()},           {"rectifier", field_count<RectifierParams>()},
-      {"matcher", field_count<MatcherParams>()}, {"dropoff", field_count<DropOffParams>()},
+      {"source", field_count<SourceParams>()},
+      {"recording", field_count<RecordingParams>()},
+      {"mount", field_count<Mount>()},
+      {"rectifier", field_count<RectifierParams>()},
+      {"matcher", field_count<MatcherParams>()},
+      {"dropoff", field_count<DropOffParams>()},
       {"ground", field_count<GroundTrackerParams>()},
-      {"ground_fit", field_count<GroundFitParams>()}, {"gait", field_count<GaitParams>()},
-      {"arbiter", field_count<ArbiterParams>()}, {"audio", field_count<AudioParams>()},
-      {"haptics", field_count<HapticParams>()},  {"runtime", field_count<RuntimeParams>()},
+      {"ground_fit", field_count<GroundFitParams>()},
+      {"gait", field_count<GaitParams>()},
+      {"arbiter", field_count<ArbiterParams>()},
+      {"audio", field_count<AudioParams>()},
+      {"haptics", field_count<HapticParams>()},
+      {"runtime", field_count<RuntimeParams>()},
       {"log", field_count<LogParams>()},
   };
   ASSERT_EQ(counts.size(), sections().size());
@@ -314,6 +321,7 @@ ground:
   angle_noise_deg: 0.7
   height_accel_mps2: 2.0
   angle_accel_dps2: 200.0
+  rate_decay_s: 0.5
   gate_sigma: 5.0
   lost_after_s: 2.0
   use_gait: false
@@ -325,7 +333,7 @@ ground_fit:
   min_points: 80
   max_points: 2000
   region_distance_m: 1.4
-  max_height_change_m: 0.1
+  max_height_change_m: 0.02
   max_tilt_change_deg: 12.0
   max_roll_change_deg: 10.0
 gait: {window_s: 5.0, min_frequency_hz: 0.5, max_frequency_hz: 1.6, frequency_step_hz: 0.01,
@@ -378,11 +386,11 @@ log: {level: debug}
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
   expected.ground = {.enabled = false, .height_noise_m = 0.008, .angle_noise_deg = 0.7,
-                     .height_accel_mps2 = 2.0, .angle_accel_dps2 = 200.0, .gate_sigma = 5.0,
+                     .height_accel_mps2 = 2.0, .angle_accel_dps2 = 200.0, .rate_decay_s = 0.5, .gate_sigma = 5.0,
                      .lost_after_s = 2.0, .use_gait = false};
   expected.ground_fit = {.contamination = 0.6, .confidence = 0.995, .inlier_tolerance_m = 0.03,
                          .min_inlier_share = 0.4, .min_points = 80, .max_points = 2000,
-                         .region_distance_m = 1.4, .max_height_change_m = 0.1,
+                         .region_distance_m = 1.4, .max_height_change_m = 0.02,
                          .max_tilt_change_deg = 12.0, .max_roll_change_deg = 10.0};
   expected.gait = {.window_s = 5.0, .min_frequency_hz = 0.5, .max_frequency_hz = 1.6,
                    .frequency_step_hz = 0.01, .pitch_harmonic = 1, .min_explained_share = 0.6,

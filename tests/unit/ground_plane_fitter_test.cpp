@@ -43,7 +43,7 @@ TEST(GroundFit, SampleCountIsEquationThree) {
 
 TEST(GroundFit, RecoversAKnownFloorThroughObstacles) {
   const RectifiedGeometry g = testing::seed_geometry();
-  const Mount truth{0.82, 35.0, 3.0};
+  const Mount truth{0.80, 35.0, 3.0};
   GroundPlaneFitter fitter(GroundFitParams{}, g, Mount{});
   for (const int outliers : {0, 300, 900}) {  // 0 %, 33 %, 60 % contamination
     const auto points = floor_points(g, truth, 600, outliers, 0.15);
@@ -119,7 +119,7 @@ TEST(GroundFit, ThinSupportIsNoFit) {
 
 TEST(GroundFit, FitsTheFloorOfADisparityImage) {
   const RectifiedGeometry g = testing::seed_geometry();
-  const Mount truth{0.75, 41.0, -4.0};
+  const Mount truth{0.765, 41.0, -4.0};
   const cv::Mat disparity = testing::floor_disparity(g, truth, -1.0, 0.0);
   GroundPlaneFitter fitter(GroundFitParams{}, g, Mount{});
   const GroundFit& fit = fitter.fit(disparity, cv::Rect(0, 0, 320, 240), 16, Mount{});

@@ -1,6 +1,7 @@
 # tools/scenegen: renders synthetic stereo walks in the EuRoC layout, with labels.
 add_library(stepguard_scenegen STATIC
   labels.cpp
+  motion.cpp
   presets.cpp
   render.cpp
   scene.cpp

@@ -48,32 +48,45 @@ bool inside(const Region& region, double a, double b) {
 }  // namespace
 
 Renderer::Renderer(const Scene& scene)
-    : scene_(scene),
-      terrain_(scene.edges),
-      texture_(texture_for_seed(scene.seed)),
-      sin_tilt_(std::sin(scene.rig.tilt_deg * std::numbers::pi / 180.0)),
-      cos_tilt_(std::cos(scene.rig.tilt_deg * std::numbers::pi / 180.0)) {
+    : scene_(scene), terrain_(scene.edges), texture_(texture_for_seed(scene.seed)) {
   validate(scene_);
 }
 
 CameraPose Renderer::pose_at(double x_m, double z_m) const {
-  return {{x_m, terrain_.height_at(x_m, z_m) + scene_.rig.camera_height_m, z_m}};
+  return {{x_m, terrain_.height_at(x_m, z_m) + scene_.rig.camera_height_m, z_m},
+          scene_.rig.tilt_deg,
+          0.0};
 }
 
-Vec3 Renderer::ray_dir(double u, double v) const {
-  // Camera axes in the world: x = (1, 0, 0), image down y = (0, -cos, -sin), optical axis
-  // z = (0, -sin, cos). The direction's optical-axis component is 1, so t is the depth.
+Renderer::Axes Renderer::axes_of(const CameraPose& pose) {
+  // Unrolled: x = (1, 0, 0), image down y = (0, -cos, -sin), optical axis z = (0, -sin, cos);
+  // the roll turns x and y about z.
+  const double tilt = pose.tilt_deg * std::numbers::pi / 180.0;
+  const double roll = pose.roll_deg * std::numbers::pi / 180.0;
+  const Vec3 x0{1.0, 0.0, 0.0}, y0{0.0, -std::cos(tilt), -std::sin(tilt)};
+  const double c = std::cos(roll), s = std::sin(roll);
+  return {{c * x0.x + s * y0.x, c * x0.y + s * y0.y, c * x0.z + s * y0.z},
+          {-s * x0.x + c * y0.x, -s * x0.y + c * y0.y, -s * x0.z + c * y0.z},
+          {0.0, -std::sin(tilt), std::cos(tilt)}};
+}
+
+Vec3 Renderer::ray_dir(const Axes& axes, double u, double v) const {
+  // The direction's optical-axis component is 1, so a hit's t is its depth.
   const double xn = (u - scene_.rig.cx()) / scene_.rig.focal_px;
   const double yn = (v - scene_.rig.cy()) / scene_.rig.focal_px;
-  return {xn, -yn * cos_tilt_ - sin_tilt_, -yn * sin_tilt_ + cos_tilt_};
+  return {xn * axes.x.x + yn * axes.y.x + axes.z.x, xn * axes.x.y + yn * axes.y.y + axes.z.y,
+          xn * axes.x.z + yn * axes.y.z + axes.z.z};
 }
 
 Hit Renderer::cast_pixel(const CameraPose& pose, double u, double v, bool right_camera) const {
+  const Axes axes = axes_of(pose);
   Vec3 origin = pose.position;
   if (right_camera) {
-    origin.x += scene_.rig.baseline_m;
+    origin.x += scene_.rig.baseline_m * axes.x.x;
+    origin.y += scene_.rig.baseline_m * axes.x.y;
+    origin.z += scene_.rig.baseline_m * axes.x.z;
   }
-  return terrain_.cast(origin, ray_dir(u, v));
+  return terrain_.cast(origin, ray_dir(axes, u, v));
 }
 
 double Renderer::radiance(const Hit& hit, double u_frac, double v_frac) const {
@@ -111,8 +124,10 @@ void Renderer::render_rows(const CameraPose& pose, int row_begin, int row_end, c
   const double weight = 1.0 / (n * n);
   const double fb = rig.focal_px * rig.baseline_m;
   const Terrain::Origin origin_left = terrain_.origin(pose.position);
-  const Terrain::Origin origin_right =
-      terrain_.origin({pose.position.x + rig.baseline_m, pose.position.y, pose.position.z});
+  const Axes axes = axes_of(pose);
+  const Terrain::Origin origin_right = terrain_.origin(
+      {pose.position.x + rig.baseline_m * axes.x.x, pose.position.y + rig.baseline_m * axes.x.y,
+       pose.position.z + rig.baseline_m * axes.x.z});
   const double inv_w = 1.0 / rig.width;
   const double inv_h = 1.0 / rig.height;
   for (int v = row_begin; v < row_end; ++v) {
@@ -126,7 +141,7 @@ void Renderer::render_rows(const CameraPose& pose, int row_begin, int row_end, c
         const double sv = v - 0.5 + (j + 0.5) * step;
         for (int i = 0; i < n; ++i) {
           const double su = u - 0.5 + (i + 0.5) * step;
-          const Vec3 dir = ray_dir(su, sv);
+          const Vec3 dir = ray_dir(axes, su, sv);
           const double uf = (su + 0.5) * inv_w;
           const double vf = (sv + 0.5) * inv_h;
           sum_left += radiance(terrain_.cast_from(origin_left, dir), uf, vf);
@@ -135,7 +150,7 @@ void Renderer::render_rows(const CameraPose& pose, int row_begin, int row_end, c
       }
       out_left[u] = static_cast<float>(sum_left * weight);
       out_right[u] = static_cast<float>(sum_right * weight);
-      const Hit centre = terrain_.cast_from(origin_left, ray_dir(u, v));
+      const Hit centre = terrain_.cast_from(origin_left, ray_dir(axes, u, v));
       out_disp[u] = centre.surface == Surface::kNone ? 0.0f : static_cast<float>(fb / centre.t);
     }
   }

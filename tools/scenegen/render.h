@@ -11,10 +11,14 @@
 
 namespace stepguard::scenegen {
 
-// Where the left camera's optical centre is, in the world frame. The orientation is the
-// rig's: optical axis along +z pitched down by tilt_deg, image x along world +x.
+// Where the left camera's optical centre is, in the world frame, and how the rig is turned:
+// the optical axis looks along +z pitched down by tilt_deg, then the rig is rolled by
+// roll_deg about that axis (positive: the floor's down direction leans to image +x, the
+// pipeline's Mount convention). The right camera sits baseline_m along the rolled image x.
 struct CameraPose {
   Vec3 position;
+  double tilt_deg = 38.0;
+  double roll_deg = 0.0;
 };
 
 // One rendered rectified pair: 8-bit grey left and right images and the left image's
@@ -32,7 +36,8 @@ class Renderer {
   explicit Renderer(const Scene& scene);
 
   // The pose of a rig whose camera's foot point is (x_m, z_m): camera_height_m above the
-  // floor there, so the rig drops with the floor when the walker crosses a curb.
+  // floor there, so the rig drops with the floor when the walker crosses a curb, at the
+  // rig's tilt and no roll.
   CameraPose pose_at(double x_m, double z_m) const;
 
   // Renders both images. frame selects the pixel-noise stream (with the scene's seed), so
@@ -46,7 +51,12 @@ class Renderer {
   const Scene& scene() const { return scene_; }
 
  private:
-  Vec3 ray_dir(double u, double v) const;
+  // The camera's axes in the world for a pose: image x, image y (down) and optical axis.
+  struct Axes {
+    Vec3 x, y, z;
+  };
+  static Axes axes_of(const CameraPose& pose);
+  Vec3 ray_dir(const Axes& axes, double u, double v) const;
   double radiance(const Hit& hit, double u_frac, double v_frac) const;
   void render_rows(const CameraPose& pose, int row_begin, int row_end, cv::Mat& left,
                    cv::Mat& right, cv::Mat& disparity) const;
@@ -55,8 +65,6 @@ class Renderer {
   Scene scene_;
   Terrain terrain_;
   std::shared_ptr<const Texture> texture_;
-  double sin_tilt_;
-  double cos_tilt_;
 };
 
 // Convenience for a single pair: builds a Renderer and renders the pose.

@@ -127,6 +127,22 @@ void validate(const Scene& scene) {
           "walk.duration_s must be within 0..36000");
   require(!walk.stop_at_z_m || finite(*walk.stop_at_z_m), "walk.stop_at_z_m must be finite");
   require(finite(walk.stand_s) && walk.stand_s >= 0.0, "walk.stand_s must not be negative");
+  const Motion& motion = scene.motion;
+  require(finite(motion.stride_hz) && motion.stride_hz > 0.0 && motion.stride_hz <= 5.0,
+          "motion.stride_hz must be within 0..5");
+  require(finite(motion.pitch_amplitude_deg) && std::abs(motion.pitch_amplitude_deg) <= 20.0,
+          "motion.pitch_amplitude_deg must be within -20..20");
+  require(finite(motion.roll_amplitude_deg) && std::abs(motion.roll_amplitude_deg) <= 20.0,
+          "motion.roll_amplitude_deg must be within -20..20");
+  require(finite(motion.bob_amplitude_m) && std::abs(motion.bob_amplitude_m) <= 0.2,
+          "motion.bob_amplitude_m must be within -0.2..0.2");
+  require(finite(motion.bump_every_s) && motion.bump_every_s >= 0.0,
+          "motion.bump_every_s must not be negative");
+  require(finite(motion.bump_pitch_deg) && std::abs(motion.bump_pitch_deg) <= 20.0,
+          "motion.bump_pitch_deg must be within -20..20");
+  require(finite(motion.bump_s) && motion.bump_s > 0.0 &&
+              (motion.bump_every_s == 0.0 || motion.bump_s < motion.bump_every_s),
+          "motion.bump_s must be positive and shorter than motion.bump_every_s");
 
   const RenderOptions& render = scene.render;
   require(render.supersample >= 1 && render.supersample <= 8,

@@ -101,6 +101,20 @@ struct Walk {
   double stand_s = 0.0;
 };
 
+// How walking moves the rig while the walker moves (robotic-sensing-partially-sighted.txt,
+// section 2: each rotation a sinusoid, eq. 1, with f_pitch = 2 f_roll): tilt and height
+// oscillate at twice the stride frequency, roll at it; bumps add a short pitch jolt (a
+// rollator's wheel over a paving joint). All zero: the rig is carried without motion.
+struct Motion {
+  double stride_hz = 0.9;            // roll frequency; pitch and height run at twice it
+  double pitch_amplitude_deg = 0.0;  // tilt swings this far either side of the rig's
+  double roll_amplitude_deg = 0.0;
+  double bob_amplitude_m = 0.0;  // height swings this far either side
+  double bump_every_s = 0.0;     // a bump this often (0: none)
+  double bump_pitch_deg = 0.0;   // peak of a bump's jolt
+  double bump_s = 0.2;           // length of a bump
+};
+
 // The paper's distance bands, on the horizontal floor distance from the camera's foot
 // point to the nearest descending edge ahead.
 struct LabelBands {
@@ -125,6 +139,7 @@ struct Scene {
   Rig rig;
   std::vector<Edge> edges;
   Walk walk;
+  Motion motion;
   RenderOptions render;
   LabelBands bands;
   OutputOptions output;

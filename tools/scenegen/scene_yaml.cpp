@@ -183,8 +183,8 @@ std::vector<Region> read_regions(const Reader& r, const YAML::Node& list, bool w
 
 Scene read_scene(const Reader& r, const YAML::Node& root) {
   r.check_keys(root,
-               {"preset", "name", "description", "seed", "rig", "edges", "walk", "render", "labels",
-                "output"},
+               {"preset", "name", "description", "seed", "rig", "edges", "walk", "motion", "render",
+                "labels", "output"},
                "the scene");
   Scene scene;
   if (const YAML::Node base = root["preset"]) {
@@ -237,6 +237,20 @@ Scene read_scene(const Reader& r, const YAML::Node& root) {
       }
     }
     r.read(walk, "stand_s", scene.walk.stand_s, "walk");
+  }
+  if (const YAML::Node motion = root["motion"]) {
+    r.check_keys(motion,
+                 {"stride_hz", "pitch_amplitude_deg", "roll_amplitude_deg", "bob_amplitude_m",
+                  "bump_every_s", "bump_pitch_deg", "bump_s"},
+                 "motion");
+    Motion& m = scene.motion;
+    r.read(motion, "stride_hz", m.stride_hz, "motion");
+    r.read(motion, "pitch_amplitude_deg", m.pitch_amplitude_deg, "motion");
+    r.read(motion, "roll_amplitude_deg", m.roll_amplitude_deg, "motion");
+    r.read(motion, "bob_amplitude_m", m.bob_amplitude_m, "motion");
+    r.read(motion, "bump_every_s", m.bump_every_s, "motion");
+    r.read(motion, "bump_pitch_deg", m.bump_pitch_deg, "motion");
+    r.read(motion, "bump_s", m.bump_s, "motion");
   }
   if (const YAML::Node render = root["render"]) {
     r.check_keys(render,
@@ -389,6 +403,17 @@ std::string scene_to_yaml(const Scene& scene) {
     e << YAML::Null;
   }
   e << YAML::Key << "stand_s" << YAML::Value << number(walk.stand_s);
+  e << YAML::EndMap;
+
+  const Motion& motion = scene.motion;
+  e << YAML::Key << "motion" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "stride_hz" << YAML::Value << number(motion.stride_hz);
+  e << YAML::Key << "pitch_amplitude_deg" << YAML::Value << number(motion.pitch_amplitude_deg);
+  e << YAML::Key << "roll_amplitude_deg" << YAML::Value << number(motion.roll_amplitude_deg);
+  e << YAML::Key << "bob_amplitude_m" << YAML::Value << number(motion.bob_amplitude_m);
+  e << YAML::Key << "bump_every_s" << YAML::Value << number(motion.bump_every_s);
+  e << YAML::Key << "bump_pitch_deg" << YAML::Value << number(motion.bump_pitch_deg);
+  e << YAML::Key << "bump_s" << YAML::Value << number(motion.bump_s);
   e << YAML::EndMap;
 
   const RenderOptions& render = scene.render;

@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "tools/scenegen/labels.h"
+#include "tools/scenegen/motion.h"
 #include "tools/scenegen/render.h"
 #include "tools/scenegen/scene_yaml.h"
 
@@ -132,12 +133,22 @@ SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
   csv0 << "#timestamp [ns],filename\n";
   csv1 << "#timestamp [ns],filename\n";
   labels << "#timestamp [ns],frame,label,edge_distance_m\n";
+  // The rig's pose over the floor under the walker, frame by frame (what ground tracking
+  // should find).
+  make_dir(root / "ground_truth");
+  std::ofstream mounts = open_out(root / "ground_truth" / "mount.csv");
+  mounts << "#timestamp [ns],camera_height_m,tilt_deg,roll_deg\n";
 
   const std::vector<int>& omitted = scene.output.omit_right_frames;
   SequenceSummary summary;
   for (const FrameTruth& frame : truth) {
-    const StereoPair pair = renderer.render(renderer.pose_at(frame.foot_x_m, frame.foot_z_m),
-                                            static_cast<std::uint64_t>(frame.index));
+    CameraPose pose = renderer.pose_at(frame.foot_x_m, frame.foot_z_m);
+    const MotionOffset motion =
+        motion_at(scene, static_cast<double>(frame.t_ns - kFirstTimestampNs) * 1e-9);
+    pose.position.y += motion.height_m;
+    pose.tilt_deg += motion.tilt_deg;
+    pose.roll_deg += motion.roll_deg;
+    const StereoPair pair = renderer.render(pose, static_cast<std::uint64_t>(frame.index));
     const std::string t0 = std::to_string(frame.t_ns);
     write_png(cam0 / "data" / (t0 + ".png"), pair.left);
     csv0 << t0 << ',' << t0 << ".png\n";
@@ -150,6 +161,8 @@ SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
     if (scene.output.ground_truth) {
       write_png(gt / (t0 + ".png"), disparity_png(pair.disparity));
     }
+    mounts << t0 << ',' << fixed(scene.rig.camera_height_m + motion.height_m, 5) << ','
+           << fixed(pose.tilt_deg, 4) << ',' << fixed(pose.roll_deg, 4) << '\n';
     labels << t0 << ',' << frame.index << ',' << to_string(frame.label) << ','
            << (frame.edge_distance_m ? fixed(*frame.edge_distance_m, 4) : std::string("-1"))
            << '\n';
