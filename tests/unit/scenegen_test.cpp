@@ -15,7 +15,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/ground_geometry.h"
 #include "tools/scenegen/labels.h"
+#include "tools/scenegen/motion.h"
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/render.h"
 #include "tools/scenegen/scene_yaml.h"
@@ -276,12 +278,12 @@ TEST(ScenegenPresets, EveryPresetIsValidShortAndLabelled) {
     const Scene scene = preset(name);
     EXPECT_EQ(scene.name, name);
     EXPECT_NO_THROW(validate(scene));
-    if (name != "demo-walk") {
+    if (!name.starts_with("demo-walk")) {
       EXPECT_GE(scene.walk.duration_s, 8.0);
       EXPECT_LE(scene.walk.duration_s, 15.0);
     }
     const std::vector<Label> runs = label_runs(scene);
-    if (name == "flat-floor") {
+    if (name.starts_with("flat-floor")) {
       EXPECT_EQ(runs, std::vector<Label>{Label::kSafe});
     } else {
       EXPECT_NE(std::find(runs.begin(), runs.end(), Label::kDanger), runs.end());
@@ -293,6 +295,77 @@ TEST(ScenegenPresets, EveryPresetIsValidShortAndLabelled) {
   EXPECT_DOUBLE_EQ(preset("noisy-stairs").render.noise_sigma, 4.0);
   EXPECT_FALSE(preset("low-texture-stairs").render.low_texture.empty());
   EXPECT_THROW(preset("no-such-preset"), SceneError);
+  // A walking variant is its base scene, carried with motion.
+  const Scene still = preset("curb-12cm"), walking = preset("curb-12cm-walking");
+  EXPECT_EQ(walking.edges.at(0).drop_m, still.edges.at(0).drop_m);
+  EXPECT_EQ(still.motion.pitch_amplitude_deg, 0.0);
+  EXPECT_EQ(walking.motion.pitch_amplitude_deg, 5.0);
+  EXPECT_EQ(label_runs(walking), label_runs(still));
+}
+
+TEST(ScenegenMotion, TheRigPitchesRollsAndBobsOnlyWhileWalking) {
+  Scene scene = preset("curb-12cm-walking");  // walks, stands 2 s at 4 m, walks on
+  double max_tilt = 0.0, max_roll = 0.0, max_bob = 0.0, standing_motion = 0.0;
+  for (double t = 0.0; t < scene.walk.duration_s; t += 0.01) {
+    const MotionOffset m = motion_at(scene, t);
+    const bool standing = t > 4.6 && t < 5.4;  // well inside the 4.0-6.0 s stand
+    if (standing) {
+      standing_motion = std::max({standing_motion, std::abs(m.tilt_deg), std::abs(m.roll_deg)});
+    } else {
+      max_tilt = std::max(max_tilt, std::abs(m.tilt_deg));
+      max_roll = std::max(max_roll, std::abs(m.roll_deg));
+      max_bob = std::max(max_bob, std::abs(m.height_m));
+    }
+  }
+  EXPECT_GT(max_tilt, 5.0);  // the stride's 5 degrees, plus a bump
+  EXPECT_LE(max_tilt, 7.0 + 1e-9);
+  EXPECT_NEAR(max_roll, 2.0, 0.01);
+  EXPECT_NEAR(max_bob, 0.015, 0.001);
+  EXPECT_EQ(standing_motion, 0.0);
+}
+
+TEST(ScenegenMotion, APitchedRolledRigSeesTheFloorThePipelineExpects) {
+  // The renderer's ground truth for a rig pitched 4 degrees further down and rolled 3
+  // degrees equals the floor disparity plane the pipeline computes for that mount: the
+  // two use one convention for tilt and roll.
+  Scene scene = preset("flat-floor");
+  set_resolution(scene, 320, 240);
+  const Renderer renderer(scene);
+  CameraPose pose = renderer.pose_at(0.0, 1.0);
+  pose.tilt_deg += 4.0;
+  pose.roll_deg = 3.0;
+  const StereoPair pair = renderer.render(pose);
+  RectifiedGeometry g;
+  g.size = cv::Size(scene.rig.width, scene.rig.height);
+  g.fx_px = g.fy_px = scene.rig.focal_px;
+  g.cx_px = scene.rig.cx();
+  g.cy_px = scene.rig.cy();
+  g.baseline_m = scene.rig.baseline_m;
+  const DisparityPlane plane =
+      floor_disparity_plane(Mount{scene.rig.camera_height_m, pose.tilt_deg, pose.roll_deg}, g);
+  double worst = 0.0;
+  for (int v = 0; v < g.size.height; v += 5) {
+    for (int u = 0; u < g.size.width; u += 5) {
+      worst = std::max(worst, std::abs(double{pair.disparity.at<float>(v, u)} - plane.at(u, v)));
+    }
+  }
+  EXPECT_LT(worst, 1e-3);
+  // And the right image is the left one seen from baseline_m along the rolled x axis: a
+  // textured floor matched with the plane's disparity lines up.
+  double diff = 0.0;
+  int n = 0;
+  for (int v = 40; v < g.size.height - 10; v += 3) {
+    for (int u = 60; u < g.size.width - 10; u += 3) {
+      const double d = plane.at(u, v);
+      const int ur = static_cast<int>(std::lround(u - d));
+      if (ur >= 0) {
+        diff += std::abs(int{pair.left.at<std::uint8_t>(v, u)} -
+                         int{pair.right.at<std::uint8_t>(v, ur)});
+        ++n;
+      }
+    }
+  }
+  EXPECT_LT(diff / n, 6.0);
 }
 
 TEST(ScenegenRender, SameSeedSameImagesAndRegionsApply) {

@@ -1,5 +1,7 @@
 #include "tools/scenegen/presets.h"
 
+#include <string_view>
+
 namespace stepguard::scenegen {
 
 namespace {
@@ -38,14 +40,40 @@ Scene stairs_walk(const std::string& name, const std::string& description) {
   return scene;
 }
 
+// The "-walking" variants: a body-worn rig's motion (robotic-sensing section 2): tilt +-5
+// degrees at the step frequency, roll +-2 degrees at the stride's (0.9 Hz), 1.5 cm of bob,
+// and a 2 degree jolt every 1.7 s.
+constexpr std::string_view kWalkingSuffix = "-walking";
+
+void add_walking_motion(Scene& scene) {
+  scene.name += kWalkingSuffix;
+  scene.description +=
+      "; carried with walking motion: tilt +-5 deg at 1.8 Hz, roll +-2 deg, "
+      "bob 1.5 cm, a 2 deg bump every 1.7 s";
+  scene.motion.stride_hz = 0.9;
+  scene.motion.pitch_amplitude_deg = 5.0;
+  scene.motion.roll_amplitude_deg = 2.0;
+  scene.motion.bob_amplitude_m = 0.015;
+  scene.motion.bump_every_s = 1.7;
+  scene.motion.bump_pitch_deg = 2.0;
+  scene.motion.bump_s = 0.2;
+}
+
 }  // namespace
 
 std::vector<std::string> preset_names() {
-  return {"demo-walk",         "flat-floor",  "curb-4cm",           "curb-12cm",   "curb-18cm",
-          "angled-curb-30deg", "stairs-down", "low-texture-stairs", "noisy-stairs"};
+  return {"demo-walk",        "flat-floor",         "curb-4cm",          "curb-12cm",
+          "curb-18cm",        "angled-curb-30deg",  "stairs-down",       "low-texture-stairs",
+          "noisy-stairs",     "flat-floor-walking", "curb-12cm-walking", "stairs-down-walking",
+          "demo-walk-walking"};
 }
 
 Scene preset(const std::string& name) {
+  if (name.size() > kWalkingSuffix.size() && name.ends_with(kWalkingSuffix)) {
+    Scene scene = preset(name.substr(0, name.size() - kWalkingSuffix.size()));
+    add_walking_motion(scene);
+    return scene;
+  }
   if (name == "demo-walk") {
     // 25 s along a corridor: safe, a 12 cm curb at 6 m (warning, danger, safe once
     // crossed), then a staircase at 18 m approached to 0.4 m and stood at for 3 s.
