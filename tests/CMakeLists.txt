@@ -15,6 +15,7 @@ gtest_discover_tests(stepguard_unit_tests DISCOVERY_TIMEOUT 60)
 # rendered once into build/generated and kept, shared by the release and sanitizer builds.
 add_executable(stepguard_integration_tests
   integration/audio_walk_test.cpp
+  integration/ground_walk_test.cpp
   integration/haptic_walk_test.cpp
   integration/walk_fixture.cpp
   integration/walk_test.cpp
