@@ -55,22 +55,66 @@ void AlertStage::on_report(const HazardReport& report) {
   if (event) {
     announce(*event, now);
   }
+  log_ground(report);
   if (json_ != nullptr) {
     const DropOffResult& d = report.dropoff;
+    // Two calls: glibc's printf allocates a work area for one format of this many fields.
     std::fprintf(
         json_,
         "{\"t_ns\":%" PRId64 ",\"frame\":%" PRIu64
         ",\"state\":\"%.*s\",\"distance_m\":%.3f,\"side\":\"%.*s\","
         "\"valid_depth_share\":%.4f,\"lower_ratio\":%.4f,\"upper_ratio\":%.4f,"
-        "\"cue\":\"%.*s\",\"match_ms\":%.3f,\"perceive_ms\":%.3f,\"latency_ms\":%.3f}\n",
+        "\"cue\":\"%.*s\",\"match_ms\":%.3f,\"perceive_ms\":%.3f,\"latency_ms\":%.3f,",
         report.t_ns, report.frame_index, static_cast<int>(to_string(d.state).size()),
         to_string(d.state).data(), d.distance_m, static_cast<int>(to_string(d.side).size()),
         to_string(d.side).data(), report.valid_depth_share, d.lower_ratio, d.upper_ratio,
         static_cast<int>(to_string(arbiter_.cue()).size()), to_string(arbiter_.cue()).data(),
         static_cast<double>(report.match_ns) / 1e6, static_cast<double>(report.perceive_ns) / 1e6,
         static_cast<double>(now - report.t_mono_ns) / 1e6);
+    const GroundEstimate& g = report.ground;
+    std::fprintf(json_,
+                 "\"ground\":\"%.*s\",\"camera_height_m\":%.4f,\"tilt_deg\":%.3f,"
+                 "\"roll_deg\":%.3f,\"gait\":\"%.*s\"}\n",
+                 static_cast<int>(to_string(g.state).size()), to_string(g.state).data(),
+                 g.mount.camera_height_m, g.mount.tilt_deg, g.mount.roll_deg,
+                 static_cast<int>(to_string(g.gait).size()), to_string(g.gait).data());
     std::fflush(json_);
   }
+}
+
+void AlertStage::log_ground(const HazardReport& report) {
+  const GroundEstimate& g = report.ground;
+  ground_lost_s_ = g.lost_s;
+  if (g.state == GroundState::kFixed) {
+    return;
+  }
+  // Only losing and finding the floor are told: tracked and predicted alternate frame by
+  // frame wherever a fit is refused, which is normal near an edge.
+  const bool lost = g.state == GroundState::kLost;
+  if (ground_seen_ && lost == ground_lost_) {
+    return;
+  }
+  const bool first = !ground_seen_;
+  ground_seen_ = true;
+  ground_lost_ = lost;
+  if (first && lost) {
+    return;  // the start, before a first fit: nothing was lost
+  }
+  char lost_text[32], tilt_text[32], roll_text[32], height_text[32];
+  std::snprintf(lost_text, sizeof lost_text, "%.2f", g.lost_s);
+  std::snprintf(tilt_text, sizeof tilt_text, "%.2f", g.mount.tilt_deg);
+  std::snprintf(roll_text, sizeof roll_text, "%.2f", g.mount.roll_deg);
+  std::snprintf(height_text, sizeof height_text, "%.3f", g.mount.camera_height_m);
+  logger_.log(lost ? LogLevel::kWarning : LogLevel::kInfo,
+              lost ? "ground lost: classifying against the configured mount" : "ground tracked",
+              {{"GROUND", std::string(to_string(g.state))},
+               {"FIT", std::string(to_string(g.refusal))},
+               {"FRAME", std::to_string(report.frame_index)},
+               {"T_NS", std::to_string(report.t_ns)},
+               {"LOST_S", lost_text},
+               {"TILT_DEG", tilt_text},
+               {"ROLL_DEG", roll_text},
+               {"HEIGHT_M", height_text}});
 }
 
 void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {

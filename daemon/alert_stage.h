@@ -16,8 +16,9 @@ namespace stepguard {
 // person watching a replay, printed as a line on the console; optionally every frame is
 // written as one JSON line for scripts and tests; each change is handed to the outputs the
 // user feels and hears (audio, motors), and every frame's hazard distance and side with
-// it, so beeps and pulses follow the edge. Formatting uses fixed buffers: a frame allocates nothing
-// here.
+// it, so beeps and pulses follow the edge. The ground tracker's losing and finding the floor
+// is logged too (GROUND=, LOST_S=, TILT_DEG=, ROLL_DEG=, HEIGHT_M=). Formatting uses fixed
+// buffers: a frame allocates nothing here.
 class AlertStage : public ReportSink {
  public:
   AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console, std::FILE* json,
@@ -28,9 +29,12 @@ class AlertStage : public ReportSink {
 
   const Arbiter& arbiter() const { return arbiter_; }
   std::uint64_t cue_changes() const { return cue_changes_; }
+  // Time the ground was lost, as of the last report.
+  double ground_lost_s() const { return ground_lost_s_; }
 
  private:
   void announce(const CueEvent& event, std::int64_t now_mono_ns);
+  void log_ground(const HazardReport& report);
 
   Arbiter arbiter_;
   Logger& logger_;
@@ -40,6 +44,9 @@ class AlertStage : public ReportSink {
   std::int64_t first_t_ns_ = -1;
   std::int64_t last_report_mono_ns_;  // when the last report (or the stage) came
   std::uint64_t cue_changes_ = 0;
+  bool ground_lost_ = false;
+  bool ground_seen_ = false;  // a first report has told the ground's state
+  double ground_lost_s_ = 0.0;
 };
 
 }  // namespace stepguard

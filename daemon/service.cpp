@@ -213,7 +213,8 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
                                   stats.dropped_before_alert)},
        {"UNPAIRED", std::to_string(replay.unpaired_left + replay.unpaired_right)},
        {"SKIPPED", std::to_string(replay.skipped_frames + replay.rejected_rows)},
-       {"CUE_CHANGES", std::to_string(alerts.cue_changes())}});
+       {"CUE_CHANGES", std::to_string(alerts.cue_changes())},
+       {"GROUND_LOST_S", std::to_string(alerts.ground_lost_s())}});
   return stats;
 }
 

@@ -101,9 +101,11 @@ TEST(SteadyState, EachStageAllocatesNothingPerFrame) {
     StereoRectifier rectifier(walk.calibration, rectifier_params);
     StereoMatcher matcher(params.matcher, rectifier.geometry());
     DropOffClassifier classifier(params.dropoff, rectifier.geometry(), params.mount);
+    GroundPlaneFitter fitter(params.ground_fit, rectifier.geometry(), params.mount);
+    GroundTracker tracker(params.ground, params.gait, params.mount);
     Arbiter arbiter(config.arbiter);
     cv::Mat l, r, disparity;
-    const auto one_frame = [&](std::size_t i, std::uint64_t counts[4]) {
+    const auto one_frame = [&](std::size_t i, std::uint64_t counts[5]) {
       start_counting_allocations();
       rectifier.rectify(walk.left[i], walk.right[i], l, r);
       counts[0] += stop_counting_allocations();
@@ -112,15 +114,22 @@ TEST(SteadyState, EachStageAllocatesNothingPerFrame) {
       counts[1] += stop_counting_allocations();
       start_counting_allocations();
       HazardReport report;
+      report.t_ns = static_cast<std::int64_t>(i) * 50'000'000;
+      const GroundFit& fit =
+          fitter.fit(disparity, matcher.valid_roi(), matcher.range().min_disparity_px * 16,
+                     tracker.predict(report.t_ns));
+      report.ground = tracker.update(report.t_ns, fit);
+      classifier.set_mount(report.ground.mount);
+      counts[4] += stop_counting_allocations();
+      start_counting_allocations();
       report.dropoff = classifier.classify(disparity, matcher.valid_roi(),
                                            matcher.range().min_disparity_px * 16);
       counts[2] += stop_counting_allocations();
       start_counting_allocations();
-      report.t_ns = static_cast<std::int64_t>(i) * 50'000'000;
       arbiter.update(report, report.t_ns);
       counts[3] += stop_counting_allocations();
     };
-    std::uint64_t warm[4] = {}, steady[4] = {};
+    std::uint64_t warm[5] = {}, steady[5] = {};
     for (std::size_t i = 0; i < 3; ++i) {
       one_frame(i, warm);
     }
@@ -129,13 +138,14 @@ TEST(SteadyState, EachStageAllocatesNothingPerFrame) {
     }
     std::printf(
         "%dx%d allocations: warm-up (3 frames) rectify %llu match %llu classify %llu "
-        "arbiter %llu; steady (%zu frames) rectify %llu match %llu classify %llu "
-        "arbiter %llu\n",
+        "arbiter %llu ground %llu; steady (%zu frames) rectify %llu match %llu classify %llu "
+        "arbiter %llu ground %llu\n",
         width, height, static_cast<unsigned long long>(warm[0]),
         static_cast<unsigned long long>(warm[1]), static_cast<unsigned long long>(warm[2]),
-        static_cast<unsigned long long>(warm[3]), walk.left.size() - 3,
-        static_cast<unsigned long long>(steady[0]), static_cast<unsigned long long>(steady[1]),
-        static_cast<unsigned long long>(steady[2]), static_cast<unsigned long long>(steady[3]));
+        static_cast<unsigned long long>(warm[3]), static_cast<unsigned long long>(warm[4]),
+        walk.left.size() - 3, static_cast<unsigned long long>(steady[0]),
+        static_cast<unsigned long long>(steady[1]), static_cast<unsigned long long>(steady[2]),
+        static_cast<unsigned long long>(steady[3]), static_cast<unsigned long long>(steady[4]));
     EXPECT_EQ(steady[0], 0U) << "rectify allocates per frame";
     // StereoBM: the same count on every call, never growing.
     EXPECT_EQ(steady[1], stereo_bm_allocations_per_call(rectifier.geometry(), params.matcher) *
@@ -143,6 +153,7 @@ TEST(SteadyState, EachStageAllocatesNothingPerFrame) {
         << "match allocates more than StereoBM's own per-call buffers";
     EXPECT_EQ(steady[2], 0U) << "classify allocates per frame";
     EXPECT_EQ(steady[3], 0U) << "arbiter allocates per frame";
+    EXPECT_EQ(steady[4], 0U) << "ground fit and tracking allocate per frame";
   }
 }
 
