@@ -66,7 +66,7 @@ DropOffState predict(bool lower_positive, bool lower_readable, bool upper_positi
 
 DropOffClassifier::DropOffClassifier(const DropOffParams& params, const RectifiedGeometry& geometry,
                                      const Mount& mount)
-    : params_(params), geometry_(geometry) {
+    : params_(params), geometry_(geometry), reference_height_m_(mount.camera_height_m) {
   const auto rows = static_cast<std::size_t>(geometry.size.height);
   height_coefficient_.resize(rows);
   row_floor_distance_m_.resize(rows);
@@ -132,8 +132,13 @@ bool DropOffClassifier::set_mount(const Mount& mount) {
         static_cast<float>(f_t * (down[1] * (v - geometry_.cy_px) / geometry_.fy_px + down[2] -
                                   down[0] * geometry_.cx_px / geometry_.fx_px));
   }
-  t_gl_m_ = mount.camera_height_m + params_.t_gl_margin_m;
-  t_gu_m_ = mount.camera_height_m + params_.t_gu_margin_m;
+  // Heights are kept in the frame of the configured mount: shifted so that the tracked floor
+  // lies at the configured camera height. T_G and the histograms then mean the same on every
+  // frame, and threshold training and the operating curves apply to tracked frames as they
+  // are.
+  height_offset_m_ = static_cast<float>(reference_height_m_ - mount.camera_height_m);
+  t_gl_m_ = reference_height_m_ + params_.t_gl_margin_m;
+  t_gu_m_ = reference_height_m_ + params_.t_gu_margin_m;
   mount_ = mount;
   configured_ = true;
   return true;
@@ -161,6 +166,7 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
     const auto t_g = static_cast<float>(lower ? t_gl_m_ : t_gu_m_);
     const float coefficient = height_coefficient_[i] * 16.0F;
     const float slope = column_slope_ * 16.0F;
+    const float offset = height_offset_m_;
     const short* row = disparity16.ptr<short>(v);
     std::uint32_t valid = 0, below = 0;
     double column_sum = 0.0;
@@ -170,7 +176,8 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
         continue;
       }
       ++valid;
-      const float height = (coefficient + slope * static_cast<float>(u)) / static_cast<float>(d16);
+      const float height =
+          (coefficient + slope * static_cast<float>(u)) / static_cast<float>(d16) + offset;
       const int bin = std::clamp(static_cast<int>(height * inverse_bin), 0, last_bin);
       ++band.counts[static_cast<std::size_t>(bin)];
       if (height > t_g) {

@@ -13,7 +13,8 @@
 namespace stepguard {
 
 // Algorithm 1's histogram over one band: counts of valid pixels by height below the
-// camera's horizontal plane, in bins of DropOffParams::histogram_bin_m from 0 (heights
+// camera along the floor's normal (kept in the configured mount's frame: the tracked floor
+// at the configured camera height), in bins of DropOffParams::histogram_bin_m from 0 (heights
 // above the camera fall in bin 0; the last bin holds everything deeper).
 struct HeightHistogram {
   std::vector<std::uint32_t> counts;
@@ -85,6 +86,8 @@ class DropOffClassifier {
   int upper_first_ = 0, upper_end_ = 0, lower_first_ = 0, lower_end_ = 0;
   Mount mount_;
   bool configured_ = false;
+  double reference_height_m_;     // the constructor's camera height: heights are kept in its frame
+  float height_offset_m_ = 0.0F;  // added to every height: reference - tracked camera height
   // height = (coefficient[v] + column_slope * u) * 16 / disparity16
   std::vector<float> height_coefficient_;
   float column_slope_ = 0.0F;

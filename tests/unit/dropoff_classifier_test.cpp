@@ -174,5 +174,45 @@ TEST_F(DropOffClassifierTest, MountThatCannotSeeTheBandsIsRefused) {
   EXPECT_THROW(DropOffClassifier(params_, geometry_, mount_), std::invalid_argument);
 }
 
+TEST_F(DropOffClassifierTest, ATrackedPoseKeepsAPitchedRolledFloorSafeAndItsDropsFound) {
+  // The rig pitched 5 degrees up, rolled 3 degrees and 2 cm higher than the mount.
+  Mount moved = mount_;
+  moved.tilt_deg -= 5.0;
+  moved.roll_deg = 3.0;
+  moved.camera_height_m += 0.02;
+  const cv::Mat floor = testing::floor_disparity(geometry_, moved, -1.0, 0.0);
+  const cv::Mat curb = testing::floor_disparity(geometry_, moved, 0.9, 0.12);
+  DropOffClassifier classifier(params_, geometry_, mount_);
+  // Against the configured mount the swung floor reads as a drop-off.
+  EXPECT_EQ(classifier.classify(floor, all_, 1).state, DropOffState::kDanger);
+  ASSERT_TRUE(classifier.set_mount(moved));
+  EXPECT_EQ(classifier.classify(floor, all_, 1).state, DropOffState::kSafe);
+  const DropOffResult danger = classifier.classify(curb, all_, 1);
+  EXPECT_EQ(danger.state, DropOffState::kDanger);
+  EXPECT_NEAR(danger.distance_m, 0.9, 0.05);
+  // Heights stay in the configured mount's frame: the tracked floor sits in the bin of the
+  // configured camera height, so T_G and trained thresholds mean the same on every frame.
+  classifier.classify(floor, all_, 1);
+  const HeightHistogram& lower = classifier.lower_histogram();
+  const auto floor_bin = static_cast<std::size_t>(mount_.camera_height_m / params_.histogram_bin_m);
+  std::uint64_t near_floor = 0;
+  for (std::size_t k = floor_bin - 1; k <= floor_bin + 1; ++k) {
+    near_floor += lower.counts[k];
+  }
+  EXPECT_GT(static_cast<double>(near_floor), 0.95 * lower.valid);
+  EXPECT_DOUBLE_EQ(classifier.t_gl_m(), mount_.camera_height_m + params_.t_gl_margin_m);
+}
+
+TEST_F(DropOffClassifierTest, APoseThatLeavesNoBandIsRefusedAndTheLastKept) {
+  DropOffClassifier classifier(params_, geometry_, mount_);
+  Mount skyward = mount_;
+  skyward.tilt_deg = 2.0;  // the floor bands leave the image
+  EXPECT_FALSE(classifier.set_mount(skyward));
+  EXPECT_EQ(classifier.mount().tilt_deg, mount_.tilt_deg);
+  EXPECT_EQ(
+      classifier.classify(testing::floor_disparity(geometry_, mount_, -1.0, 0.0), all_, 1).state,
+      DropOffState::kSafe);
+}
+
 }  // namespace
 }  // namespace stepguard
