@@ -324,6 +324,33 @@ TEST(ScenegenMotion, TheRigPitchesRollsAndBobsOnlyWhileWalking) {
   EXPECT_EQ(standing_motion, 0.0);
 }
 
+TEST(ScenegenMotion, ARecordedTraceIsReplayedLoopingAndBadRowsAreNamed) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "stepguard-motion-trace";
+  fs::create_directories(dir);
+  {
+    std::ofstream trace(dir / "rig.csv");
+    trace << "# t_s,tilt_deg,roll_deg\n0.0,0.0,0.0\n0.5,4.0,-2.0\n1.0,0.0,0.0\n";
+    std::ofstream scene(dir / "scene.yaml");
+    scene << "preset: flat-floor\nmotion:\n  trace_csv: rig.csv\n";
+  }
+  const Scene scene = load_scene_yaml((dir / "scene.yaml").string());
+  ASSERT_EQ(scene.motion.trace.size(), 3u);
+  EXPECT_NEAR(motion_at(scene, 2.25).tilt_deg, 2.0, 1e-9);  // looped: 0.25 s into the trace
+  EXPECT_NEAR(motion_at(scene, 2.5).roll_deg, -2.0, 1e-9);
+  EXPECT_EQ(motion_at(scene, 2.0).tilt_deg, 0.0);
+  {
+    std::ofstream bad(dir / "rig.csv");
+    bad << "0.0,0.0,0.0\n0.5,four,0.0\n";
+  }
+  try {
+    load_scene_yaml((dir / "scene.yaml").string());
+    ADD_FAILURE() << "a bad trace row loaded";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("rig.csv:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scene.yaml:3"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ScenegenMotion, APitchedRolledRigSeesTheFloorThePipelineExpects) {
   // The renderer's ground truth for a rig pitched 4 degrees further down and rolled 3
   // degrees equals the floor disparity plane the pipeline computes for that mount: the

@@ -101,6 +101,13 @@ struct Walk {
   double stand_s = 0.0;
 };
 
+// One sample of a recorded rig motion: tilt and roll offsets at a time.
+struct MotionSample {
+  double t_s = 0.0;
+  double tilt_deg = 0.0;
+  double roll_deg = 0.0;
+};
+
 // How walking moves the rig while the walker moves (robotic-sensing-partially-sighted.txt,
 // section 2: each rotation a sinusoid, eq. 1, with f_pitch = 2 f_roll): tilt and height
 // oscillate at twice the stride frequency, roll at it; bumps add a short pitch jolt (a
@@ -113,6 +120,10 @@ struct Motion {
   double bump_every_s = 0.0;     // a bump this often (0: none)
   double bump_pitch_deg = 0.0;   // peak of a bump's jolt
   double bump_s = 0.2;           // length of a bump
+  // A recorded motion (t_s,tilt_deg,roll_deg rows, e.g. from an IMU) replayed, looping,
+  // instead of the sinusoids of tilt and roll; empty: none.
+  std::string trace_csv;
+  std::vector<MotionSample> trace;  // trace_csv's rows, loaded with the scene
 };
 
 // The paper's distance bands, on the horizontal floor distance from the camera's foot

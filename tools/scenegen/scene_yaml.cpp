@@ -1,6 +1,7 @@
 #include "tools/scenegen/scene_yaml.h"
 
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -8,6 +9,8 @@
 #include <utility>
 
 #include <yaml-cpp/yaml.h>
+
+#include "tools/scenegen/motion.h"
 
 #include "tools/scenegen/presets.h"
 
@@ -25,6 +28,7 @@ std::string number(double v) {
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
+  const std::string& source() const { return source_; }
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const {
     const YAML::Mark mark = node.Mark();
@@ -241,7 +245,7 @@ Scene read_scene(const Reader& r, const YAML::Node& root) {
   if (const YAML::Node motion = root["motion"]) {
     r.check_keys(motion,
                  {"stride_hz", "pitch_amplitude_deg", "roll_amplitude_deg", "bob_amplitude_m",
-                  "bump_every_s", "bump_pitch_deg", "bump_s"},
+                  "bump_every_s", "bump_pitch_deg", "bump_s", "trace_csv"},
                  "motion");
     Motion& m = scene.motion;
     r.read(motion, "stride_hz", m.stride_hz, "motion");
@@ -251,6 +255,20 @@ Scene read_scene(const Reader& r, const YAML::Node& root) {
     r.read(motion, "bump_every_s", m.bump_every_s, "motion");
     r.read(motion, "bump_pitch_deg", m.bump_pitch_deg, "motion");
     r.read(motion, "bump_s", m.bump_s, "motion");
+    r.read(motion, "trace_csv", m.trace_csv, "motion");
+    if (!m.trace_csv.empty()) {
+      // A relative path is the scene file's neighbour.
+      std::filesystem::path trace(m.trace_csv);
+      if (trace.is_relative() && !r.source().empty()) {
+        trace = std::filesystem::path(r.source()).parent_path() / trace;
+      }
+      m.trace_csv = trace.string();
+      try {
+        m.trace = read_motion_trace(m.trace_csv);
+      } catch (const SceneError& e) {
+        r.fail(motion["trace_csv"], e.what());
+      }
+    }
   }
   if (const YAML::Node render = root["render"]) {
     r.check_keys(render,
@@ -414,6 +432,7 @@ std::string scene_to_yaml(const Scene& scene) {
   e << YAML::Key << "bump_every_s" << YAML::Value << number(motion.bump_every_s);
   e << YAML::Key << "bump_pitch_deg" << YAML::Value << number(motion.bump_pitch_deg);
   e << YAML::Key << "bump_s" << YAML::Value << number(motion.bump_s);
+  e << YAML::Key << "trace_csv" << YAML::Value << motion.trace_csv;
   e << YAML::EndMap;
 
   const RenderOptions& render = scene.render;
