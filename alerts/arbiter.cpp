@@ -1,6 +1,7 @@
 #include "alerts/arbiter.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace stepguard {
 
@@ -97,13 +98,13 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
     if (evidence) {
       confirmed_ns_ = report.t_ns;
     }
-    return std::nullopt;
+    return follow_stillness(report, now_mono_ns);
   }
   const bool raise = urgency(wanted) > urgency(cue_);
   if (!raise && !released_ &&
       (static_cast<double>(report.t_ns - confirmed_ns_) < params_.hold_s * 1e9 ||
        clean_run_ < params_.release_m)) {
-    return std::nullopt;
+    return follow_stillness(report, now_mono_ns);
   }
   released_ = false;
   return change(wanted, report, now_mono_ns);
@@ -126,6 +127,36 @@ std::optional<CueEvent> Arbiter::frames_stopped(std::int64_t silent_ns, std::int
   return change(Cue::kFault, none, now_mono_ns);
 }
 
+std::optional<CueEvent> Arbiter::follow_stillness(const HazardReport& report,
+                                                  std::int64_t now_mono_ns) {
+  // Still: the gait model says so and the edge keeps its distance (a rollator rolls with
+  // little pitch, so the gait alone cannot tell; an edge coming nearer always can).
+  const double distance = report.dropoff.distance_m;
+  const bool still_now =
+      report.ground.gait == GaitState::kStill &&
+      (still_since_ns_ < 0 || std::abs(distance - still_distance_m_) <= params_.still_distance_m);
+  if (!still_now) {
+    still_since_ns_ = -1;
+  }
+  if (report.ground.gait == GaitState::kStill && still_since_ns_ < 0) {
+    still_since_ns_ = report.t_ns;
+    still_distance_m_ = distance;
+  }
+  // Quiet once the user has stood still_after_s and the cue has been told for as long (a
+  // cue just raised is heard in full first).
+  const double after_ns = params_.still_after_s * 1e9;
+  const bool quiet = params_.still_after_s > 0.0 &&
+                     (cue_ == Cue::kWarning || cue_ == Cue::kDanger) && still_since_ns_ >= 0 &&
+                     static_cast<double>(report.t_ns - still_since_ns_) >= after_ns &&
+                     static_cast<double>(report.t_ns - cue_since_ns_) >= after_ns;
+  if (quiet == quiet_) {
+    return std::nullopt;
+  }
+  CueEvent event = change(cue_, report, now_mono_ns);
+  quiet_ = event.quiet = quiet;
+  return event;
+}
+
 CueEvent Arbiter::change(Cue wanted, const HazardReport& report, std::int64_t now_mono_ns) {
   CueEvent event;
   event.previous = cue_;
@@ -135,9 +166,13 @@ CueEvent Arbiter::change(Cue wanted, const HazardReport& report, std::int64_t no
   event.latency_ns = now_mono_ns - report.t_mono_ns;
   event.distance_m = report.dropoff.distance_m;
   event.side = report.dropoff.side;
+  if (wanted != cue_) {
+    confirmed_ns_ = report.t_ns;
+    clean_run_ = 0;
+    quiet_ = false;  // a new cue is told in full
+    cue_since_ns_ = report.t_ns;
+  }
   cue_ = wanted;
-  confirmed_ns_ = report.t_ns;
-  clean_run_ = 0;
   return event;
 }
 

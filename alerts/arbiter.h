@@ -19,7 +19,10 @@ namespace stepguard {
 // and lowered only after release_m readable frames in a row call for less, clears one. A window
 // with fewer than confirm_k readable frames for fault_after_s raises a fault ("cannot see"), and so
 // does a pipeline that stops delivering frames; a fault clears once confirm_k readable frames say
-// what lies ahead.
+// what lies ahead. A user standing still before a warning or a danger already told (the
+// gait model says still, and the edge stays within still_distance_m for still_after_s) is
+// not told it again and again: the cue turns quiet until they move or it changes. A fault
+// is never quiet.
 //
 // Pure logic over the time passed in: tests drive the clock.
 class Arbiter {
@@ -34,11 +37,14 @@ class Arbiter {
   std::optional<CueEvent> frames_stopped(std::int64_t silent_ns, std::int64_t now_mono_ns);
 
   Cue cue() const { return cue_; }
+  bool quiet() const { return quiet_; }
 
  private:
   static constexpr std::size_t kMaxWindow = 32;
 
   CueEvent change(Cue wanted, const HazardReport& report, std::int64_t now_mono_ns);
+  // Follows standing still; returns the quiet change it makes, if any.
+  std::optional<CueEvent> follow_stillness(const HazardReport& report, std::int64_t now_mono_ns);
 
   ArbiterParams params_;
   std::array<DropOffState, kMaxWindow> window_{};
@@ -50,6 +56,10 @@ class Arbiter {
   int clean_run_ = 0;                 // readable frames in a row calling for less than cue_
   std::uint64_t last_frame_index_ = 0;
   std::int64_t last_t_ns_ = 0;
+  bool quiet_ = false;
+  std::int64_t cue_since_ns_ = 0;     // sensor time the current cue was raised
+  std::int64_t still_since_ns_ = -1;  // sensor time the user began standing still, -1 moving
+  double still_distance_m_ = -1.0;    // the edge's distance when they did
 };
 
 }  // namespace stepguard

@@ -12,6 +12,11 @@ struct ArbiterParams {
   double hold_s = 0.6;         // minimum time a cue stays on after its last confirmation
   int release_m = 3;           // readable frames in a row calling for less, to lower a cue
   double fault_after_s = 1.0;  // unknown depth for this long becomes a "cannot see" fault
+  // Standing still before a hazard already told: once the gait model says still and the
+  // edge has stayed within still_distance_m for still_after_s, the cue is held quietly
+  // (no repeats) until the user moves or the cue changes. 0 turns the quiet mode off.
+  double still_after_s = 3.0;
+  double still_distance_m = 0.10;
 };
 
 }  // namespace stepguard

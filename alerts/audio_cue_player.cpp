@@ -204,11 +204,19 @@ void AudioCuePlayer::run() {
       if (event) {
         // Whatever is still queued of the old cue is not heard: the new one cuts in.
         output_.discard();
+        const bool same_cue = event->cue == event->previous;
         cue_ = event->cue;
-        cue_mono_ns_ = cue_ == Cue::kNone ? -1 : event_mono_ns;
+        quiet_ = event->quiet;
+        cue_mono_ns_ = cue_ == Cue::kNone || same_cue ? -1 : event_mono_ns;
         stream_ns_ = now;
-        start_sound(stream_ns_, true);
-      } else if (clip_at_ >= clip_frames_ && cue_ != Cue::kNone && stream_ns_ >= next_sound_ns_) {
+        clip_at_ = clip_frames_ = 0;
+        if (!quiet_) {
+          // A new cue is told in full; a user moving again after standing still hears the
+          // held cue's beep at once, without its phrase.
+          start_sound(stream_ns_, !same_cue);
+        }
+      } else if (clip_at_ >= clip_frames_ && cue_ != Cue::kNone && !quiet_ &&
+                 stream_ns_ >= next_sound_ns_) {
         start_sound(stream_ns_, false);
       }
       if (stream_ns_ < now) {

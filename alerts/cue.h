@@ -13,10 +13,13 @@ enum class Cue : std::uint8_t { kNone, kWarning, kDanger, kFault };
 
 std::string_view to_string(Cue cue);
 
-// A change of cue, with the frame that caused it.
+// A change of cue, with the frame that caused it. A change of quiet alone keeps the cue
+// (cue == previous): the user stood still before the hazard (quiet: told, not repeated), or
+// moved again (the cue is repeated as before).
 struct CueEvent {
   Cue cue = Cue::kNone;
   Cue previous = Cue::kNone;
+  bool quiet = false;
   std::uint64_t frame_index = 0;
   std::int64_t t_ns = 0;        // sensor timestamp of the deciding frame
   std::int64_t latency_ns = 0;  // from that frame's capture to the decision

@@ -79,9 +79,12 @@ void HapticPlayer::run() {
   std::unique_lock lock(mutex_);
   while (running_) {
     if (pending_) {
-      command.cue = pending_->cue;
+      // A cue held quietly (the user stands still before it) leaves the motors off until
+      // they move again; then its pattern starts afresh.
+      command.cue = pending_->quiet ? Cue::kNone : pending_->cue;
       command.start_ns = monotonic_ns();
-      cue_mono_ns = command.cue == Cue::kNone ? -1 : pending_mono_ns_;
+      cue_mono_ns =
+          command.cue == Cue::kNone || pending_->cue == pending_->previous ? -1 : pending_mono_ns_;
       pending_.reset();
     }
     lock.unlock();

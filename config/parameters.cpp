@@ -365,6 +365,12 @@ constexpr std::array kParameters{
     real<&Config::arbiter, &ArbiterParams::fault_after_s>(
         "arbiter.fault_after_s", "s", 0.1, 30.0,
         "Unknown depth for this long becomes a \"cannot see\" fault"),
+    real<&Config::arbiter, &ArbiterParams::still_after_s>(
+        "arbiter.still_after_s", "s", 0.0, 600.0,
+        "Standing still this long before a told hazard holds its cue quietly; 0 = never"),
+    real<&Config::arbiter, &ArbiterParams::still_distance_m>(
+        "arbiter.still_distance_m", "m", 0.01, 2.0,
+        "The edge moving more than this ends standing still"),
 
     boolean<&Config::audio, &AudioParams::enabled>(
         "audio.enabled", "Play cues through ALSA (stepguard replay only with --audio)"),

@@ -158,6 +158,10 @@ arbiter:
   release_m: 3
   # Unknown depth for this long becomes a "cannot see" fault [s, 0.1 .. 30]
   fault_after_s: 1.0
+  # Standing still this long before a told hazard holds its cue quietly; 0 = never [s, 0 .. 600]
+  still_after_s: 3.0
+  # The edge moving more than this ends standing still [m, 0.01 .. 2]
+  still_distance_m: 0.1
 
 # Cues as sound: beeps by distance and side, phrases for dangers and faults.
 audio:

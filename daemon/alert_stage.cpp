@@ -128,7 +128,13 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
   if (event.distance_m >= 0.0 && (event.cue == Cue::kWarning || event.cue == Cue::kDanger)) {
     std::snprintf(distance, sizeof distance, " at %.2f m", event.distance_m);
   }
-  if (console_ != nullptr) {
+  const bool quiet_change = event.cue == event.previous;
+  if (console_ != nullptr && quiet_change) {
+    std::fprintf(console_, "[%7.2f s] frame %5" PRIu64 "  %s: %s\n", t_s, event.frame_index,
+                 event.quiet ? "standing still, told quietly" : "moving again",
+                 cue_phrase(event.cue));
+    std::fflush(console_);
+  } else if (console_ != nullptr) {
     std::fprintf(console_, "[%7.2f s] frame %5" PRIu64 "  %s%s%s%.*s  (latency %.0f ms)\n", t_s,
                  event.frame_index, cue_phrase(event.cue), distance,
                  event.side != Side::kNone && distance[0] ? ", " : "",
@@ -146,15 +152,19 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
   const LogLevel level = console_ != nullptr && !logger_.to_journal() ? LogLevel::kDebug
                          : event.cue == Cue::kNone                    ? LogLevel::kInfo
                                                                       : LogLevel::kWarning;
-  logger_.log(level, std::string("cue ") + std::string(to_string(event.cue)),
-              {{"HAZARD", "dropoff"},
-               {"CUE", std::string(to_string(event.cue))},
-               {"PREVIOUS_CUE", std::string(to_string(event.previous))},
-               {"FRAME", std::to_string(event.frame_index)},
-               {"T_NS", std::to_string(event.t_ns)},
-               {"DISTANCE_M", distance_text},
-               {"SIDE", std::string(to_string(event.side))},
-               {"LATENCY_MS", latency_text}});
+  logger_.log(
+      level,
+      std::string("cue ") + std::string(to_string(event.cue)) +
+          (quiet_change ? (event.quiet ? " quiet (standing still)" : " again (moving)") : ""),
+      {{"HAZARD", "dropoff"},
+       {"CUE", std::string(to_string(event.cue))},
+       {"PREVIOUS_CUE", std::string(to_string(event.previous))},
+       {"QUIET", event.quiet ? "1" : "0"},
+       {"FRAME", std::to_string(event.frame_index)},
+       {"T_NS", std::to_string(event.t_ns)},
+       {"DISTANCE_M", distance_text},
+       {"SIDE", std::string(to_string(event.side))},
+       {"LATENCY_MS", latency_text}});
 }
 
 }  // namespace stepguard

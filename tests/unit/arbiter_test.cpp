@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace stepguard {
@@ -237,6 +238,97 @@ TEST(Arbiter, EventsCarryFrameAndLatency) {
   EXPECT_EQ(event->frame_index, 3U);  // the third danger frame: 3 of the window
   EXPECT_EQ(event->latency_ns, 7'000'000);
   EXPECT_DOUBLE_EQ(event->distance_m, 0.8);
+}
+
+// Feeds a state with a gait and an edge distance for seconds at 20 Hz; returns the events.
+std::vector<CueEvent> hold(Arbiter& arbiter, DropOffState state, GaitState gait, double distance_m,
+                           double seconds, std::int64_t* t_ns, double approach_mps = 0.0) {
+  std::vector<CueEvent> events;
+  for (double t = 0.0; t < seconds; t += 0.05) {
+    HazardReport r;
+    r.t_ns = *t_ns;
+    r.t_mono_ns = *t_ns;
+    r.dropoff.state = state;
+    r.dropoff.distance_m = distance_m - approach_mps * t;
+    r.ground.gait = gait;
+    if (const auto e = arbiter.update(r, *t_ns)) {
+      events.push_back(*e);
+    }
+    *t_ns += kFrameNs;
+  }
+  return events;
+}
+
+TEST(Arbiter, StandingStillBeforeAToldDangerHoldsItQuietlyUntilTheUserMoves) {
+  ArbiterParams params;
+  params.still_after_s = 2.0;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  // Walking up to the curb: the danger is told, loud.
+  auto events = hold(arbiter, D, GaitState::kUnsteady, 0.9, 1.0, &t, 0.3);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].cue, Cue::kDanger);
+  EXPECT_FALSE(events[0].quiet);
+  // Standing at it: quiet after 2 s, the cue still danger.
+  events = hold(arbiter, D, GaitState::kStill, 0.6, 3.0, &t);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].cue, Cue::kDanger);
+  EXPECT_EQ(events[0].previous, Cue::kDanger);
+  EXPECT_TRUE(events[0].quiet);
+  EXPECT_TRUE(arbiter.quiet());
+  // Moving on toward the edge: loud again at once, though the gait model still says still
+  // (a rollator rolls without pitching).
+  events = hold(arbiter, D, GaitState::kStill, 0.6, 0.5, &t, 0.5);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_FALSE(events[0].quiet);
+  EXPECT_EQ(events[0].cue, Cue::kDanger);
+  EXPECT_LT(static_cast<double>(events[0].t_ns - (t - static_cast<std::int64_t>(0.5e9))) / 1e9,
+            0.3);
+}
+
+TEST(Arbiter, WalkingOrFaultsAreNeverQuiet) {
+  ArbiterParams params;
+  params.still_after_s = 1.0;
+  {
+    Arbiter arbiter(params);
+    std::int64_t t = 0;
+    for (const auto& e : hold(arbiter, D, GaitState::kWalking, 0.6, 5.0, &t)) {
+      EXPECT_FALSE(e.quiet);
+    }
+    EXPECT_FALSE(arbiter.quiet());
+  }
+  {
+    Arbiter arbiter(params);
+    std::int64_t t = 0;
+    const auto events = hold(arbiter, U, GaitState::kStill, -1.0, 5.0, &t);
+    ASSERT_FALSE(events.empty());
+    EXPECT_EQ(arbiter.cue(), Cue::kFault);
+    EXPECT_FALSE(arbiter.quiet());
+  }
+  {
+    params.still_after_s = 0.0;  // the mode off
+    Arbiter arbiter(params);
+    std::int64_t t = 0;
+    hold(arbiter, W, GaitState::kStill, 1.4, 10.0, &t);
+    EXPECT_FALSE(arbiter.quiet());
+  }
+}
+
+TEST(Arbiter, ANewCueIsToldInFullEvenToAUserStandingStill) {
+  ArbiterParams params;
+  params.still_after_s = 1.0;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  hold(arbiter, W, GaitState::kStill, 1.3, 3.0, &t);
+  ASSERT_TRUE(arbiter.quiet());
+  // A danger appears (something moved the edge nearer): raised loud, quiet only after
+  // still_after_s more.
+  const auto events = hold(arbiter, D, GaitState::kStill, 0.8, 0.8, &t);
+  const auto danger = std::find_if(events.begin(), events.end(),
+                                   [](const CueEvent& e) { return e.cue == Cue::kDanger; });
+  ASSERT_NE(danger, events.end());
+  EXPECT_FALSE(danger->quiet);
+  EXPECT_FALSE(arbiter.quiet());
 }
 
 }  // namespace

@@ -205,6 +205,48 @@ TEST_F(AlsaFile, DangerBeepsRepeatAtTheirPitchInTheEarOfTheirSide) {
   EXPECT_EQ(latency.count, 1u);
 }
 
+TEST_F(AlsaFile, StandingStillSilencesTheRepeatsAndMovingBringsThemBackAtOnce) {
+  AudioParams params;
+  params.speak = false;
+  params.danger_repeat_s = 0.25;
+  AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+  AudioCuePlayer player(params, playback, {}, [](std::string_view, bool) {});
+  player.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  CueEvent danger = cue(Cue::kDanger, 0.6, Side::kCentre);
+  player.on_cue(danger, monotonic_ns());
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // beeps at 0, 0.25, 0.5 s
+  CueEvent quiet = danger;
+  quiet.previous = Cue::kDanger;
+  quiet.quiet = true;
+  player.on_cue(quiet, monotonic_ns());
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // silence
+  CueEvent moving = quiet;
+  moving.quiet = false;
+  player.on_cue(moving, monotonic_ns());
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));  // beeps at once, then 0.25 s on
+  player.stop();
+
+  const auto runs = sounds(played());
+  // Sample times count from the stream's start, about 50 ms before the danger: the quiet
+  // change comes near 0.75 s, the move near 1.75 s. The margins are for late wake-ups.
+  int before = 0, during = 0, after = 0;
+  for (const auto& run : runs) {
+    const double t = static_cast<double>(run.first) / kRate;
+    before += t < 0.72;
+    during += t >= 0.82 && t < 1.72;
+    after += t >= 1.72;
+  }
+  EXPECT_GE(before, 3);
+  EXPECT_EQ(during, 0) << "a danger held quietly is not repeated";
+  EXPECT_GE(after, 2) << "moving again brings the beeps back";
+  const auto first_after = std::find_if(runs.begin(), runs.end(), [](const auto& r) {
+    return static_cast<double>(r.first) / kRate >= 1.72;
+  });
+  ASSERT_NE(first_after, runs.end());
+  EXPECT_LT(static_cast<double>(first_after->first) / kRate - 1.75, 0.15) << "at once";
+}
+
 TEST_F(AlsaFile, AFaultCutsOffAPhraseAndIsToldAgainUntilItClears) {
   AudioParams params;
   params.fault_repeat_s = 1.0;

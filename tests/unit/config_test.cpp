@@ -65,7 +65,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(gait, max_rate_hz),
       STEPGUARD_FIELD(arbiter, confirm_k), STEPGUARD_FIELD(arbiter, confirm_n),
       STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, release_m),
-      STEPGUARD_FIELD(arbiter, fault_after_s),
+      STEPGUARD_FIELD(arbiter, fault_after_s), STEPGUARD_FIELD(arbiter, still_after_s),
+      STEPGUARD_FIELD(arbiter, still_distance_m),
       STEPGUARD_FIELD(audio, enabled), STEPGUARD_FIELD(audio, device),
       STEPGUARD_FIELD(audio, sample_rate_hz), STEPGUARD_FIELD(audio, period_ms),
       STEPGUARD_FIELD(audio, volume), STEPGUARD_FIELD(audio, safety_distance_m),
@@ -339,7 +340,8 @@ ground_fit:
 gait: {window_s: 5.0, min_frequency_hz: 0.5, max_frequency_hz: 1.6, frequency_step_hz: 0.01,
        pitch_harmonic: 1, min_explained_share: 0.6, still_amplitude_deg: 0.5,
        fit_interval_s: 0.1, max_rate_hz: 400.0}
-arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, release_m: 5, fault_after_s: 2.5}
+arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, release_m: 5, fault_after_s: 2.5,
+          still_after_s: 5.0, still_distance_m: 0.2}
 audio:
   enabled: false
   device: "plughw:1,0"
@@ -396,7 +398,7 @@ log: {level: debug}
                    .frequency_step_hz = 0.01, .pitch_harmonic = 1, .min_explained_share = 0.6,
                    .still_amplitude_deg = 0.5, .fit_interval_s = 0.1, .max_rate_hz = 400.0};
   expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .release_m = 5,
-                      .fault_after_s = 2.5};
+                      .fault_after_s = 2.5, .still_after_s = 5.0, .still_distance_m = 0.2};
   expected.audio = {.enabled = false, .device = "plughw:1,0", .sample_rate_hz = 48000,
                     .period_ms = 5, .volume = 0.4, .safety_distance_m = 3.0,
                     .near_tone_hz = 2000.0, .far_tone_hz = 400.0, .beep_s = 0.05,

@@ -135,6 +135,46 @@ TEST(HapticPlayer, PlaysThePatternsAndStopsTheMotorsOnExit) {
   EXPECT_TRUE(errors.empty());
 }
 
+TEST(HapticPlayer, ADangerHeldQuietlyStopsTheMotorUntilTheUserMoves) {
+  HapticParams params;
+  RecordedLines lines;
+  HapticPlayer player(params, kBands, lines, [](std::string_view) {});
+  player.start();
+  CueEvent danger;
+  danger.cue = Cue::kDanger;
+  danger.distance_m = 0.6;
+  danger.side = Side::kRight;
+  player.on_cue(danger, monotonic_ns());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  CueEvent quiet = danger;
+  quiet.previous = Cue::kDanger;
+  quiet.quiet = true;
+  const std::int64_t t_quiet = monotonic_ns();
+  player.on_cue(quiet, t_quiet);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  CueEvent moving = quiet;
+  moving.quiet = false;
+  const std::int64_t t_moving = monotonic_ns();
+  player.on_cue(moving, t_moving);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  player.stop();
+
+  std::lock_guard lock(lines.mutex);
+  // On (the danger), off once quiet, on again when moving, off at the end.
+  std::vector<std::uint8_t> states;
+  for (const auto& [t, on] : lines.edges) {
+    states.push_back(on);
+  }
+  ASSERT_EQ(states.size(), 4u);
+  EXPECT_EQ(states[0], kRightMotor);
+  EXPECT_EQ(states[1], 0);
+  EXPECT_GE(lines.edges[1].first, t_quiet);
+  EXPECT_EQ(states[2], kRightMotor);
+  EXPECT_GE(lines.edges[2].first, t_moving);
+  EXPECT_EQ(states[3], 0);
+  EXPECT_EQ(player.latency().count, 1u) << "only the danger's raise is a cue change";
+}
+
 TEST(GpiodMotorLines, AMissingChipIsAnErrorNamingIt) {
   HapticParams params;
   params.chip = "stepguard-no-such-chip";
