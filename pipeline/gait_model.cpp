@@ -62,6 +62,8 @@ std::string_view to_string(GaitState state) {
 
 GaitModel::GaitModel(const GaitParams& params) : params_(params) {
   ring_.resize(static_cast<std::size_t>(std::ceil(params.window_s * params.max_rate_hz)) + 1);
+  age_s_.resize(ring_.size());
+  weight_.resize(ring_.size());
 }
 
 void GaitModel::reset() {
@@ -95,17 +97,20 @@ void GaitModel::add(std::int64_t t_ns, const Attitude& attitude) {
 
 double GaitModel::explained(double roll_frequency_hz, GaitRhythm* rhythm, double* pitch_phase,
                             double* roll_phase) const {
-  const std::int64_t now = sample(size_ - 1).t_ns;
-  const double decay_s = params_.window_s / 2.0;  // the one-sided window's time constant
   const double w_roll = kTwoPi * roll_frequency_hz;
-  const double w_pitch = w_roll * params_.pitch_harmonic;
   SinusoidFit pitch, roll;
   for (std::size_t i = 0; i < size_; ++i) {
     const Sample& s = sample(i);
-    const double age = static_cast<double>(s.t_ns - now) * 1e-9;  // <= 0
-    const double weight = std::exp(age / decay_s);
-    pitch.add(weight, std::cos(w_pitch * age), std::sin(w_pitch * age), s.attitude.pitch_deg);
-    roll.add(weight, std::cos(w_roll * age), std::sin(w_roll * age), s.attitude.roll_deg);
+    // One sine and cosine per sample: the pitch's harmonic follows by complex powers.
+    const double c1 = std::cos(w_roll * age_s_[i]), s1 = std::sin(w_roll * age_s_[i]);
+    double ck = c1, sk = s1;
+    for (int h = 1; h < params_.pitch_harmonic; ++h) {
+      const double c = ck * c1 - sk * s1;
+      sk = sk * c1 + ck * s1;
+      ck = c;
+    }
+    pitch.add(weight_[i], ck, sk, s.attitude.pitch_deg);
+    roll.add(weight_[i], c1, s1, s.attitude.roll_deg);
   }
   Eigen::Vector3d p, r;
   double p_res = 0.0, p_tot = 0.0, r_res = 0.0, r_tot = 0.0;
@@ -156,6 +161,12 @@ void GaitModel::refit() {
   if (covered_s < std::min(params_.window_s * 0.95, 1.5 / params_.min_frequency_hz)) {
     state_ = GaitState::kUnknown;
     return;
+  }
+  // Ages and weights once per reading, for every candidate frequency.
+  const double decay_s = params_.window_s / 2.0;  // the one-sided window's time constant
+  for (std::size_t i = 0; i < size_; ++i) {
+    age_s_[i] = static_cast<double>(sample(i).t_ns - now) * 1e-9;  // <= 0
+    weight_[i] = std::exp(age_s_[i] / decay_s);
   }
   double best_f = params_.min_frequency_hz, best = -1.0;
   const double step = params_.frequency_step_hz;

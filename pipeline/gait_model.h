@@ -73,6 +73,7 @@ class GaitModel {
 
   GaitParams params_;
   std::vector<Sample> ring_;
+  std::vector<double> age_s_, weight_;  // per window sample, filled by refit()
   std::size_t head_ = 0, size_ = 0;
   std::int64_t last_fit_ns_ = 0;
   GaitState state_ = GaitState::kUnknown;
