@@ -13,33 +13,34 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // Standing still is read from the last second of motion, so it shows within a second.
 constexpr double kStillWindowS = 1.0;
+// How often the whole frequency band is searched (see refit()).
+constexpr double kFullSearchEveryS = 0.5;
 
-// Weighted least squares of y = D + c cos(w t) + s sin(w t), accumulated sample by sample.
+// Weighted least squares of y = D + c cos(w t) + s sin(w t), accumulated sample by sample
+// as the ten weighted sums its normal equations need.
 struct SinusoidFit {
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  double weighted_squares = 0.0;  // sum of w y^2
-  double weight = 0.0;
-  double weighted_sum = 0.0;
+  double w = 0.0, wc = 0.0, ws = 0.0, wcc = 0.0, wss = 0.0, wcs = 0.0;
+  double wy = 0.0, wyc = 0.0, wys = 0.0, wyy = 0.0;
 
-  void add(double weight_i, double cos_i, double sin_i, double y) {
-    const Eigen::Vector3d x(1.0, cos_i, sin_i);
-    normal.noalias() += weight_i * x * x.transpose();
-    rhs.noalias() += weight_i * y * x;
-    weighted_squares += weight_i * y * y;
-    weight += weight_i;
-    weighted_sum += weight_i * y;
+  void add(double weight, double c, double s, double y) {
+    const double wc_i = weight * c, ws_i = weight * s, wy_i = weight * y;
+    w += weight, wc += wc_i, ws += ws_i;
+    wcc += wc_i * c, wss += ws_i * s, wcs += wc_i * s;
+    wy += wy_i, wyc += wy_i * c, wys += wy_i * s, wyy += wy_i * y;
   }
   // Solves; returns the weighted residual and total sums of squares.
   bool solve(Eigen::Vector3d& coefficients, double& residual, double& total) const {
+    Eigen::Matrix3d normal;
+    normal << w, wc, ws, wc, wcc, wcs, ws, wcs, wss;
+    const Eigen::Vector3d rhs(wy, wyc, wys);
     const Eigen::LDLT<Eigen::Matrix3d> solver(normal);
-    if (solver.info() != Eigen::Success || !solver.isPositive()) {
+    if (w <= 0.0 || solver.info() != Eigen::Success || !solver.isPositive()) {
       return false;
     }
     coefficients = solver.solve(rhs);
-    // sum w (y - x.b)^2 = sum w y^2 - 2 b.rhs + b.N.b = sum w y^2 - b.rhs at the solution.
-    residual = std::max(0.0, weighted_squares - coefficients.dot(rhs));
-    total = std::max(0.0, weighted_squares - weighted_sum * weighted_sum / weight);
+    // sum w (y - x.b)^2 = sum w y^2 - b.rhs at the solution.
+    residual = std::max(0.0, wyy - coefficients.dot(rhs));
+    total = std::max(0.0, wyy - wy * wy / w);
     return coefficients.allFinite();
   }
 };
@@ -68,6 +69,7 @@ GaitModel::GaitModel(const GaitParams& params) : params_(params) {
 
 void GaitModel::reset() {
   head_ = size_ = 0;
+  searched_ns_ = -1;
   last_fit_ns_ = 0;
   state_ = GaitState::kUnknown;
   rhythm_ = GaitRhythm{};
@@ -168,13 +170,22 @@ void GaitModel::refit() {
     age_s_[i] = static_cast<double>(sample(i).t_ns - now) * 1e-9;  // <= 0
     weight_[i] = std::exp(age_s_[i] / decay_s);
   }
-  double best_f = params_.min_frequency_hz, best = -1.0;
+  // The whole band is searched every kFullSearchEveryS; in between, the cadence changes
+  // little, and only the last frequency and its neighbours are read (3 fits, not ~40).
   const double step = params_.frequency_step_hz;
-  for (double f = params_.min_frequency_hz; f <= params_.max_frequency_hz + 1e-9; f += step) {
-    const double share = explained(f, nullptr, nullptr, nullptr);
-    if (share > best) {
-      best = share, best_f = f;
+  double best_f = params_.min_frequency_hz, best = -1.0;
+  if (searched_ns_ < 0 || static_cast<double>(now - searched_ns_) * 1e-9 >= kFullSearchEveryS ||
+      rhythm_.roll_frequency_hz <= 0.0) {
+    searched_ns_ = now;
+    for (double f = params_.min_frequency_hz; f <= params_.max_frequency_hz + 1e-9; f += step) {
+      const double share = explained(f, nullptr, nullptr, nullptr);
+      if (share > best) {
+        best = share, best_f = f;
+      }
     }
+  } else {
+    best_f = rhythm_.roll_frequency_hz;
+    best = explained(best_f, nullptr, nullptr, nullptr);
   }
   // A parabola through the best grid point and its neighbours.
   const double below = explained(best_f - step, nullptr, nullptr, nullptr);

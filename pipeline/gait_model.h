@@ -76,6 +76,7 @@ class GaitModel {
   std::vector<double> age_s_, weight_;  // per window sample, filled by refit()
   std::size_t head_ = 0, size_ = 0;
   std::int64_t last_fit_ns_ = 0;
+  std::int64_t searched_ns_ = -1;  // when the whole frequency band was last searched
   GaitState state_ = GaitState::kUnknown;
   GaitRhythm rhythm_;
   std::int64_t fit_t_ns_ = 0;                    // the time the phases below refer to
