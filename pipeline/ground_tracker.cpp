@@ -120,6 +120,8 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
     last_fused_ns_ = t_ns - static_cast<std::int64_t>(params_.lost_after_s * 1e9) - 1;
   }
   const double dt = std::max<double>(0.0, static_cast<double>(t_ns - t_ns_) * 1e-9);
+  // Where the axes were: a frame without a usable fit holds them (see below).
+  const double held[3] = {height_.x(0), tilt_.x(0), roll_.x(0)};
   predict_axis(height_, dt, params_.height_accel_mps2);
   predict_axis(tilt_, dt, params_.angle_accel_dps2);
   predict_axis(roll_, dt, params_.angle_accel_dps2);
@@ -147,6 +149,17 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
       fused = true;
     } else {
       e.fit_rejected = true;
+    }
+  }
+  if (!fused) {
+    // No evidence this frame: hold the last estimate rather than extrapolate rates that a
+    // few noisy fits next to an edge can make large (the uncertainty still grows). While
+    // walking, the gait model's tilt and roll stand instead.
+    const bool gait = params_.use_gait && gait_.predict(t_ns).has_value();
+    height_.x(0) = held[0];
+    if (!gait) {
+      tilt_.x(0) = held[1];
+      roll_.x(0) = held[2];
     }
   }
   const GroundState before = e.state;
