@@ -165,6 +165,8 @@ std::string block_size_rule(const ParamValue& value) {
 
 constexpr std::array<std::string_view, 1> kSourceTypeNames{"replay"};
 constexpr std::array<std::string_view, 2> kBadFrameNames{"fail", "skip"};
+constexpr std::array<std::string_view, 3> kMatcherEngineNames{"opencv-bm", "guided-bm",
+                                                              "opencv-sgbm"};
 constexpr std::array<std::string_view, 4> kLogLevelNames{"debug", "info", "warning", "error"};
 
 constexpr std::array kSections{
@@ -226,6 +228,11 @@ constexpr std::array kParameters{
     integer<&Config::rectifier, &RectifierParams::height_px>("rectifier.height_px", "px", 38, 960,
                                                              "Working image height"),
 
+    enumeration<&Config::matcher, &MatcherParams::engine, kMatcherEngineNames>(
+        "matcher.engine",
+        "Block matcher: opencv-bm searches the whole depth range, guided-bm only the band "
+        "the tracked floor predicts (the whole range while the ground is lost), opencv-sgbm is "
+        "OpenCV's semi-global matcher, a reference for benchmarks"),
     integer<&Config::matcher, &MatcherParams::block_size_px>(
         "matcher.block_size_px", "px", 0, 51,
         "SAD window at the working resolution: 0 = auto, otherwise odd and at least 5",
@@ -248,6 +255,15 @@ constexpr std::array kParameters{
         "matcher.speckle_window_px", "px", 0, 1000, "Speckle filter window (0 disables it)"),
     integer<&Config::matcher, &MatcherParams::speckle_range_px>(
         "matcher.speckle_range_px", "px", 0, 64, "Allowed disparity variation inside a speckle"),
+    integer<&Config::matcher, &MatcherParams::lr_max_diff_px>(
+        "matcher.lr_max_diff_px", "px", -1, 16,
+        "guided-bm: largest left-right disagreement kept (-1 turns the test off)"),
+    real<&Config::matcher, &MatcherParams::band_drop_m>(
+        "matcher.band_drop_m", "m", 0.05, 5.0,
+        "guided-bm: deepest point below the predicted floor searched; deeper reads as this deep"),
+    real<&Config::matcher, &MatcherParams::band_rise_m>(
+        "matcher.band_rise_m", "m", 0.05, 2.0,
+        "guided-bm: tallest point above the predicted floor searched; taller reads as this tall"),
 
     real<&Config::dropoff, &DropOffParams::danger_distance_m>(
         "dropoff.danger_distance_m", "m", 0.1, 10.0, "Floor nearer than this is the lower band"),
@@ -295,6 +311,10 @@ constexpr std::array kParameters{
     real<&Config::ground, &GroundTrackerParams::lost_after_s>(
         "ground.lost_after_s", "s", 0.05, 30.0,
         "Without a usable fit this long the ground is lost and the mount used"),
+    real<&Config::ground, &GroundTrackerParams::max_residual_ratio>(
+        "ground.max_residual_ratio", "", 0.0, 100.0,
+        "A fit whose RMS residual is this many times the typical one straddles two levels and "
+        "is rejected (0 = off)"),
     boolean<&Config::ground, &GroundTrackerParams::use_gait>(
         "ground.use_gait", "Predict tilt and roll with the gait model while walking"),
 

@@ -43,6 +43,8 @@ rectifier:
 
 # SAD block matching; the disparity range follows from the depths.
 matcher:
+  # Block matcher: opencv-bm searches the whole depth range, guided-bm only the band the tracked floor predicts (the whole range while the ground is lost), opencv-sgbm is OpenCV's semi-global matcher, a reference for benchmarks [one of: opencv-bm, guided-bm, opencv-sgbm]
+  engine: guided-bm
   # SAD window at the working resolution: 0 = auto, otherwise odd and at least 5 [px, 0 .. 51]
   block_size_px: 0
   # Nearest depth searched (sets the largest disparity) [m, 0.1 .. 10]
@@ -59,6 +61,12 @@ matcher:
   speckle_window_px: 0
   # Allowed disparity variation inside a speckle [px, 0 .. 64]
   speckle_range_px: 2
+  # guided-bm: largest left-right disagreement kept (-1 turns the test off) [px, -1 .. 16]
+  lr_max_diff_px: -1
+  # guided-bm: deepest point below the predicted floor searched; deeper reads as this deep [m, 0.05 .. 5]
+  band_drop_m: 0.5
+  # guided-bm: tallest point above the predicted floor searched; taller reads as this tall [m, 0.05 .. 2]
+  band_rise_m: 0.15
 
 # The drop-off classifier: floor bands in metres and thresholds.
 dropoff:
@@ -99,6 +107,8 @@ ground:
   gate_sigma: 4.0
   # Without a usable fit this long the ground is lost and the mount used [s, 0.05 .. 30]
   lost_after_s: 1.0
+  # A fit whose RMS residual is this many times the typical one straddles two levels and is rejected (0 = off) [0 .. 100]
+  max_residual_ratio: 2.5
   # Predict tilt and roll with the gait model while walking [true or false]
   use_gait: true
 

@@ -10,6 +10,7 @@ add_library(stepguard_daemon STATIC
   worst_frames.cpp
   labelled_replay.cpp
   output_bench.cpp
+  stage_bench.cpp
   train.cpp
   logger.cpp
   service.cpp

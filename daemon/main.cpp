@@ -15,6 +15,7 @@
 #include "daemon/eval.h"
 #include "daemon/logger.h"
 #include "daemon/service.h"
+#include "daemon/stage_bench.h"
 #include "daemon/train.h"
 
 namespace stepguard {
@@ -134,6 +135,18 @@ int main_with_exceptions(int argc, char** argv) {
                     "the delay from each to its first line edge");
   bench->add_option("--paced-frames", bench_request.paced_frames,
                     "frames of the paced pass (0 = skip it)");
+  bool bench_stages = false;
+  std::vector<std::string> bench_engines;
+  bench->add_flag("--stages", bench_stages,
+                  "instead: time rectify, match, ground and classify on one thread, frames in "
+                  "memory, per resolution (default 102x76 160x120 320x240 640x480) and matcher "
+                  "engine; --frames is then the frames read (default 60)");
+  bench
+      ->add_option("--engine", bench_engines,
+                   "with --stages: matcher engine to measure (repeatable; default guided-bm "
+                   "opencv-bm opencv-sgbm)")
+      ->check(CLI::IsMember({"guided-bm", "opencv-bm", "opencv-sgbm"}))
+      ->allow_extra_args(false);
 
   // Repeatable options take one value per occurrence (allow_extra_args(false)), so
   // that a positional after them is not swallowed as another value.
@@ -245,6 +258,24 @@ int main_with_exceptions(int argc, char** argv) {
         return 2;
       }
       bench_request.resolutions.emplace_back(w, h);
+    }
+    if (bench_stages) {
+      StageBenchRequest stage_request;
+      if (!bench_request.resolutions.empty()) {
+        stage_request.resolutions = bench_request.resolutions;
+      }
+      if (bench_request.fast_frames > 0) {
+        stage_request.frames = bench_request.fast_frames;
+      }
+      if (!bench_engines.empty()) {
+        stage_request.engines.clear();
+        for (const std::string& e : bench_engines) {
+          stage_request.engines.push_back(e == "guided-bm"   ? MatcherEngine::kGuidedBm
+                                          : e == "opencv-bm" ? MatcherEngine::kOpenCvBm
+                                                             : MatcherEngine::kOpenCvSgbm);
+        }
+      }
+      return run_stage_bench(config, stage_request);
     }
     if (bench_request.resolutions.empty()) {
       bench_request.resolutions = BenchRequest{}.resolutions;

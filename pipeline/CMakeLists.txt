@@ -2,6 +2,10 @@
 # devices, files, YAML or systemd.
 add_library(stepguard_pipeline STATIC
   area_reducer.cpp
+  block_matcher.cpp
+  block_matcher_reference.cpp
+  coarse_guard.cpp
+  search_bands.cpp
   classification_metrics.cpp
   disparity_metrics.cpp
   dropoff_classifier.cpp

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core/hal/intrin.hpp>
+
 namespace stepguard {
 
 std::vector<AreaReducer::Taps> AreaReducer::taps_for(int in, int out, std::vector<float>& weights) {
@@ -35,11 +37,72 @@ AreaReducer::AreaReducer(cv::Size input, cv::Size output)
       rows_(taps_for(input.height, output.height, row_weights_)),
       row_sum_(static_cast<std::size_t>(input.width)) {
   CV_Assert(output.width <= input.width && output.height <= input.height);
+  const int k = input.width / output.width;
+  if (k >= 1 && k <= 16 && input.width == k * output.width && input.height == k * output.height) {
+    factor_ = k;
+    block_rows_.assign(static_cast<std::size_t>(input.width), 0);
+  }
+}
+
+void AreaReducer::reduce_by_whole_factor(const cv::Mat& in, cv::Mat& out) {
+  const int k = factor_;
+  if (k == 1) {
+    in.copyTo(out);
+    return;
+  }
+  for (int y = 0; y < output_.height; ++y) {
+    uchar* dst = out.ptr<uchar>(y);
+    int x = 0;
+    if (k == 2) {
+      const uchar* top = in.ptr<uchar>(2 * y);
+      const uchar* bottom = in.ptr<uchar>(2 * y + 1);
+      const cv::v_uint16x8 two = cv::v_setall_u16(2);
+      // 16 outputs from 32 inputs of each row: even and odd columns apart, widened.
+      for (; x + 16 <= output_.width; x += 16) {
+        cv::v_uint8x16 top_even, top_odd, bottom_even, bottom_odd;
+        cv::v_load_deinterleave(top + 2 * x, top_even, top_odd);
+        cv::v_load_deinterleave(bottom + 2 * x, bottom_even, bottom_odd);
+        cv::v_uint16x8 te_lo, te_hi, to_lo, to_hi, be_lo, be_hi, bo_lo, bo_hi;
+        cv::v_expand(top_even, te_lo, te_hi);
+        cv::v_expand(top_odd, to_lo, to_hi);
+        cv::v_expand(bottom_even, be_lo, be_hi);
+        cv::v_expand(bottom_odd, bo_lo, bo_hi);
+        const cv::v_uint16x8 lo = (te_lo + to_lo + be_lo + bo_lo + two) >> 2;
+        const cv::v_uint16x8 hi = (te_hi + to_hi + be_hi + bo_hi + two) >> 2;
+        cv::v_store(dst + x, cv::v_pack(lo, hi));
+      }
+      for (; x < output_.width; ++x) {
+        const int sum = top[2 * x] + top[2 * x + 1] + bottom[2 * x] + bottom[2 * x + 1];
+        dst[x] = static_cast<uchar>((sum + 2) >> 2);
+      }
+      continue;
+    }
+    std::fill(block_rows_.begin(), block_rows_.end(), std::uint16_t{0});
+    for (int r = 0; r < k; ++r) {
+      const uchar* src = in.ptr<uchar>(k * y + r);
+      for (int i = 0; i < input_.width; ++i) {
+        block_rows_[static_cast<std::size_t>(i)] =
+            static_cast<std::uint16_t>(block_rows_[static_cast<std::size_t>(i)] + src[i]);
+      }
+    }
+    const int area = k * k;
+    for (; x < output_.width; ++x) {
+      int sum = 0;
+      for (int i = 0; i < k; ++i) {
+        sum += block_rows_[static_cast<std::size_t>(k * x + i)];
+      }
+      dst[x] = static_cast<uchar>((sum + area / 2) / area);
+    }
+  }
 }
 
 void AreaReducer::reduce(const cv::Mat& in, cv::Mat& out) {
   CV_Assert(in.type() == CV_8UC1 && in.size() == input_);
   out.create(output_, CV_8UC1);
+  if (factor_ > 0) {
+    reduce_by_whole_factor(in, out);
+    return;
+  }
   for (int y = 0; y < output_.height; ++y) {
     const Taps& r = rows_[static_cast<std::size_t>(y)];
     std::fill(row_sum_.begin(), row_sum_.end(), 0.0F);

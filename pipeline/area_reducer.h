@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -10,7 +11,11 @@ namespace stepguard {
 // input area it covers, as cv::resize with INTER_AREA computes it): the paper's way of
 // making its lower resolutions (section 5.2). The weights are computed once for a pair of
 // sizes; reduce() then allocates nothing, which cv::resize does not promise (it builds
-// its tables on every call).
+// its tables on every call). When the input is a whole multiple of the output in both
+// directions (640x480 to 320x240 or 160x120), each output pixel is the rounded mean of a
+// k x k block, summed in integers; k = 2 in 128-bit universal intrinsics. That path costs
+// about 1/40 of the weighted one (callgrind: 12.3 million instructions per 640x480 pair
+// before, see docs/performance.md).
 class AreaReducer {
  public:
   AreaReducer(cv::Size input, cv::Size output);
@@ -26,6 +31,7 @@ class AreaReducer {
     int offset = 0;  // into weights_
   };
   static std::vector<Taps> taps_for(int in, int out, std::vector<float>& weights);
+  void reduce_by_whole_factor(const cv::Mat& in, cv::Mat& out);
 
   cv::Size input_;
   cv::Size output_;
@@ -34,7 +40,9 @@ class AreaReducer {
   std::vector<float> row_weights_;
   std::vector<Taps> columns_;
   std::vector<Taps> rows_;
-  std::vector<float> row_sum_;  // one input-width row of vertically weighted sums
+  std::vector<float> row_sum_;             // one input-width row of vertically weighted sums
+  int factor_ = 0;                         // k when input = k x output exactly, else 0
+  std::vector<std::uint16_t> block_rows_;  // one input-width row of k-row sums
 };
 
 }  // namespace stepguard

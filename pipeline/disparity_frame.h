@@ -12,7 +12,9 @@ struct DisparityFrame {
   std::uint64_t index = 0;
   std::int64_t t_ns = 0;
   std::int64_t t_mono_ns = 0;
-  std::int64_t match_ns = 0;  // rectify + resize + match
+  std::int64_t match_ns = 0;    // rectify + resize + match
+  std::int64_t rectify_ns = 0;  // rectify + resize alone
+  double searched_share = 1.0;  // share of the whole disparity range the matcher searched
   cv::Mat disparity16;
 };
 

@@ -135,7 +135,12 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
   }
 
   bool fused = false;
-  if (fit.found) {
+  // The residual test needs a few fused fits to know the rig's noise at this size.
+  constexpr int kFitsForTypicalResidual = 5;
+  const bool straddle = params_.max_residual_ratio > 0.0 && fit.found &&
+                        fused_fits_ >= kFitsForTypicalResidual &&
+                        fit.rms_residual_m > params_.max_residual_ratio * typical_rms_m_;
+  if (fit.found && !straddle) {
     const Mount& m = fit.mount;
     const double s = params_.gate_sigma;
     if (gate(height_, m.camera_height_m, params_.height_noise_m, s) &&
@@ -147,9 +152,15 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
       gait_.add(t_ns, {m.tilt_deg, m.roll_deg});
       last_fused_ns_ = t_ns;
       fused = true;
+      // A running mean over about the last 20 fused fits.
+      ++fused_fits_;
+      const double weight = std::max(0.05, 1.0 / fused_fits_);
+      typical_rms_m_ += weight * (fit.rms_residual_m - typical_rms_m_);
     } else {
       e.fit_rejected = true;
     }
+  } else if (straddle) {
+    e.fit_rejected = true;
   }
   if (!fused) {
     // No evidence this frame: hold the last estimate rather than extrapolate rates that a

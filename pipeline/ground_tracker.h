@@ -53,6 +53,8 @@ class GroundTracker {
   std::int64_t t_ns_ = 0;           // time of the filter's state
   std::int64_t last_fused_ns_ = 0;  // time of the last fused fit
   bool started_ = false;
+  double typical_rms_m_ = 0.0;  // running mean of fused fits' RMS residual: the rig's noise
+  int fused_fits_ = 0;
   GroundEstimate estimate_;
 };
 

@@ -13,7 +13,11 @@ struct GroundTrackerParams {
   double rate_decay_s = 0.3;        // a rate is forgotten over this time (no long extrapolation)
   double gate_sigma = 4.0;    // a fit further than this many sigma is a jump walking cannot make
   double lost_after_s = 1.0;  // no usable fit for this long: lost, back to the mount
-  bool use_gait = true;       // predict tilt and roll with the gait model while walking
+  // A fit whose RMS residual exceeds this many times the typical residual of the fits
+  // fused so far is a plane straddling two levels (the floor and the one beyond a shallow
+  // curb, tilted to pass between them): rejected. 0 turns the test off.
+  double max_residual_ratio = 2.5;
+  bool use_gait = true;  // predict tilt and roll with the gait model while walking
 };
 
 }  // namespace stepguard

@@ -35,6 +35,7 @@ struct HazardReport {
   std::int64_t t_mono_ns = 0;    // CLOCK_MONOTONIC when the frame entered the pipeline
   std::int64_t match_ns = 0;     // time spent rectifying and matching this frame
   std::int64_t perceive_ns = 0;  // time spent classifying it
+  std::int64_t ground_ns = 0;    // ... of which fitting and tracking the ground
   DropOffResult dropoff;
   GroundEstimate ground;           // the floor the frame was classified against
   double valid_depth_share = 0.0;  // share of the classified view with valid depth

@@ -2,10 +2,23 @@
 
 namespace stepguard {
 
-// SAD block matching (Konolige's matcher, OpenCV StereoBM). The disparity search range
-// follows from geometry rather than being set in pixels, so it stays right at every
-// working resolution: d_max = f*T/min_depth_m, d_min = f*T/max_depth_m (eq. 1).
+// Which block matcher computes disparity.
+enum class MatcherEngine {
+  kOpenCvBm,    // OpenCV's StereoBM over the whole depth range
+  kGuidedBm,    // stepguard's SAD matcher over the band the tracked floor predicts
+  kOpenCvSgbm,  // OpenCV's semi-global matcher over the whole range: a reference, not for
+                // the board (several times StereoBM's cost, and it allocates per frame)
+};
+
+// SAD block matching (Konolige's matcher). The disparity search range follows from
+// geometry rather than being set in pixels, so it stays right at every working
+// resolution: d_max = f*T/min_depth_m, d_min = f*T/max_depth_m (eq. 1). The guided engine
+// searches, row by row, only from band_drop_m below the predicted floor to band_rise_m
+// above it; a point beyond the band reads as lying at its edge, so a deeper drop is still
+// a drop and a taller obstacle still an obstacle, and both stand on the floor, so their
+// foot is inside the band.
 struct MatcherParams {
+  MatcherEngine engine = MatcherEngine::kGuidedBm;
   int block_size_px = 0;       // odd SAD window at the working resolution; 0 = auto
   double min_depth_m = 0.8;    // nearest depth searched (sets the largest disparity)
   double max_depth_m = 5.0;    // farthest depth searched (sets the smallest disparity)
@@ -14,6 +27,9 @@ struct MatcherParams {
   int prefilter_cap = 31;      // clip of the x-Sobel prefilter
   int speckle_window_px = 0;   // speckle filter window (0 disables)
   int speckle_range_px = 2;    // allowed disparity variation inside a speckle
+  int lr_max_diff_px = -1;     // guided: left-right consistency tolerance; -1 disables
+  double band_drop_m = 0.5;    // guided: deepest point below the predicted floor searched
+  double band_rise_m = 0.15;   // guided: tallest point above the predicted floor searched
 };
 
 }  // namespace stepguard

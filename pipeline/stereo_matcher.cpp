@@ -28,7 +28,7 @@ StereoMatcher::StereoMatcher(const MatcherParams& params, const RectifiedGeometr
 
 StereoMatcher::StereoMatcher(const MatcherParams& params, const DisparityRange& range,
                              cv::Size size)
-    : range_(range) {
+    : params_(params), range_(range) {
   const RectifiedGeometry geometry{size, 0.0, 0.0, 0.0, 0.0, 0.0};
   const int half = range_.block_size_px / 2;
   const int x0 = range_.min_disparity_px + range_.num_disparities - 1 + half;
@@ -41,17 +41,50 @@ StereoMatcher::StereoMatcher(const MatcherParams& params, const DisparityRange& 
         "; raise matcher.min_depth_m");
   }
   valid_roi_ = cv::Rect(x0, half, width, geometry.size.height - 2 * half);
-  bm_ = cv::StereoBM::create(range_.num_disparities, range_.block_size_px);
-  bm_->setMinDisparity(range_.min_disparity_px);
-  bm_->setUniquenessRatio(params.uniqueness_ratio);
-  bm_->setTextureThreshold(params.texture_threshold);
-  bm_->setPreFilterCap(params.prefilter_cap);
-  bm_->setSpeckleWindowSize(params.speckle_window_px);
-  bm_->setSpeckleRange(params.speckle_range_px);
+  full_bands_.set_full(range_, size.height);
+  if (params.engine == MatcherEngine::kGuidedBm) {
+    block_ = std::make_unique<BlockMatcher>(params, range_, size);
+    guard_ = std::make_unique<CoarseGuard>(params, range_, size);
+    return;
+  }
+  if (params.engine == MatcherEngine::kOpenCvSgbm) {
+    // The smoothness penalties OpenCV's documentation suggests for one channel.
+    const int area = range_.block_size_px * range_.block_size_px;
+    bm_ = cv::StereoSGBM::create(range_.min_disparity_px, range_.num_disparities,
+                                 range_.block_size_px, 8 * area, 32 * area, -1,
+                                 params.prefilter_cap, params.uniqueness_ratio,
+                                 params.speckle_window_px, params.speckle_range_px);
+    return;
+  }
+  const cv::Ptr<cv::StereoBM> bm =
+      cv::StereoBM::create(range_.num_disparities, range_.block_size_px);
+  bm->setMinDisparity(range_.min_disparity_px);
+  bm->setUniquenessRatio(params.uniqueness_ratio);
+  bm->setTextureThreshold(params.texture_threshold);
+  bm->setPreFilterCap(params.prefilter_cap);
+  bm->setSpeckleWindowSize(params.speckle_window_px);
+  bm->setSpeckleRange(params.speckle_range_px);
+  bm_ = bm;
 }
 
+StereoMatcher::~StereoMatcher() = default;
+
 void StereoMatcher::compute(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity16) {
-  bm_->compute(left, right, disparity16);
+  compute(left, right, full_bands_, disparity16);
+}
+
+void StereoMatcher::compute(const cv::Mat& left, const cv::Mat& right, const SearchBands& bands,
+                            cv::Mat& disparity16) {
+  if (block_) {
+    if (!guided() || &bands == &full_bands_) {
+      block_->compute(left, right, full_bands_, disparity16);
+      return;
+    }
+    block_->compute(left, right, bands, disparity16);
+    guard_->apply(left, right, bands, valid_roi_, disparity16);
+  } else {
+    bm_->compute(left, right, disparity16);
+  }
 }
 
 }  // namespace stepguard

@@ -13,7 +13,10 @@ StereoStages::StereoStages(const StereoCalibration& calibration, const Rectifier
       classifier_(std::make_unique<DropOffClassifier>(dropoff, rectifier_->geometry(), mount)),
       fitter_(std::make_unique<GroundPlaneFitter>(ground_fit, rectifier_->geometry(), mount)),
       tracker_(std::make_unique<GroundTracker>(ground, gait, mount)),
-      track_ground_(ground.enabled) {
+      track_ground_(ground.enabled),
+      band_params_{mount.camera_height_m, matcher.band_drop_m, matcher.band_rise_m},
+      prior_(mount) {
+  bands_.set_full(matcher_->range(), rectifier_->geometry().size.height);
   rectified_left_.create(rectifier_->geometry().size, CV_8UC1);
   rectified_right_.create(rectifier_->geometry().size, CV_8UC1);
 }
@@ -21,7 +24,21 @@ StereoStages::StereoStages(const StereoCalibration& calibration, const Rectifier
 void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   const std::int64_t start = monotonic_ns();
   rectifier_->rectify(in.left, in.right, rectified_left_, rectified_right_);
-  matcher_->compute(rectified_left_, rectified_right_, out.disparity16);
+  out.rectify_ns = monotonic_ns() - start;
+  out.searched_share = 1.0;
+  Mount floor;
+  if (matcher_->guided() && prior_.latest(floor)) {
+    FloorBandParams band = band_params_;
+    band.camera_height_m = floor.camera_height_m;
+    const cv::Rect& roi = matcher_->valid_roi();
+    floor_search_bands(floor_disparity_plane(floor, rectifier_->geometry()), band,
+                       matcher_->range(), roi.x, roi.x + roi.width - 1, bands_);
+    out.searched_share = searched_share(bands_, matcher_->range());
+    matcher_->compute(rectified_left_, rectified_right_, bands_, out.disparity16);
+  } else {
+    // OpenCV's StereoBM, or the ground lost: the whole range.
+    matcher_->compute(rectified_left_, rectified_right_, out.disparity16);
+  }
   out.index = in.index;
   out.t_ns = in.t_ns;
   out.t_mono_ns = in.t_mono_ns;
@@ -43,6 +60,8 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
   } else {
     out.ground = tracker_->estimate();
   }
+  prior_.publish(out.ground);
+  out.ground_ns = monotonic_ns() - start;
   out.dropoff = classifier_->classify(in.disparity16, matcher_->valid_roi(), min_d16);
   const HeightHistogram& lower = classifier_->lower_histogram();
   const HeightHistogram& upper = classifier_->upper_histogram();

@@ -6,12 +6,14 @@
 #include "pipeline/dropoff_classifier.h"
 #include "pipeline/dropoff_params.h"
 #include "pipeline/ground_plane_fitter.h"
+#include "pipeline/ground_prior.h"
 #include "pipeline/ground_tracker.h"
 #include "pipeline/ground_tracker_params.h"
 #include "pipeline/hazard_report.h"
 #include "pipeline/matcher_params.h"
 #include "pipeline/mount.h"
 #include "pipeline/rectifier_params.h"
+#include "pipeline/search_bands.h"
 #include "pipeline/stereo_calibration.h"
 #include "pipeline/stereo_frame.h"
 #include "pipeline/stereo_matcher.h"
@@ -20,7 +22,8 @@
 namespace stepguard {
 
 // The algorithms of one frame, in order, without threads: match (rectify, reduce to the
-// working resolution, disparity) and perceive (ground fit and tracking, then drop-off
+// working resolution, disparity, searched around the last tracked floor when the matcher
+// is guided) and perceive (ground fit and tracking, then drop-off
 // classification against the tracked floor). The threaded
 // runtime calls match() and perceive() on two stage threads; evaluation calls them in one.
 // Each method is used by one thread at a time; none allocates once warmed up (but for
@@ -42,6 +45,8 @@ class StereoStages {
   const GroundTracker& ground_tracker() const { return *tracker_; }
   // The rectified left image of the last match(), at the working resolution.
   const cv::Mat& rectified_left() const { return rectified_left_; }
+  // The bands the last match() searched.
+  const SearchBands& search_bands() const { return bands_; }
 
  private:
   std::unique_ptr<StereoRectifier> rectifier_;
@@ -50,6 +55,9 @@ class StereoStages {
   std::unique_ptr<GroundPlaneFitter> fitter_;
   std::unique_ptr<GroundTracker> tracker_;
   bool track_ground_;
+  FloorBandParams band_params_;
+  GroundPrior prior_;
+  SearchBands bands_;
   cv::Mat rectified_left_, rectified_right_;
 };
 

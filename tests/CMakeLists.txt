@@ -16,6 +16,7 @@ gtest_discover_tests(stepguard_unit_tests DISCOVERY_TIMEOUT 60)
 add_executable(stepguard_integration_tests
   integration/audio_walk_test.cpp
   integration/ground_walk_test.cpp
+  integration/matcher_agreement_test.cpp
   integration/haptic_walk_test.cpp
   integration/walk_fixture.cpp
   integration/walk_test.cpp

@@ -1,11 +1,13 @@
 // "No heap allocation per frame in steady state": counts every allocation the matching,
 // perception and alert stages make once warmed up, alone and inside the threaded runtime.
 //
-// Two allocations are outside the project's reach and are measured rather than hidden:
-// OpenCV 4.6's StereoBM::compute builds its per-stripe buffers (BufferBM) on every call, a
-// fixed number of blocks of a fixed size that glibc recycles; the project's own matcher
-// (the performance issue) removes them. Decoding PNG recordings allocates inside libpng;
-// the source here hands over frames already in memory, as a camera's mmap buffers would.
+// The project's own matcher (guided-bm, the default) allocates nothing: over 1,000 frames
+// of the threaded runtime the count is zero. Two allocations are outside the project's
+// reach and are measured rather than hidden: OpenCV 4.6's StereoBM::compute (engine
+// opencv-bm) builds its per-stripe buffers (BufferBM) on every call, a fixed number of
+// blocks of a fixed size that glibc recycles. Decoding PNG recordings allocates inside
+// libpng; the source here hands over frames already in memory, as a camera's mmap buffers
+// would.
 
 #include <gtest/gtest.h>
 
@@ -18,6 +20,8 @@
 #include "daemon/service.h"
 #include "drivers/replay_source.h"
 #include "pipeline/clock.h"
+#include "pipeline/ground_geometry.h"
+#include "pipeline/search_bands.h"
 #include "pipeline/stereo_pipeline.h"
 #include "walk_fixture.h"
 
@@ -105,12 +109,22 @@ TEST(SteadyState, EachStageAllocatesNothingPerFrame) {
     GroundTracker tracker(params.ground, params.gait, params.mount);
     Arbiter arbiter(config.arbiter);
     cv::Mat l, r, disparity;
+    SearchBands bands;
+    bands.set_full(matcher.range(), height);
+    const cv::Rect roi = matcher.valid_roi();
+    ASSERT_TRUE(matcher.guided()) << "the default engine is the guided matcher";
     const auto one_frame = [&](std::size_t i, std::uint64_t counts[5]) {
       start_counting_allocations();
       rectifier.rectify(walk.left[i], walk.right[i], l, r);
       counts[0] += stop_counting_allocations();
       start_counting_allocations();
-      matcher.compute(l, r, disparity);
+      // As the stages do: search around the last tracked floor.
+      const Mount& floor = tracker.estimate().mount;
+      floor_search_bands(floor_disparity_plane(floor, rectifier.geometry()),
+                         FloorBandParams{floor.camera_height_m, params.matcher.band_drop_m,
+                                         params.matcher.band_rise_m},
+                         matcher.range(), roi.x, roi.x + roi.width - 1, bands);
+      matcher.compute(l, r, bands, disparity);
       counts[1] += stop_counting_allocations();
       start_counting_allocations();
       HazardReport report;
@@ -147,39 +161,56 @@ TEST(SteadyState, EachStageAllocatesNothingPerFrame) {
         static_cast<unsigned long long>(steady[1]), static_cast<unsigned long long>(steady[2]),
         static_cast<unsigned long long>(steady[3]), static_cast<unsigned long long>(steady[4]));
     EXPECT_EQ(steady[0], 0U) << "rectify allocates per frame";
-    // StereoBM: the same count on every call, never growing.
-    EXPECT_EQ(steady[1], stereo_bm_allocations_per_call(rectifier.geometry(), params.matcher) *
-                             (walk.left.size() - 3))
-        << "match allocates more than StereoBM's own per-call buffers";
+    EXPECT_EQ(steady[1], 0U) << "the guided matcher allocates per frame";
     EXPECT_EQ(steady[2], 0U) << "classify allocates per frame";
     EXPECT_EQ(steady[3], 0U) << "arbiter allocates per frame";
     EXPECT_EQ(steady[4], 0U) << "ground fit and tracking allocate per frame";
   }
 }
 
-TEST(SteadyState, ThreadedRuntimeAllocatesNothingPerFrame) {
-  const Walk walk = load_walk("flat-floor");  // no cue changes: no log lines to format
+// The threaded runtime over `frames` steady frames with a matcher engine: allocations
+// counted from the tenth frame on.
+std::uint64_t threaded_allocations(const Walk& walk, MatcherEngine engine, int frames) {
   Config config;
   config.source.realtime = false;
+  config.matcher.engine = engine;
   Logger logger(LogLevel::kError);
   std::FILE* json = std::fopen("/dev/null", "w");
-  ASSERT_NE(json, nullptr);
+  EXPECT_NE(json, nullptr);
   AlertStage alerts(config.arbiter, logger, nullptr, json);
-  MemorySource source(walk, 10, 10 + 3 * kFrames);
+  MemorySource source(walk, 10, 10 + frames);
   StereoPipeline pipeline(source, alerts, pipeline_params(config, walk.calibration));
   pipeline.start();
   pipeline.wait();
   std::fclose(json);
-  const std::uint64_t bm = stereo_bm_allocations_per_call(pipeline.geometry(), config.matcher);
+  EXPECT_EQ(pipeline.stats().frames_reported, static_cast<std::uint64_t>(10 + frames));
+  return source.counted();
+}
+
+TEST(SteadyState, ThreadedRuntimeAllocatesNothingPerFrame) {
+  const Walk walk = load_walk("flat-floor");  // no cue changes: no log lines to format
+  // Capture copies, queues, rectification, the guided matcher, ground, classification,
+  // the arbiter and the JSON line: nothing, over 1,000 frames.
+  constexpr int kLongRun = 1000;
+  const std::uint64_t guided = threaded_allocations(walk, MatcherEngine::kGuidedBm, kLongRun);
+  std::printf("threaded runtime, guided-bm: %llu allocations over %d steady frames\n",
+              static_cast<unsigned long long>(guided), kLongRun);
+  EXPECT_EQ(guided, 0U);
+  // With OpenCV's StereoBM, everything but its own per-call buffers.
+  Config config;
+  config.matcher.engine = MatcherEngine::kOpenCvBm;
+  const std::uint64_t bm = threaded_allocations(walk, MatcherEngine::kOpenCvBm, 3 * kFrames);
+  const PipelineParams params = pipeline_params(config, walk.calibration);
+  const StereoRectifier rectifier(walk.calibration, params.rectifier);
+  const std::uint64_t per_call =
+      stereo_bm_allocations_per_call(rectifier.geometry(), config.matcher);
   std::printf(
-      "threaded runtime: %llu allocations over %d steady frames (%.2f per frame; "
-      "StereoBM alone makes %llu per call)\n",
-      static_cast<unsigned long long>(source.counted()), 3 * kFrames,
-      static_cast<double>(source.counted()) / (3 * kFrames), static_cast<unsigned long long>(bm));
-  EXPECT_EQ(pipeline.stats().frames_reported, static_cast<std::uint64_t>(10 + 3 * kFrames));
-  // Everything but StereoBM's own buffers: capture copies, queues, rectification,
-  // classification, the arbiter and the JSON line allocate nothing.
-  EXPECT_LE(source.counted(), bm * 3 * kFrames);
+      "threaded runtime, opencv-bm: %llu allocations over %d steady frames (%.2f per "
+      "frame; StereoBM alone makes %llu per call)\n",
+      static_cast<unsigned long long>(bm), 3 * kFrames, static_cast<double>(bm) / (3 * kFrames),
+      static_cast<unsigned long long>(per_call));
+  EXPECT_GT(per_call, 0U);
+  EXPECT_LE(bm, per_call * 3 * kFrames);
 }
 
 }  // namespace

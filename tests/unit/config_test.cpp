@@ -37,10 +37,13 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(mount, camera_height_m), STEPGUARD_FIELD(mount, tilt_deg),
       STEPGUARD_FIELD(mount, roll_deg),
       STEPGUARD_FIELD(rectifier, width_px), STEPGUARD_FIELD(rectifier, height_px),
+      STEPGUARD_FIELD(matcher, engine),
       STEPGUARD_FIELD(matcher, block_size_px), STEPGUARD_FIELD(matcher, min_depth_m),
       STEPGUARD_FIELD(matcher, max_depth_m), STEPGUARD_FIELD(matcher, uniqueness_ratio),
       STEPGUARD_FIELD(matcher, texture_threshold), STEPGUARD_FIELD(matcher, prefilter_cap),
       STEPGUARD_FIELD(matcher, speckle_window_px), STEPGUARD_FIELD(matcher, speckle_range_px),
+      STEPGUARD_FIELD(matcher, lr_max_diff_px), STEPGUARD_FIELD(matcher, band_drop_m),
+      STEPGUARD_FIELD(matcher, band_rise_m),
       STEPGUARD_FIELD(dropoff, danger_distance_m), STEPGUARD_FIELD(dropoff, warning_distance_m),
       STEPGUARD_FIELD(dropoff, t_gl_margin_m), STEPGUARD_FIELD(dropoff, t_gu_margin_m),
       STEPGUARD_FIELD(dropoff, t_rl), STEPGUARD_FIELD(dropoff, t_ru),
@@ -50,7 +53,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(ground, angle_noise_deg), STEPGUARD_FIELD(ground, height_accel_mps2),
       STEPGUARD_FIELD(ground, angle_accel_dps2), STEPGUARD_FIELD(ground, rate_decay_s),
       STEPGUARD_FIELD(ground, gate_sigma),
-      STEPGUARD_FIELD(ground, lost_after_s), STEPGUARD_FIELD(ground, use_gait),
+      STEPGUARD_FIELD(ground, lost_after_s), STEPGUARD_FIELD(ground, max_residual_ratio),
+      STEPGUARD_FIELD(ground, use_gait),
       STEPGUARD_FIELD(ground_fit, contamination), STEPGUARD_FIELD(ground_fit, confidence),
       STEPGUARD_FIELD(ground_fit, inlier_tolerance_m), STEPGUARD_FIELD(ground_fit, min_inlier_share),
       STEPGUARD_FIELD(ground_fit, min_points), STEPGUARD_FIELD(ground_fit, max_points),
@@ -306,6 +310,10 @@ matcher:
   prefilter_cap: 63
   speckle_window_px: 100
   speckle_range_px: 4
+  engine: opencv-sgbm
+  lr_max_diff_px: 2
+  band_drop_m: 0.8
+  band_rise_m: 0.4
 dropoff:
   danger_distance_m: 1.2
   warning_distance_m: 2.0
@@ -325,6 +333,7 @@ ground:
   rate_decay_s: 0.5
   gate_sigma: 5.0
   lost_after_s: 2.0
+  max_residual_ratio: 4.0
   use_gait: false
 ground_fit:
   contamination: 0.6
@@ -384,12 +393,16 @@ log: {level: debug}
   expected.matcher = {.block_size_px = 9, .min_depth_m = 0.4, .max_depth_m = 8.5,
                       .uniqueness_ratio = 15, .texture_threshold = 20, .prefilter_cap = 63,
                       .speckle_window_px = 100, .speckle_range_px = 4};
+  expected.matcher.engine = MatcherEngine::kOpenCvSgbm;
+  expected.matcher.lr_max_diff_px = 2;
+  expected.matcher.band_drop_m = 0.8;
+  expected.matcher.band_rise_m = 0.4;
   expected.dropoff = {.danger_distance_m = 1.2, .warning_distance_m = 2.0, .t_gl_margin_m = 0.05,
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
   expected.ground = {.enabled = false, .height_noise_m = 0.008, .angle_noise_deg = 0.7,
                      .height_accel_mps2 = 2.0, .angle_accel_dps2 = 200.0, .rate_decay_s = 0.5, .gate_sigma = 5.0,
-                     .lost_after_s = 2.0, .use_gait = false};
+                     .lost_after_s = 2.0, .max_residual_ratio = 4.0, .use_gait = false};
   expected.ground_fit = {.contamination = 0.6, .confidence = 0.995, .inlier_tolerance_m = 0.03,
                          .min_inlier_share = 0.4, .min_points = 80, .max_points = 2000,
                          .region_distance_m = 1.4, .max_height_change_m = 0.02,

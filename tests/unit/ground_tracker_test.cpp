@@ -84,6 +84,41 @@ TEST_F(GroundTrackerTest, AJumpWalkingCannotMakeIsRejected) {
   EXPECT_NEAR(e.mount.camera_height_m, 0.78, 0.005);
 }
 
+// After a gap next to a 4 cm curb the first fit found can be a plane tilted to pass
+// between the two levels (seen on the generated curb at 320x240: 2.4 deg off, RMS
+// residual 8.8 mm against the usual 1.1 mm). Held for the following gap it hid the curb
+// for a second; its residual gives it away.
+TEST_F(GroundTrackerTest, AFitStraddlingTwoLevelsIsRejectedByItsResidual) {
+  for (const double ratio : {2.5, 0.0}) {
+    GroundTrackerParams params;
+    params.max_residual_ratio = ratio;
+    GroundTracker tracker(params, GaitParams{}, Mount{});
+    double t = 0.0;
+    for (; t < 2.0; t += kFrameS) {
+      GroundFit fit = fit_of(Mount{});
+      fit.rms_residual_m = 0.0011;
+      tracker.update(ns(t), fit);
+    }
+    for (int gap = 0; gap < 6; ++gap, t += kFrameS) {
+      tracker.update(ns(t), GroundFit{});
+    }
+    Mount straddle;
+    straddle.tilt_deg -= 2.4;
+    straddle.camera_height_m -= 0.007;
+    GroundFit fit = fit_of(straddle);
+    fit.rms_residual_m = 0.0088;
+    const GroundEstimate& e = tracker.update(ns(t), fit);
+    if (ratio > 0.0) {
+      EXPECT_TRUE(e.fit_rejected);
+      EXPECT_EQ(e.state, GroundState::kPredicted);
+      EXPECT_NEAR(e.mount.tilt_deg, 38.0, 0.1);
+    } else {
+      EXPECT_FALSE(e.fit_rejected);  // the failure the test is there for
+      EXPECT_LT(e.mount.tilt_deg, 37.0);
+    }
+  }
+}
+
 TEST_F(GroundTrackerTest, TheGaitModelCarriesTheGroundThroughAGap) {
   // Tracked for 8 s, then 0.6 s with no ground in view: the prediction's tilt error, with
   // the gait model and with constant rates only.

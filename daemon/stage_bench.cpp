@@ -1,0 +1,130 @@
+#include "daemon/stage_bench.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+
+#include <opencv2/core.hpp>
+
+#include "daemon/service.h"
+#include "drivers/replay_source.h"
+#include "pipeline/stereo_stages.h"
+
+namespace stepguard {
+
+namespace {
+
+constexpr std::size_t kWarmupFrames = 5;
+
+const char* engine_name(MatcherEngine engine) {
+  switch (engine) {
+    case MatcherEngine::kGuidedBm:
+      return "guided-bm";
+    case MatcherEngine::kOpenCvBm:
+      return "opencv-bm";
+    case MatcherEngine::kOpenCvSgbm:
+      return "opencv-sgbm";
+  }
+  return "?";
+}
+
+struct Quantiles {
+  double median_ms = 0.0;
+  double p99_ms = 0.0;
+};
+
+Quantiles quantiles(std::vector<double>& ms) {
+  if (ms.empty()) {
+    return {};
+  }
+  std::sort(ms.begin(), ms.end());
+  const auto at = [&ms](double q) {
+    const auto i = static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5);
+    return ms[std::min(i, ms.size() - 1)];
+  };
+  return {at(0.5), at(0.99)};
+}
+
+void run_variant(const Config& config, const StereoCalibration& calibration,
+                 const std::vector<StereoFrame>& frames, int width, int height,
+                 MatcherEngine engine) {
+  Config c = config;
+  c.rectifier.width_px = width;
+  c.rectifier.height_px = height;
+  c.matcher.engine = engine;
+  StereoStages stages(calibration, c.rectifier, c.matcher, c.mount, c.dropoff, c.ground,
+                      c.ground_fit, c.gait);
+  std::vector<double> rectify, match, ground, classify, total;
+  double searched = 0.0;
+  DisparityFrame disparity;
+  HazardReport report;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    stages.match(frames[i], disparity);
+    stages.perceive(disparity, report);
+    if (i < kWarmupFrames) {
+      continue;
+    }
+    const double ms = 1e-6;
+    rectify.push_back(static_cast<double>(disparity.rectify_ns) * ms);
+    match.push_back(static_cast<double>(disparity.match_ns - disparity.rectify_ns) * ms);
+    ground.push_back(static_cast<double>(report.ground_ns) * ms);
+    classify.push_back(static_cast<double>(report.perceive_ns - report.ground_ns) * ms);
+    total.push_back(static_cast<double>(disparity.match_ns + report.perceive_ns) * ms);
+    searched += disparity.searched_share;
+  }
+  const double counted = static_cast<double>(std::max<std::size_t>(rectify.size(), 1));
+  const Quantiles r = quantiles(rectify), m = quantiles(match), g = quantiles(ground),
+                  k = quantiles(classify), t = quantiles(total);
+  std::printf("%4dx%-4d %-11s %8.2f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f\n",
+              width, height, engine_name(engine), searched / counted, r.median_ms, r.p99_ms,
+              m.median_ms, m.p99_ms, g.median_ms, g.p99_ms, k.median_ms, k.p99_ms, t.median_ms,
+              t.p99_ms);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int run_stage_bench(const Config& config, const StageBenchRequest& request) {
+  cv::setNumThreads(1);
+  const StereoCalibration calibration = calibration_for(config.source);
+  std::vector<StereoFrame> frames;
+  {
+    ReplaySource source(config.source.path, config.recording,
+                        ReplayOptions{false, false, request.frames});
+    StereoFrame frame;
+    while (source.read(frame)) {
+      StereoFrame copy = frame;
+      copy.left = frame.left.clone();
+      copy.right = frame.right.clone();
+      frames.push_back(std::move(copy));
+    }
+  }
+  if (frames.size() <= kWarmupFrames) {
+    std::fprintf(stderr, "stepguard bench --stages: %s: %zu frames, more than %zu needed\n",
+                 config.source.path.c_str(), frames.size(), kWarmupFrames);
+    return 1;
+  }
+  std::printf(
+      "recording: %s, %zu frames in memory (the first %zu of each run not counted), "
+      "one thread\n",
+      config.source.path.c_str(), frames.size(), kWarmupFrames);
+  std::printf("%-9s %-11s %8s %15s %15s %15s %15s %15s\n", "size", "engine", "searched",
+              "rectify ms", "match ms", "ground ms", "classify ms", "total ms");
+  std::printf("%-9s %-11s %8s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s\n", "", "", "share", "p50",
+              "p99", "p50", "p99", "p50", "p99", "p50", "p99", "p50", "p99");
+  int status = 0;
+  for (const auto& [width, height] : request.resolutions) {
+    for (const MatcherEngine engine : request.engines) {
+      try {
+        run_variant(config, calibration, frames, width, height, engine);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "stepguard bench --stages: %dx%d %s: %s\n", width, height,
+                     engine_name(engine), e.what());
+        status = 1;
+      }
+    }
+  }
+  return status;
+}
+
+}  // namespace stepguard

@@ -1,0 +1,315 @@
+#include "pipeline/block_matcher.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/hal/intrin.hpp>
+
+namespace stepguard {
+
+namespace {
+
+constexpr int kLanes16 = 8;  // 16-bit lanes of a 128-bit register
+constexpr int kLanes8 = 16;  // 8-bit lanes
+constexpr int kMaxBlock = 21;
+constexpr std::int16_t kNoCost = 32767;  // above every window cost
+
+// The running sum of a vector's lanes, carried on from `carry` (all lanes equal):
+// lane i becomes carry + a[0] + ... + a[i]. Wrapping: only differences are used.
+inline cv::v_int16x8 running_sum(cv::v_int16x8 a, const cv::v_int16x8& carry) {
+  a = cv::v_add_wrap(a, cv::v_rotate_left<1>(a));
+  a = cv::v_add_wrap(a, cv::v_rotate_left<2>(a));
+  a = cv::v_add_wrap(a, cv::v_rotate_left<4>(a));
+  return cv::v_add_wrap(a, carry);
+}
+
+}  // namespace
+
+BlockMatcher::BlockMatcher(const MatcherParams& params, const DisparityRange& range, cv::Size size)
+    : rules_{params.uniqueness_ratio, params.texture_threshold, params.prefilter_cap,
+             params.lr_max_diff_px},
+      range_(range),
+      size_(size),
+      half_(range.block_size_px / 2),
+      stride_(size.width + kLanes8),
+      window_margin_(range.num_disparities + kLanes8),
+      window_stride_(size.width + 2 * (range.num_disparities + kLanes8)),
+      speckle_window_px_(params.speckle_window_px),
+      speckle_range_px_(params.speckle_range_px) {
+  const int block = range.block_size_px;
+  if (block > kMaxBlock || block % 2 == 0 || block * block * 2 * params.prefilter_cap >= kNoCost) {
+    throw std::invalid_argument(
+        "matcher.block_size_px: the guided matcher takes an odd window of at most " +
+        std::to_string(kMaxBlock) +
+        " px whose costs (window^2 x 2 x matcher.prefilter_cap) stay "
+        "below 32767, got a window of " +
+        std::to_string(block) + " px with a cap of " + std::to_string(params.prefilter_cap));
+  }
+  if (range.min_disparity_px < 0) {
+    throw std::invalid_argument("the guided matcher searches non-negative disparities only");
+  }
+  const int x0 = range.max_disparity_px() + half_;
+  const int width = size.width - x0 - half_;
+  if (width < size.width / 4 || size.height <= 2 * half_) {
+    throw std::invalid_argument("disparity search " + std::to_string(range.min_disparity_px) +
+                                ".." + std::to_string(range.max_disparity_px()) +
+                                " px leaves too few matchable columns at width " +
+                                std::to_string(size.width) + "; raise matcher.min_depth_m");
+  }
+  valid_roi_ = cv::Rect(x0, half_, width, size.height - 2 * half_);
+  const auto stride = static_cast<std::size_t>(stride_);
+  const auto rows = static_cast<std::size_t>(size.height);
+  const auto disparities = static_cast<std::size_t>(range.num_disparities);
+  const auto cap = static_cast<std::uint8_t>(rules_.prefilter_cap);
+  left_.assign(rows * stride, cap);
+  right_.assign(rows * stride, cap);
+  cap_row_.assign(stride, cap);
+  column_costs_.assign(disparities * stride, 0);
+  window_costs_.assign(disparities * static_cast<std::size_t>(window_stride_), kNoCost);
+  prefix_.assign(stride + 2 * kLanes8, 0);
+  column_texture_.assign(stride, 0);
+  window_texture_.assign(stride, 0);
+  best_cost_.assign(stride, 0);
+  best_d_.assign(stride, 0);
+  second_cost_.assign(stride, 0);
+  right_best_d_.assign(stride, 0);
+  if (speckle_window_px_ > 0) {
+    // filterSpeckles' scratch: an int label and a byte per pixel, and a point per pixel.
+    speckle_buffer_.create(1, size.width * size.height * 13, CV_8U);
+  }
+}
+
+std::uint16_t* BlockMatcher::column(int d) {
+  return d < 0 ? column_texture_.data()
+               : column_costs_.data() +
+                     static_cast<std::ptrdiff_t>(d - range_.min_disparity_px) * stride_;
+}
+
+std::int16_t* BlockMatcher::window_row(int d) {
+  return window_costs_.data() +
+         static_cast<std::ptrdiff_t>(d - range_.min_disparity_px) * window_stride_ + window_margin_;
+}
+
+void BlockMatcher::prefilter(const cv::Mat& image, std::uint8_t* out) const {
+  const int width = size_.width;
+  const int cap = rules_.prefilter_cap;
+  const cv::v_int16x8 v_cap = cv::v_setall_s16(static_cast<short>(cap));
+  const cv::v_int16x8 v_neg_cap = cv::v_setall_s16(static_cast<short>(-cap));
+  for (int y = 0; y < size_.height; ++y) {
+    const std::uint8_t* above = image.ptr<std::uint8_t>(std::max(y - 1, 0));
+    const std::uint8_t* row = image.ptr<std::uint8_t>(y);
+    const std::uint8_t* below = image.ptr<std::uint8_t>(std::min(y + 1, size_.height - 1));
+    std::uint8_t* dst = out + static_cast<std::ptrdiff_t>(y) * stride_;
+    dst[0] = static_cast<std::uint8_t>(cap);
+    dst[width - 1] = static_cast<std::uint8_t>(cap);
+    int x = 1;
+    // 8 pixels a step: the loads reach x + 8 < width.
+    for (; x + kLanes16 < width; x += kLanes16) {
+      const auto diff = [x](const std::uint8_t* r) {
+        const cv::v_int16x8 right = cv::v_reinterpret_as_s16(cv::v_load_expand(r + x + 1));
+        const cv::v_int16x8 left = cv::v_reinterpret_as_s16(cv::v_load_expand(r + x - 1));
+        return right - left;
+      };
+      const cv::v_int16x8 centre = diff(row);
+      cv::v_int16x8 g = centre + centre + diff(above) + diff(below);
+      g = cv::v_min(cv::v_max(g, v_neg_cap), v_cap) + v_cap;
+      cv::v_pack_u_store(dst + x, g);
+    }
+    for (; x < width - 1; ++x) {
+      const int g = 2 * (row[x + 1] - row[x - 1]) + (above[x + 1] - above[x - 1]) +
+                    (below[x + 1] - below[x - 1]);
+      dst[x] = static_cast<std::uint8_t>(std::clamp(g, -cap, cap) + cap);
+    }
+  }
+}
+
+// Column costs of disparity d from scratch: the SAD of rows y_first..y_last, column by
+// column. The texture channel is d = -1: |left - cap|.
+void BlockMatcher::add_rows(int d, int y_first, int y_last) {
+  const int x_begin = range_.max_disparity_px();
+  std::uint16_t* sums = column(d);
+  std::fill(sums + x_begin, sums + stride_, std::uint16_t{0});
+  for (int y = y_first; y <= y_last; ++y) {
+    const std::uint8_t* l = left_.data() + static_cast<std::ptrdiff_t>(y) * stride_;
+    const std::uint8_t* r =
+        d < 0 ? cap_row_.data() : right_.data() + static_cast<std::ptrdiff_t>(y) * stride_ - d;
+    for (int x = x_begin; x + kLanes8 <= stride_; x += kLanes8) {
+      cv::v_uint16x8 ad_lo, ad_hi;
+      cv::v_expand(cv::v_absdiff(cv::v_load(l + x), cv::v_load(r + x)), ad_lo, ad_hi);
+      cv::v_store(sums + x, cv::v_add_wrap(cv::v_load(sums + x), ad_lo));
+      cv::v_store(sums + x + kLanes16, cv::v_add_wrap(cv::v_load(sums + x + kLanes16), ad_hi));
+    }
+  }
+}
+
+// Moves disparity d's column costs down one row: row y_in enters the window, y_out leaves.
+void BlockMatcher::slide_rows(int d, int y_in, int y_out) {
+  const int x_begin = range_.max_disparity_px();
+  std::uint16_t* sums = column(d);
+  const std::uint8_t* l_in = left_.data() + static_cast<std::ptrdiff_t>(y_in) * stride_;
+  const std::uint8_t* l_out = left_.data() + static_cast<std::ptrdiff_t>(y_out) * stride_;
+  const std::uint8_t* r_in =
+      d < 0 ? cap_row_.data() : right_.data() + static_cast<std::ptrdiff_t>(y_in) * stride_ - d;
+  const std::uint8_t* r_out =
+      d < 0 ? cap_row_.data() : right_.data() + static_cast<std::ptrdiff_t>(y_out) * stride_ - d;
+  for (int x = x_begin; x + kLanes8 <= stride_; x += kLanes8) {
+    cv::v_uint16x8 in_lo, in_hi, out_lo, out_hi;
+    cv::v_expand(cv::v_absdiff(cv::v_load(l_in + x), cv::v_load(r_in + x)), in_lo, in_hi);
+    cv::v_expand(cv::v_absdiff(cv::v_load(l_out + x), cv::v_load(r_out + x)), out_lo, out_hi);
+    const cv::v_uint16x8 c_lo = cv::v_load(sums + x);
+    const cv::v_uint16x8 c_hi = cv::v_load(sums + x + kLanes16);
+    cv::v_store(sums + x, cv::v_sub_wrap(cv::v_add_wrap(c_lo, in_lo), out_lo));
+    cv::v_store(sums + x + kLanes16, cv::v_sub_wrap(cv::v_add_wrap(c_hi, in_hi), out_hi));
+  }
+}
+
+// The window sums of one row of column costs for the matchable columns, as the
+// difference of two running sums; columns past the last hold kNoCost.
+void BlockMatcher::window_sums(const std::uint16_t* sums, std::int16_t* window) {
+  const int x_first = valid_roi_.x;
+  const int x_end = valid_roi_.x + valid_roi_.width;
+  const int base = x_first - half_;
+  const int columns = x_end + half_ - base;
+  const auto* c = reinterpret_cast<const std::int16_t*>(sums) + base;
+  std::int16_t* running = prefix_.data();
+  running[0] = 0;
+  cv::v_int16x8 carry = cv::v_setzero_s16();
+  for (int i = 0; i < columns; i += kLanes16) {
+    const cv::v_int16x8 r = running_sum(cv::v_load(c + i), carry);
+    cv::v_store(running + 1 + i, r);
+    carry = cv::v_setall_s16(cv::v_extract_n<kLanes16 - 1>(r));
+  }
+  // window(x) = running(x + half + 1 - base) - running(x - half - base)
+  const int ahead = half_ + 1 - base;
+  const int behind = -half_ - base;
+  for (int x = x_first; x < x_end; x += kLanes16) {
+    cv::v_store(window + x,
+                cv::v_sub_wrap(cv::v_load(running + x + ahead), cv::v_load(running + x + behind)));
+  }
+  cv::v_store(window + x_end, cv::v_setall_s16(kNoCost));
+}
+
+void BlockMatcher::match_row(int lo, int hi, std::int16_t* out) {
+  const int x_first = valid_roi_.x;
+  const int x_end = valid_roi_.x + valid_roi_.width;
+  window_sums(column_texture_.data(), window_texture_.data());
+  for (int d = lo; d <= hi; ++d) {
+    window_sums(column(d), window_row(d));
+  }
+  const cv::v_int16x8 v_no_cost = cv::v_setall_s16(kNoCost);
+  const cv::v_int16x8 v_one = cv::v_setall_s16(1);
+  const cv::v_int16x8 v_lo = cv::v_setall_s16(static_cast<short>(lo));
+  const std::int16_t* rows_at_lo = window_row(lo);
+  const std::ptrdiff_t row_step = window_stride_;
+  // Per 8 pixels: the least cost over the band and where it lies, then the least cost
+  // more than one disparity from it (uniqueness). Window costs of one 8-pixel column of
+  // the band stay in L1 between the two loops.
+  for (int x = x_first; x < x_end; x += kLanes16) {
+    cv::v_int16x8 best = v_no_cost;
+    cv::v_int16x8 best_d = v_lo;
+    cv::v_int16x8 v_d = v_lo;
+    const std::int16_t* costs = rows_at_lo + x;
+    for (int d = lo; d <= hi; ++d, costs += row_step) {
+      const cv::v_int16x8 cost = cv::v_load(costs);
+      best_d = cv::v_select(cost < best, v_d, best_d);
+      best = cv::v_min(cost, best);
+      v_d = cv::v_add_wrap(v_d, v_one);
+    }
+    cv::v_store(best_cost_.data() + x, best);
+    cv::v_store(best_d_.data() + x, best_d);
+    if (rules_.uniqueness_ratio > 0) {
+      cv::v_int16x8 second = v_no_cost;
+      const cv::v_int16x8 below_best = cv::v_sub_wrap(best_d, v_one);
+      const cv::v_int16x8 above_best = cv::v_add_wrap(best_d, v_one);
+      v_d = v_lo;
+      costs = rows_at_lo + x;
+      for (int d = lo; d <= hi; ++d, costs += row_step) {
+        const cv::v_int16x8 apart = (v_d < below_best) | (v_d > above_best);
+        second = cv::v_min(second, cv::v_select(apart, cv::v_load(costs), v_no_cost));
+        v_d = cv::v_add_wrap(v_d, v_one);
+      }
+      cv::v_store(second_cost_.data() + x, second);
+    }
+  }
+  // The right image's best disparity per column xr over the same costs: the window at
+  // left column xr + d is the right window at xr. Costs outside the matchable columns
+  // hold kNoCost, so they never win.
+  const bool check_right = rules_.lr_max_diff_px >= 0;
+  if (check_right) {
+    for (int xr = x_first - hi; xr < x_end - lo; xr += kLanes16) {
+      cv::v_int16x8 best = v_no_cost;
+      cv::v_int16x8 best_d = v_lo;
+      cv::v_int16x8 v_d = v_lo;
+      const std::int16_t* costs = rows_at_lo + xr + lo;
+      for (int d = lo; d <= hi; ++d, costs += row_step + 1) {
+        const cv::v_int16x8 cost = cv::v_load(costs);
+        best_d = cv::v_select(cost < best, v_d, best_d);
+        best = cv::v_min(cost, best);
+        v_d = cv::v_add_wrap(v_d, v_one);
+      }
+      cv::v_store(right_best_d_.data() + xr, best_d);
+    }
+  }
+  const auto invalid = static_cast<std::int16_t>((range_.min_disparity_px - 1) * 16);
+  for (int x = x_first; x < x_end; ++x) {
+    const auto i = static_cast<std::size_t>(x);
+    const int best_d = best_d_[i];
+    const std::int16_t* costs = rows_at_lo + x + (best_d - lo) * row_step;
+    const int below = best_d > lo ? costs[-row_step] : 0;
+    const int above = best_d < hi ? costs[row_step] : 0;
+    const int right_d = check_right ? right_best_d_[static_cast<std::size_t>(x - best_d)] : best_d;
+    out[x] = rules_.decide(window_texture_[i], best_cost_[i], best_d, second_cost_[i], below, above,
+                           right_d, lo, hi, invalid);
+  }
+}
+
+void BlockMatcher::compute(const cv::Mat& left, const cv::Mat& right, const SearchBands& bands,
+                           cv::Mat& disparity16) {
+  CV_Assert(left.type() == CV_8UC1 && right.type() == CV_8UC1 && left.size() == size_ &&
+            right.size() == size_);
+  CV_Assert(bands.lo.size() == static_cast<std::size_t>(size_.height) &&
+            bands.hi.size() == bands.lo.size());
+  disparity16.create(size_, CV_16S);
+  const auto invalid = static_cast<std::int16_t>((range_.min_disparity_px - 1) * 16);
+  // Not Mat::setTo, which allocates on every call in OpenCV 4.6.
+  for (int y = 0; y < size_.height; ++y) {
+    std::int16_t* row = disparity16.ptr<std::int16_t>(y);
+    std::fill(row, row + size_.width, invalid);
+  }
+  prefilter(left, left_.data());
+  prefilter(right, right_.data());
+  const int first = range_.min_disparity_px;
+  const int last = range_.max_disparity_px();
+  kept_lo_ = 0;
+  kept_hi_ = -1;
+  for (int y = valid_roi_.y; y < valid_roi_.y + valid_roi_.height; ++y) {
+    const auto row = static_cast<std::size_t>(y);
+    const int lo = std::clamp(static_cast<int>(bands.lo[row]), first, last);
+    const int hi = std::clamp(static_cast<int>(bands.hi[row]), lo, last);
+    const bool first_row = y == valid_roi_.y;
+    if (first_row) {
+      add_rows(-1, y - half_, y + half_);
+    } else {
+      slide_rows(-1, y + half_, y - half_ - 1);
+    }
+    for (int d = lo; d <= hi; ++d) {
+      if (!first_row && d >= kept_lo_ && d <= kept_hi_) {
+        slide_rows(d, y + half_, y - half_ - 1);
+      } else {
+        add_rows(d, y - half_, y + half_);
+      }
+    }
+    kept_lo_ = lo;
+    kept_hi_ = hi;
+    match_row(lo, hi, disparity16.ptr<std::int16_t>(y));
+  }
+  if (speckle_window_px_ > 0) {
+    cv::filterSpeckles(disparity16, invalid, speckle_window_px_, 16 * speckle_range_px_,
+                       speckle_buffer_);
+  }
+}
+
+}  // namespace stepguard

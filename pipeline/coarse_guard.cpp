@@ -1,0 +1,67 @@
+#include "pipeline/coarse_guard.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace stepguard {
+
+CoarseGuard::CoarseGuard(const MatcherParams& params, const DisparityRange& range, cv::Size size) {
+  for (const int factor : {4, 2}) {
+    const cv::Size coarse(size.width / factor, size.height / factor);
+    DisparityRange r;
+    r.min_disparity_px = range.min_disparity_px / factor;
+    r.num_disparities = (range.max_disparity_px() + factor - 1) / factor - r.min_disparity_px + 1;
+    r.block_size_px = 5;  // the least window StereoBM allows; 20 px of the working image at 4
+    try {
+      MatcherParams coarse_params = params;
+      coarse_params.speckle_window_px = 0;
+      coarse_params.lr_max_diff_px = 1;  // a wrong coarse disparity must not override
+      matcher_ = std::make_unique<BlockMatcher>(coarse_params, r, coarse);
+    } catch (const std::invalid_argument&) {
+      continue;  // too few columns at this factor
+    }
+    factor_ = factor;
+    coarse_range_ = r;
+    reducer_ = std::make_unique<AreaReducer>(size, coarse);
+    coarse_bands_.set_full(r, coarse.height);
+    coarse_left_.create(coarse, CV_8U);
+    coarse_right_.create(coarse, CV_8U);
+    coarse16_.create(coarse, CV_16S);
+    return;
+  }
+}
+
+CoarseGuard::~CoarseGuard() = default;
+
+void CoarseGuard::apply(const cv::Mat& left, const cv::Mat& right, const SearchBands& bands,
+                        const cv::Rect& roi, cv::Mat& disparity16) {
+  if (!matcher_) {
+    return;
+  }
+  reducer_->reduce(left, coarse_left_);
+  reducer_->reduce(right, coarse_right_);
+  matcher_->compute(coarse_left_, coarse_right_, coarse_bands_, coarse16_);
+  const int valid16 = coarse_range_.min_disparity_px * 16;
+  const int margin = factor_;
+  for (int y = roi.y; y < roi.y + roi.height; ++y) {
+    const auto row = static_cast<std::size_t>(y);
+    const int lo16 = (bands.lo[row] - margin) * 16;
+    const int hi16 = (bands.hi[row] + margin) * 16;
+    const std::int16_t* coarse =
+        coarse16_.ptr<std::int16_t>(std::min(y / factor_, coarse16_.rows - 1));
+    std::int16_t* fine = disparity16.ptr<std::int16_t>(y);
+    for (int x = roi.x; x < roi.x + roi.width; ++x) {
+      const int c16 = coarse[std::min(x / factor_, coarse16_.cols - 1)];
+      if (c16 < valid16) {
+        continue;
+      }
+      const int scaled16 = c16 * factor_;
+      if (scaled16 < lo16 || scaled16 > hi16) {
+        fine[x] = static_cast<std::int16_t>(scaled16);
+      }
+    }
+  }
+}
+
+}  // namespace stepguard

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "pipeline/area_reducer.h"
+#include "pipeline/block_matcher.h"
+#include "pipeline/disparity_range.h"
+#include "pipeline/matcher_params.h"
+#include "pipeline/search_bands.h"
+
+namespace stepguard {
+
+// Guards the ground-guided search against points beyond its band. A wall, a person or a
+// deep stairwell has no true match inside the band around the floor, and a band-limited
+// matcher would give such a pixel a noisy disparity inside the band: a height near the
+// floor, or below it (a drop-off alarm at a wall). The guard matches the pair at 1/factor
+// of the working size over the whole range (factor 4: 1/16 of the pixels and 1/4 of the
+// disparities, about 1/64 of a full search), and where that coarse disparity lies beyond
+// a row's band by more than its own precision, the fine result is replaced by it: the
+// point is reported deeper or taller than the band, at coarse precision, as the hazards
+// need. A coarse-to-fine search in the spirit of the seed paper's resolution study
+// (section 5.2: at a quarter of the resolution drop-offs are still found).
+class CoarseGuard {
+ public:
+  // Chooses the largest factor of 4 and 2 at which the coarse matcher still has columns
+  // to match; without one, available() is false and the caller searches the whole range.
+  CoarseGuard(const MatcherParams& params, const DisparityRange& range, cv::Size size);
+  ~CoarseGuard();
+
+  bool available() const { return matcher_ != nullptr; }
+  int factor() const { return factor_; }
+
+  // Overrides in disparity16 (fine, CV_16S 1/16 px) every pixel of `roi` whose coarse
+  // disparity lies outside its row's band by more than `factor` px.
+  void apply(const cv::Mat& left, const cv::Mat& right, const SearchBands& bands,
+             const cv::Rect& roi, cv::Mat& disparity16);
+
+  // The coarse disparity of the last apply(), CV_16S in 1/16 px at the coarse size.
+  const cv::Mat& coarse_disparity() const { return coarse16_; }
+
+ private:
+  int factor_ = 0;
+  std::unique_ptr<AreaReducer> reducer_;
+  std::unique_ptr<BlockMatcher> matcher_;
+  DisparityRange coarse_range_;
+  SearchBands coarse_bands_;
+  cv::Mat coarse_left_, coarse_right_, coarse16_;
+};
+
+}  // namespace stepguard
