@@ -4,6 +4,8 @@ add_library(stepguard_pipeline STATIC
   area_reducer.cpp
   block_matcher.cpp
   block_matcher_reference.cpp
+  block_kernels_portable.cpp
+  block_kernels_simd.cpp
   coarse_guard.cpp
   search_bands.cpp
   classification_metrics.cpp
@@ -25,3 +27,11 @@ add_library(stepguard_pipeline STATIC
 )
 target_link_libraries(stepguard_pipeline PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)
 target_include_directories(stepguard_pipeline SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} ${READERWRITERQUEUE_INCLUDE_DIR})
+
+# On 32-bit ARM the SIMD kernels are NEON, built for it and chosen at run time
+# (block_kernels_simd.cpp checks AT_HWCAP); Debian's armhf baseline has no NEON. The
+# dispatch mode gives OpenCV's intrinsics a namespace of their own in that file.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
+  set_source_files_properties(block_kernels_simd.cpp PROPERTIES
+    COMPILE_OPTIONS "-mfpu=neon" COMPILE_DEFINITIONS "CV_CPU_DISPATCH_MODE=NEON")
+endif()

@@ -6,37 +6,28 @@
 #include <string>
 
 #include <opencv2/calib3d.hpp>
-#include <opencv2/core/hal/intrin.hpp>
 
 namespace stepguard {
 
 namespace {
 
-constexpr int kLanes16 = 8;  // 16-bit lanes of a 128-bit register
-constexpr int kLanes8 = 16;  // 8-bit lanes
+constexpr int kPad = 16;  // bytes the kernels may read or write past a row's end
 constexpr int kMaxBlock = 21;
 constexpr std::int16_t kNoCost = 32767;  // above every window cost
 
-// The running sum of a vector's lanes, carried on from `carry` (all lanes equal):
-// lane i becomes carry + a[0] + ... + a[i]. Wrapping: only differences are used.
-inline cv::v_int16x8 running_sum(cv::v_int16x8 a, const cv::v_int16x8& carry) {
-  a = cv::v_add_wrap(a, cv::v_rotate_left<1>(a));
-  a = cv::v_add_wrap(a, cv::v_rotate_left<2>(a));
-  a = cv::v_add_wrap(a, cv::v_rotate_left<4>(a));
-  return cv::v_add_wrap(a, carry);
-}
-
 }  // namespace
 
-BlockMatcher::BlockMatcher(const MatcherParams& params, const DisparityRange& range, cv::Size size)
-    : rules_{params.uniqueness_ratio, params.texture_threshold, params.prefilter_cap,
+BlockMatcher::BlockMatcher(const MatcherParams& params, const DisparityRange& range, cv::Size size,
+                           const BlockKernels* kernels)
+    : kernels_(kernels ? *kernels : best_block_kernels()),
+      rules_{params.uniqueness_ratio, params.texture_threshold, params.prefilter_cap,
              params.lr_max_diff_px},
       range_(range),
       size_(size),
       half_(range.block_size_px / 2),
-      stride_(size.width + kLanes8),
-      window_margin_(range.num_disparities + kLanes8),
-      window_stride_(size.width + 2 * (range.num_disparities + kLanes8)),
+      stride_(size.width + kPad),
+      window_margin_(range.num_disparities + kPad),
+      window_stride_(size.width + 2 * (range.num_disparities + kPad)),
       speckle_window_px_(params.speckle_window_px),
       speckle_range_px_(params.speckle_range_px) {
   const int block = range.block_size_px;
@@ -69,7 +60,7 @@ BlockMatcher::BlockMatcher(const MatcherParams& params, const DisparityRange& ra
   cap_row_.assign(stride, cap);
   column_costs_.assign(disparities * stride, 0);
   window_costs_.assign(disparities * static_cast<std::size_t>(window_stride_), kNoCost);
-  prefix_.assign(stride + 2 * kLanes8, 0);
+  prefix_.assign(stride + 2 * kPad, 0);
   column_texture_.assign(stride, 0);
   window_texture_.assign(stride, 0);
   best_cost_.assign(stride, 0);
@@ -96,33 +87,13 @@ std::int16_t* BlockMatcher::window_row(int d) {
 void BlockMatcher::prefilter(const cv::Mat& image, std::uint8_t* out) const {
   const int width = size_.width;
   const int cap = rules_.prefilter_cap;
-  const cv::v_int16x8 v_cap = cv::v_setall_s16(static_cast<short>(cap));
-  const cv::v_int16x8 v_neg_cap = cv::v_setall_s16(static_cast<short>(-cap));
   for (int y = 0; y < size_.height; ++y) {
-    const std::uint8_t* above = image.ptr<std::uint8_t>(std::max(y - 1, 0));
-    const std::uint8_t* row = image.ptr<std::uint8_t>(y);
-    const std::uint8_t* below = image.ptr<std::uint8_t>(std::min(y + 1, size_.height - 1));
     std::uint8_t* dst = out + static_cast<std::ptrdiff_t>(y) * stride_;
     dst[0] = static_cast<std::uint8_t>(cap);
     dst[width - 1] = static_cast<std::uint8_t>(cap);
-    int x = 1;
-    // 8 pixels a step: the loads reach x + 8 < width.
-    for (; x + kLanes16 < width; x += kLanes16) {
-      const auto diff = [x](const std::uint8_t* r) {
-        const cv::v_int16x8 right = cv::v_reinterpret_as_s16(cv::v_load_expand(r + x + 1));
-        const cv::v_int16x8 left = cv::v_reinterpret_as_s16(cv::v_load_expand(r + x - 1));
-        return right - left;
-      };
-      const cv::v_int16x8 centre = diff(row);
-      cv::v_int16x8 g = centre + centre + diff(above) + diff(below);
-      g = cv::v_min(cv::v_max(g, v_neg_cap), v_cap) + v_cap;
-      cv::v_pack_u_store(dst + x, g);
-    }
-    for (; x < width - 1; ++x) {
-      const int g = 2 * (row[x + 1] - row[x - 1]) + (above[x + 1] - above[x - 1]) +
-                    (below[x + 1] - below[x - 1]);
-      dst[x] = static_cast<std::uint8_t>(std::clamp(g, -cap, cap) + cap);
-    }
+    kernels_.prefilter_row(image.ptr<std::uint8_t>(std::max(y - 1, 0)), image.ptr<std::uint8_t>(y),
+                           image.ptr<std::uint8_t>(std::min(y + 1, size_.height - 1)), width, cap,
+                           dst);
   }
 }
 
@@ -136,122 +107,40 @@ void BlockMatcher::add_rows(int d, int y_first, int y_last) {
     const std::uint8_t* l = left_.data() + static_cast<std::ptrdiff_t>(y) * stride_;
     const std::uint8_t* r =
         d < 0 ? cap_row_.data() : right_.data() + static_cast<std::ptrdiff_t>(y) * stride_ - d;
-    for (int x = x_begin; x + kLanes8 <= stride_; x += kLanes8) {
-      cv::v_uint16x8 ad_lo, ad_hi;
-      cv::v_expand(cv::v_absdiff(cv::v_load(l + x), cv::v_load(r + x)), ad_lo, ad_hi);
-      cv::v_store(sums + x, cv::v_add_wrap(cv::v_load(sums + x), ad_lo));
-      cv::v_store(sums + x + kLanes16, cv::v_add_wrap(cv::v_load(sums + x + kLanes16), ad_hi));
-    }
+    kernels_.add_row(l, r, sums, x_begin, size_.width);
   }
 }
 
 // Moves disparity d's column costs down one row: row y_in enters the window, y_out leaves.
 void BlockMatcher::slide_rows(int d, int y_in, int y_out) {
-  const int x_begin = range_.max_disparity_px();
-  std::uint16_t* sums = column(d);
   const std::uint8_t* l_in = left_.data() + static_cast<std::ptrdiff_t>(y_in) * stride_;
   const std::uint8_t* l_out = left_.data() + static_cast<std::ptrdiff_t>(y_out) * stride_;
   const std::uint8_t* r_in =
       d < 0 ? cap_row_.data() : right_.data() + static_cast<std::ptrdiff_t>(y_in) * stride_ - d;
   const std::uint8_t* r_out =
       d < 0 ? cap_row_.data() : right_.data() + static_cast<std::ptrdiff_t>(y_out) * stride_ - d;
-  for (int x = x_begin; x + kLanes8 <= stride_; x += kLanes8) {
-    cv::v_uint16x8 in_lo, in_hi, out_lo, out_hi;
-    cv::v_expand(cv::v_absdiff(cv::v_load(l_in + x), cv::v_load(r_in + x)), in_lo, in_hi);
-    cv::v_expand(cv::v_absdiff(cv::v_load(l_out + x), cv::v_load(r_out + x)), out_lo, out_hi);
-    const cv::v_uint16x8 c_lo = cv::v_load(sums + x);
-    const cv::v_uint16x8 c_hi = cv::v_load(sums + x + kLanes16);
-    cv::v_store(sums + x, cv::v_sub_wrap(cv::v_add_wrap(c_lo, in_lo), out_lo));
-    cv::v_store(sums + x + kLanes16, cv::v_sub_wrap(cv::v_add_wrap(c_hi, in_hi), out_hi));
-  }
-}
-
-// The window sums of one row of column costs for the matchable columns, as the
-// difference of two running sums; columns past the last hold kNoCost.
-void BlockMatcher::window_sums(const std::uint16_t* sums, std::int16_t* window) {
-  const int x_first = valid_roi_.x;
-  const int x_end = valid_roi_.x + valid_roi_.width;
-  const int base = x_first - half_;
-  const int columns = x_end + half_ - base;
-  const auto* c = reinterpret_cast<const std::int16_t*>(sums) + base;
-  std::int16_t* running = prefix_.data();
-  running[0] = 0;
-  cv::v_int16x8 carry = cv::v_setzero_s16();
-  for (int i = 0; i < columns; i += kLanes16) {
-    const cv::v_int16x8 r = running_sum(cv::v_load(c + i), carry);
-    cv::v_store(running + 1 + i, r);
-    carry = cv::v_setall_s16(cv::v_extract_n<kLanes16 - 1>(r));
-  }
-  // window(x) = running(x + half + 1 - base) - running(x - half - base)
-  const int ahead = half_ + 1 - base;
-  const int behind = -half_ - base;
-  for (int x = x_first; x < x_end; x += kLanes16) {
-    cv::v_store(window + x,
-                cv::v_sub_wrap(cv::v_load(running + x + ahead), cv::v_load(running + x + behind)));
-  }
-  cv::v_store(window + x_end, cv::v_setall_s16(kNoCost));
+  kernels_.slide_row(l_in, r_in, l_out, r_out, column(d), range_.max_disparity_px(), size_.width);
 }
 
 void BlockMatcher::match_row(int lo, int hi, std::int16_t* out) {
   const int x_first = valid_roi_.x;
   const int x_end = valid_roi_.x + valid_roi_.width;
-  window_sums(column_texture_.data(), window_texture_.data());
+  kernels_.window_sums(column_texture_.data(), x_first, x_end, half_, prefix_.data(),
+                       window_texture_.data());
   for (int d = lo; d <= hi; ++d) {
-    window_sums(column(d), window_row(d));
+    kernels_.window_sums(column(d), x_first, x_end, half_, prefix_.data(), window_row(d));
   }
-  const cv::v_int16x8 v_no_cost = cv::v_setall_s16(kNoCost);
-  const cv::v_int16x8 v_one = cv::v_setall_s16(1);
-  const cv::v_int16x8 v_lo = cv::v_setall_s16(static_cast<short>(lo));
   const std::int16_t* rows_at_lo = window_row(lo);
   const std::ptrdiff_t row_step = window_stride_;
-  // Per 8 pixels: the least cost over the band and where it lies, then the least cost
-  // more than one disparity from it (uniqueness). Window costs of one 8-pixel column of
-  // the band stay in L1 between the two loops.
-  for (int x = x_first; x < x_end; x += kLanes16) {
-    cv::v_int16x8 best = v_no_cost;
-    cv::v_int16x8 best_d = v_lo;
-    cv::v_int16x8 v_d = v_lo;
-    const std::int16_t* costs = rows_at_lo + x;
-    for (int d = lo; d <= hi; ++d, costs += row_step) {
-      const cv::v_int16x8 cost = cv::v_load(costs);
-      best_d = cv::v_select(cost < best, v_d, best_d);
-      best = cv::v_min(cost, best);
-      v_d = cv::v_add_wrap(v_d, v_one);
-    }
-    cv::v_store(best_cost_.data() + x, best);
-    cv::v_store(best_d_.data() + x, best_d);
-    if (rules_.uniqueness_ratio > 0) {
-      cv::v_int16x8 second = v_no_cost;
-      const cv::v_int16x8 below_best = cv::v_sub_wrap(best_d, v_one);
-      const cv::v_int16x8 above_best = cv::v_add_wrap(best_d, v_one);
-      v_d = v_lo;
-      costs = rows_at_lo + x;
-      for (int d = lo; d <= hi; ++d, costs += row_step) {
-        const cv::v_int16x8 apart = (v_d < below_best) | (v_d > above_best);
-        second = cv::v_min(second, cv::v_select(apart, cv::v_load(costs), v_no_cost));
-        v_d = cv::v_add_wrap(v_d, v_one);
-      }
-      cv::v_store(second_cost_.data() + x, second);
-    }
-  }
-  // The right image's best disparity per column xr over the same costs: the window at
-  // left column xr + d is the right window at xr. Costs outside the matchable columns
-  // hold kNoCost, so they never win.
+  kernels_.best_over_band(rows_at_lo, row_step, lo, hi, x_first, x_end, rules_.uniqueness_ratio > 0,
+                          best_cost_.data(), best_d_.data(), second_cost_.data());
+  // The right image's best disparity per column over the same costs: the window at left
+  // column xr + d is the right window at xr. Costs outside the matchable columns hold
+  // kNoCost, so they never win.
   const bool check_right = rules_.lr_max_diff_px >= 0;
   if (check_right) {
-    for (int xr = x_first - hi; xr < x_end - lo; xr += kLanes16) {
-      cv::v_int16x8 best = v_no_cost;
-      cv::v_int16x8 best_d = v_lo;
-      cv::v_int16x8 v_d = v_lo;
-      const std::int16_t* costs = rows_at_lo + xr + lo;
-      for (int d = lo; d <= hi; ++d, costs += row_step + 1) {
-        const cv::v_int16x8 cost = cv::v_load(costs);
-        best_d = cv::v_select(cost < best, v_d, best_d);
-        best = cv::v_min(cost, best);
-        v_d = cv::v_add_wrap(v_d, v_one);
-      }
-      cv::v_store(right_best_d_.data() + xr, best_d);
-    }
+    kernels_.right_best_over_band(rows_at_lo, row_step, lo, hi, x_first - hi, x_end - lo,
+                                  right_best_d_.data());
   }
   const auto invalid = static_cast<std::int16_t>((range_.min_disparity_px - 1) * 16);
   for (int x = x_first; x < x_end; ++x) {

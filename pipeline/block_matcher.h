@@ -5,6 +5,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "pipeline/block_kernels.h"
 #include "pipeline/disparity_range.h"
 #include "pipeline/matcher_params.h"
 #include "pipeline/search_bands.h"
@@ -74,7 +75,9 @@ struct BlockMatchRules {
 // sized at construction: compute() does not allocate.
 class BlockMatcher {
  public:
-  BlockMatcher(const MatcherParams& params, const DisparityRange& range, cv::Size size);
+  // kernels: the vector kernels to run; nullptr = the fastest this CPU has.
+  BlockMatcher(const MatcherParams& params, const DisparityRange& range, cv::Size size,
+               const BlockKernels* kernels = nullptr);
 
   // CV_8U left and right at the constructed size in, CV_16S disparity in 1/16 px out;
   // pixels without a confident match, and those outside valid_roi(), hold
@@ -84,6 +87,7 @@ class BlockMatcher {
 
   const cv::Rect& valid_roi() const { return valid_roi_; }
   const BlockMatchRules& rules() const { return rules_; }
+  const BlockKernels& kernels() const { return kernels_; }
 
  private:
   void prefilter(const cv::Mat& image, std::uint8_t* out) const;
@@ -91,9 +95,9 @@ class BlockMatcher {
   std::int16_t* window_row(int d);
   void add_rows(int d, int y_first, int y_last);
   void slide_rows(int d, int y_in, int y_out);
-  void window_sums(const std::uint16_t* column, std::int16_t* window);
   void match_row(int lo, int hi, std::int16_t* out);
 
+  const BlockKernels& kernels_;
   BlockMatchRules rules_;
   DisparityRange range_;
   cv::Size size_;

@@ -100,39 +100,53 @@ TEST(BlockMatcher, PrefilterMatchesTheScalarReference) {
   EXPECT_GT(clipped, 1000);  // the clip is exercised
 }
 
-// The vectorised matcher equals the scalar reference bit for bit: whole range and
-// wandering bands, with and without uniqueness and texture tests, at three window sizes.
+// The vectorised matcher equals the scalar reference bit for bit, with every build of its
+// kernels this machine runs (SIMD, and OpenCV's portable emulation that an ARM core
+// without NEON runs): whole range and wandering bands, with and without the uniqueness,
+// texture and left-right tests, at four window sizes.
 TEST(BlockMatcher, EqualsTheScalarReferenceBitForBit) {
   const MiddleburyPair pair = tsukuba();
   ASSERT_FALSE(pair.left.empty());
   struct Case {
     int min_d, count, block, uniqueness, texture;
     bool wander;
+    int lr = -1;
   };
   const Case cases[] = {
       {0, 32, 9, 10, 10, false},  {0, 32, 9, 15, 10, true},  {2, 16, 5, 0, 0, true},
-      {0, 48, 21, 10, 200, true}, {4, 32, 7, 25, 50, false},
+      {0, 48, 21, 10, 200, true}, {4, 32, 7, 25, 50, false}, {0, 32, 9, 10, 10, true, 1},
+      {2, 16, 5, 0, 0, false, 0},
   };
+  std::vector<const BlockKernels*> kernels{&portable_block_kernels()};
+  if (simd_block_kernels() != nullptr) {
+    kernels.push_back(simd_block_kernels());
+  }
+  EXPECT_EQ(&best_block_kernels(), kernels.back());
   for (const Case& c : cases) {
     MatcherParams params;
     params.engine = MatcherEngine::kGuidedBm;
     params.uniqueness_ratio = c.uniqueness;
     params.texture_threshold = c.texture;
+    params.lr_max_diff_px = c.lr;
     const DisparityRange range = range_of(c.min_d, c.count, c.block);
     SearchBands bands;
     bands.set_full(range, pair.left.rows);
     if (c.wander) {
       bands = wandering_bands(range, pair.left.rows, static_cast<unsigned>(c.count + c.block));
     }
-    BlockMatcher matcher(params, range, pair.left.size());
-    cv::Mat fast, reference;
-    matcher.compute(pair.left, pair.right, bands, fast);
+    cv::Mat reference;
     block_match_reference(pair.left, pair.right, bands, params, range, reference);
-    const int valid = cv::countNonZero(fast >= range.min_disparity_px * 16);
-    SCOPED_TRACE("range " + std::to_string(c.min_d) + "+" + std::to_string(c.count) + " block " +
-                 std::to_string(c.block) + (c.wander ? " wandering" : " full"));
-    EXPECT_EQ(differing_pixels(fast, reference), 0);
-    EXPECT_GT(valid, fast.rows * fast.cols / 10);  // there is something to agree on
+    for (const BlockKernels* k : kernels) {
+      BlockMatcher matcher(params, range, pair.left.size(), k);
+      cv::Mat fast;
+      matcher.compute(pair.left, pair.right, bands, fast);
+      const int valid = cv::countNonZero(fast >= range.min_disparity_px * 16);
+      SCOPED_TRACE(std::string(k->name) + " kernels, range " + std::to_string(c.min_d) + "+" +
+                   std::to_string(c.count) + " block " + std::to_string(c.block) +
+                   (c.wander ? " wandering" : " full"));
+      EXPECT_EQ(differing_pixels(fast, reference), 0);
+      EXPECT_GT(valid, fast.rows * fast.cols / 10);  // there is something to agree on
+    }
   }
 }
 

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace stepguard {
+
+// The vector kernels of BlockMatcher, on plain rows of pixels and costs. They are built
+// twice from one source (block_kernels_impl.h): once in 128-bit universal intrinsics for
+// the machine's SIMD (SSE2 on x86-64; NEON on ARM, compiled with -mfpu=neon and used only
+// when the CPU reports NEON, as Debian's armhf baseline does not promise it) and once on
+// OpenCV's portable C++ emulation of the same intrinsics. Both give the same bits; tests
+// hold each to the scalar reference. Loads and stores may run up to 16 bytes past a row's
+// end: callers pad their rows.
+struct BlockKernels {
+  const char* name;
+  // StereoBM's x-Sobel prefilter of one row into out[1, width - 1), clipped to [-cap, cap]
+  // and offset by cap; above and below are the neighbouring rows (replicated at borders).
+  void (*prefilter_row)(const std::uint8_t* above, const std::uint8_t* row,
+                        const std::uint8_t* below, int width, int cap, std::uint8_t* out);
+  // sums[x] += |l[x] - r[x]| for x in [x_begin, x_end).
+  void (*add_row)(const std::uint8_t* l, const std::uint8_t* r, std::uint16_t* sums, int x_begin,
+                  int x_end);
+  // sums[x] += |l_in[x] - r_in[x]| - |l_out[x] - r_out[x]| for x in [x_begin, x_end).
+  void (*slide_row)(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::uint8_t* l_out,
+                    const std::uint8_t* r_out, std::uint16_t* sums, int x_begin, int x_end);
+  // window[x] = sums[x - half] + ... + sums[x + half] for x in [x_first, x_end), by the
+  // difference of two running sums kept in `running` (x_end - x_first + 2 half + 32
+  // entries); window[x_end, x_end + 8) = 32767 (no match).
+  void (*window_sums)(const std::uint16_t* sums, int x_first, int x_end, int half,
+                      std::int16_t* running, std::int16_t* window);
+  // Over the rows of window costs for disparities lo..hi (row d at rows_at_lo + (d - lo) *
+  // row_step), per column x in [x_first, x_end): the least cost, its disparity (the
+  // smallest on ties) and, if `second`, the least cost more than one disparity from it.
+  void (*best_over_band)(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int lo, int hi,
+                         int x_first, int x_end, bool second, std::int16_t* best_cost,
+                         std::int16_t* best_d, std::int16_t* second_cost);
+  // The right image's best disparity per column xr in [xr_first, xr_end): the least of
+  // the costs at left column xr + d.
+  void (*right_best_over_band)(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int lo,
+                               int hi, int xr_first, int xr_end, std::int16_t* right_best_d);
+};
+
+// The portable kernels: correct on every CPU.
+const BlockKernels& portable_block_kernels();
+
+// The SIMD kernels, or nullptr where they were not built or the CPU lacks the
+// instructions (getauxval(AT_HWCAP) & HWCAP_NEON on ARM).
+const BlockKernels* simd_block_kernels();
+
+// The fastest kernels this CPU runs.
+const BlockKernels& best_block_kernels();
+
+}  // namespace stepguard
