@@ -53,6 +53,7 @@ add_subdirectory(alerts)
 add_subdirectory(config)
 add_subdirectory(daemon)
 add_subdirectory(tools/scenegen)
+add_subdirectory(bench)
 
 if(STEPGUARD_BUILD_TESTS)
   enable_testing()

@@ -77,19 +77,43 @@ void AreaReducer::reduce_by_whole_factor(const cv::Mat& in, cv::Mat& out) {
       }
       continue;
     }
-    std::fill(block_rows_.begin(), block_rows_.end(), std::uint16_t{0});
-    for (int r = 0; r < k; ++r) {
-      const uchar* src = in.ptr<uchar>(k * y + r);
-      for (int i = 0; i < input_.width; ++i) {
-        block_rows_[static_cast<std::size_t>(i)] =
-            static_cast<std::uint16_t>(block_rows_[static_cast<std::size_t>(i)] + src[i]);
+    // k rows summed column by column, 16 columns a step, then k columns at a time.
+    std::uint16_t* rows = block_rows_.data();
+    int i = 0;
+    for (; i + 16 <= input_.width; i += 16) {
+      cv::v_uint16x8 lo = cv::v_setzero_u16(), hi = cv::v_setzero_u16();
+      for (int r = 0; r < k; ++r) {
+        cv::v_uint16x8 a, b;
+        cv::v_expand(cv::v_load(in.ptr<uchar>(k * y + r) + i), a, b);
+        lo = cv::v_add_wrap(lo, a);
+        hi = cv::v_add_wrap(hi, b);
       }
+      cv::v_store(rows + i, lo);
+      cv::v_store(rows + i + 8, hi);
+    }
+    for (; i < input_.width; ++i) {
+      int sum = 0;
+      for (int r = 0; r < k; ++r) {
+        sum += in.ptr<uchar>(k * y + r)[i];
+      }
+      rows[i] = static_cast<std::uint16_t>(sum);
     }
     const int area = k * k;
+    if (k == 4) {
+      const cv::v_uint16x8 half = cv::v_setall_u16(8);
+      for (; x + 16 <= output_.width; x += 16) {
+        cv::v_uint16x8 a0, b0, c0, d0, a1, b1, c1, d1;
+        cv::v_load_deinterleave(rows + 4 * x, a0, b0, c0, d0);
+        cv::v_load_deinterleave(rows + 4 * x + 32, a1, b1, c1, d1);
+        const cv::v_uint16x8 lo = (a0 + b0 + c0 + d0 + half) >> 4;
+        const cv::v_uint16x8 hi = (a1 + b1 + c1 + d1 + half) >> 4;
+        cv::v_store(dst + x, cv::v_pack(lo, hi));
+      }
+    }
     for (; x < output_.width; ++x) {
       int sum = 0;
-      for (int i = 0; i < k; ++i) {
-        sum += block_rows_[static_cast<std::size_t>(k * x + i)];
+      for (int j = 0; j < k; ++j) {
+        sum += block_rows_[static_cast<std::size_t>(k * x + j)];
       }
       dst[x] = static_cast<uchar>((sum + area / 2) / area);
     }
@@ -109,8 +133,16 @@ void AreaReducer::reduce(const cv::Mat& in, cv::Mat& out) {
     for (int k = 0; k < r.count; ++k) {
       const float w = row_weights_[static_cast<std::size_t>(r.offset + k)];
       const uchar* src = in.ptr<uchar>(r.first + k);
-      for (int x = 0; x < input_.width; ++x) {
-        row_sum_[static_cast<std::size_t>(x)] += w * src[x];
+      float* sum = row_sum_.data();
+      const cv::v_float32x4 v_w = cv::v_setall_f32(w);
+      int x = 0;
+      for (; x + 4 <= input_.width; x += 4) {
+        const cv::v_float32x4 v =
+            cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(src + x)));
+        cv::v_store(sum + x, cv::v_muladd(v, v_w, cv::v_load(sum + x)));
+      }
+      for (; x < input_.width; ++x) {
+        sum[x] += w * src[x];
       }
     }
     uchar* dst = out.ptr<uchar>(y);

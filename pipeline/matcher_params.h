@@ -28,7 +28,7 @@ struct MatcherParams {
   int speckle_window_px = 0;   // speckle filter window (0 disables)
   int speckle_range_px = 2;    // allowed disparity variation inside a speckle
   int lr_max_diff_px = -1;     // guided: left-right consistency tolerance; -1 disables
-  double band_drop_m = 0.5;    // guided: deepest point below the predicted floor searched
+  double band_drop_m = 0.3;    // guided: deepest point below the predicted floor searched
   double band_rise_m = 0.15;   // guided: tallest point above the predicted floor searched
 };
 
