@@ -260,10 +260,12 @@ constexpr std::array kParameters{
         "guided-bm: largest left-right disagreement kept (-1 turns the test off)"),
     real<&Config::matcher, &MatcherParams::band_drop_m>(
         "matcher.band_drop_m", "m", 0.05, 5.0,
-        "guided-bm: deepest point below the predicted floor searched; deeper reads as this deep"),
+        "guided-bm: deepest point below the predicted floor searched in full; deeper ones come "
+        "from the quarter-size whole-range pass"),
     real<&Config::matcher, &MatcherParams::band_rise_m>(
         "matcher.band_rise_m", "m", 0.05, 2.0,
-        "guided-bm: tallest point above the predicted floor searched; taller reads as this tall"),
+        "guided-bm: tallest point above the predicted floor searched in full; taller ones come "
+        "from the quarter-size whole-range pass"),
 
     real<&Config::dropoff, &DropOffParams::danger_distance_m>(
         "dropoff.danger_distance_m", "m", 0.1, 10.0, "Floor nearer than this is the lower band"),

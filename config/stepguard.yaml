@@ -63,9 +63,9 @@ matcher:
   speckle_range_px: 2
   # guided-bm: largest left-right disagreement kept (-1 turns the test off) [px, -1 .. 16]
   lr_max_diff_px: -1
-  # guided-bm: deepest point below the predicted floor searched; deeper reads as this deep [m, 0.05 .. 5]
+  # guided-bm: deepest point below the predicted floor searched in full; deeper ones come from the quarter-size whole-range pass [m, 0.05 .. 5]
   band_drop_m: 0.3
-  # guided-bm: tallest point above the predicted floor searched; taller reads as this tall [m, 0.05 .. 2]
+  # guided-bm: tallest point above the predicted floor searched in full; taller ones come from the quarter-size whole-range pass [m, 0.05 .. 2]
   band_rise_m: 0.15
 
 # The drop-off classifier: floor bands in metres and thresholds.

@@ -14,9 +14,9 @@ enum class MatcherEngine {
 // geometry rather than being set in pixels, so it stays right at every working
 // resolution: d_max = f*T/min_depth_m, d_min = f*T/max_depth_m (eq. 1). The guided engine
 // searches, row by row, only from band_drop_m below the predicted floor to band_rise_m
-// above it; a point beyond the band reads as lying at its edge, so a deeper drop is still
-// a drop and a taller obstacle still an obstacle, and both stand on the floor, so their
-// foot is inside the band.
+// above it; a hazard stands on the floor, so its foot is inside the band, and whatever
+// lies beyond it (a wall, a stairwell) is reported from a whole-range pass at a quarter
+// of the size (pipeline/coarse_guard.h).
 struct MatcherParams {
   MatcherEngine engine = MatcherEngine::kGuidedBm;
   int block_size_px = 0;       // odd SAD window at the working resolution; 0 = auto

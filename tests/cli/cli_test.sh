@@ -121,6 +121,16 @@ check "a missing GPIO chip is named" \
 check "bench --haptic-cues names a missing chip" \
   grep -q "bench: haptics: GPIO chip stepguard-no-chip: cannot open" "$work/bench-haptics.err"
 
+"$stepguard" bench "$walk" --stages --frames 8 --resolution 160x120 --engine guided-bm \
+  --engine opencv-bm > "$work/bench-stages.out" 2> "$work/bench-stages.err"
+check "bench --stages exits 0" test $? -eq 0
+check "bench --stages prints a row per engine" \
+  bash -c "grep -c '^ 160x120  *\(guided-bm\|opencv-bm\) ' '$work/bench-stages.out' | grep -qx 2"
+check "bench --stages: the guided matcher searches part of the range" \
+  awk '$2 == "guided-bm" { exit !($3 > 0.1 && $3 < 0.9) }' "$work/bench-stages.out"
+"$stepguard" bench "$walk" --stages --engine no-such-matcher > /dev/null 2>&1
+check "bench --stages refuses an unknown engine" test $? -ne 0
+
 broken=$work/broken
 rm -rf "$broken" && cp -r "$walk" "$broken"
 victim=$(sed -n 12p "$broken/mav0/cam1/data.csv" | cut -d, -f2)
