@@ -136,10 +136,19 @@ void AreaReducer::reduce(const cv::Mat& in, cv::Mat& out) {
       float* sum = row_sum_.data();
       const cv::v_float32x4 v_w = cv::v_setall_f32(w);
       int x = 0;
-      for (; x + 4 <= input_.width; x += 4) {
-        const cv::v_float32x4 v =
-            cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(src + x)));
-        cv::v_store(sum + x, cv::v_muladd(v, v_w, cv::v_load(sum + x)));
+      // 16 pixels a step, widened in registers (v_load_expand_q's 4-byte load is an
+      // unaligned int read that UBSan rightly flags in OpenCV 4.6's SSE2 header).
+      for (; x + 16 <= input_.width; x += 16) {
+        cv::v_uint16x8 lo, hi;
+        cv::v_expand(cv::v_load(src + x), lo, hi);
+        cv::v_uint32x4 q[4];
+        cv::v_expand(lo, q[0], q[1]);
+        cv::v_expand(hi, q[2], q[3]);
+        for (int j = 0; j < 4; ++j) {
+          const cv::v_float32x4 v = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q[j]));
+          float* s4 = sum + x + 4 * j;
+          cv::v_store(s4, cv::v_muladd(v, v_w, cv::v_load(s4)));
+        }
       }
       for (; x < input_.width; ++x) {
         sum[x] += w * src[x];
