@@ -35,3 +35,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
   set_source_files_properties(block_kernels_simd.cpp PROPERTIES
     COMPILE_OPTIONS "-mfpu=neon" COMPILE_DEFINITIONS "CV_CPU_DISPATCH_MODE=NEON")
 endif()
+
+# ThreadSanitizer: the matcher's kernels work on buffers one matcher owns, and what they
+# hand to other threads (the disparity image) is written outside them, in instrumented
+# code. Instrumenting their every vector load made the walk tests 5x slower under TSan.
+if(STEPGUARD_SANITIZE MATCHES "thread")
+  set_source_files_properties(block_kernels_simd.cpp block_kernels_portable.cpp
+    PROPERTIES COMPILE_OPTIONS "-fno-sanitize=thread")
+endif()

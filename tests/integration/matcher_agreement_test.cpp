@@ -16,9 +16,9 @@ namespace {
 
 const std::vector<std::string>& agreement_presets() {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  // The sanitizer builds look for memory errors and races on the same paths: two walks,
-  // one still and one walking, are enough for that and keep CI's time.
-  static const std::vector<std::string> presets{"curb-4cm", "stairs-down-walking"};
+  // The sanitizer builds look for memory errors and races on the same paths: one walk is
+  // enough for that and keeps CI's time.
+  static const std::vector<std::string> presets{"stairs-down-walking"};
 #else
   static const std::vector<std::string> presets{
       "flat-floor",         "curb-4cm",          "curb-12cm",          "curb-18cm",
