@@ -38,8 +38,9 @@ endif()
 
 # ThreadSanitizer: the matcher's kernels work on buffers one matcher owns, and what they
 # hand to other threads (the disparity image) is written outside them, in instrumented
-# code. Instrumenting their every vector load made the walk tests 5x slower under TSan.
+# code; the scalar reference is single-threaded test code. Instrumenting their every load
+# made the walk and CLI tests 5x slower under TSan (the CLI test timed out).
 if(STEPGUARD_SANITIZE MATCHES "thread")
   set_source_files_properties(block_kernels_simd.cpp block_kernels_portable.cpp
-    PROPERTIES COMPILE_OPTIONS "-fno-sanitize=thread")
+    block_matcher_reference.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=thread")
 endif()
