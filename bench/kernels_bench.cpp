@@ -89,10 +89,10 @@ void BM_GuidedMatcherWithCoarseGuard(benchmark::State& state) {
   }
 }
 
-void BM_OpenCvStereoBm(benchmark::State& state) {
+void run_opencv(benchmark::State& state, MatcherEngine engine) {
   const Scene& s = scene();
   MatcherParams params;
-  params.engine = MatcherEngine::kOpenCvBm;
+  params.engine = engine;
   StereoMatcher matcher(params, s.geometry);
   cv::Mat disparity;
   for (auto _ : state) {
@@ -101,16 +101,11 @@ void BM_OpenCvStereoBm(benchmark::State& state) {
   }
 }
 
+void BM_OpenCvStereoBm(benchmark::State& state) {
+  run_opencv(state, MatcherEngine::kOpenCvBm);
+}
 void BM_OpenCvStereoSgbm(benchmark::State& state) {
-  const Scene& s = scene();
-  MatcherParams params;
-  params.engine = MatcherEngine::kOpenCvSgbm;
-  StereoMatcher matcher(params, s.geometry);
-  cv::Mat disparity;
-  for (auto _ : state) {
-    matcher.compute(s.left, s.right, disparity);
-    benchmark::DoNotOptimize(disparity.data);
-  }
+  run_opencv(state, MatcherEngine::kOpenCvSgbm);
 }
 
 void BM_PrefilterRow(benchmark::State& state) {

@@ -89,6 +89,22 @@ void window_sums(const std::uint16_t* sums, int x_first, int x_end, int half, st
   cv::v_store(window + x_end, cv::v_setall_s16(kNoCost));
 }
 
+// The least of the costs at costs, costs + step, ... for disparities lo..hi, and the
+// disparity where it lies (the smallest on ties), 8 columns at once.
+inline void argmin_over_band(const std::int16_t* costs, std::ptrdiff_t step, int lo, int hi,
+                             cv::v_int16x8& best, cv::v_int16x8& where) {
+  const cv::v_int16x8 v_one = cv::v_setall_s16(1);
+  cv::v_int16x8 v_d = cv::v_setall_s16(static_cast<short>(lo));
+  best = cv::v_setall_s16(kNoCost);
+  where = v_d;
+  for (int d = lo; d <= hi; ++d, costs += step) {
+    const cv::v_int16x8 cost = cv::v_load(costs);
+    where = cv::v_select(cost < best, v_d, where);
+    best = cv::v_min(cost, best);
+    v_d = cv::v_add_wrap(v_d, v_one);
+  }
+}
+
 void best_over_band(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int lo, int hi,
                     int x_first, int x_end, bool second, std::int16_t* best_cost,
                     std::int16_t* best_d, std::int16_t* second_cost) {
@@ -99,24 +115,16 @@ void best_over_band(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int
   // more than one disparity from it. The band's costs for those 8 pixels stay in L1
   // between the two loops.
   for (int x = x_first; x < x_end; x += kLanes16) {
-    cv::v_int16x8 best = v_no_cost;
-    cv::v_int16x8 where = v_lo;
-    cv::v_int16x8 v_d = v_lo;
-    const std::int16_t* costs = rows_at_lo + x;
-    for (int d = lo; d <= hi; ++d, costs += row_step) {
-      const cv::v_int16x8 cost = cv::v_load(costs);
-      where = cv::v_select(cost < best, v_d, where);
-      best = cv::v_min(cost, best);
-      v_d = cv::v_add_wrap(v_d, v_one);
-    }
+    cv::v_int16x8 best, where;
+    argmin_over_band(rows_at_lo + x, row_step, lo, hi, best, where);
     cv::v_store(best_cost + x, best);
     cv::v_store(best_d + x, where);
     if (second) {
       cv::v_int16x8 least = v_no_cost;
       const cv::v_int16x8 below_best = cv::v_sub_wrap(where, v_one);
       const cv::v_int16x8 above_best = cv::v_add_wrap(where, v_one);
-      v_d = v_lo;
-      costs = rows_at_lo + x;
+      cv::v_int16x8 v_d = v_lo;
+      const std::int16_t* costs = rows_at_lo + x;
       for (int d = lo; d <= hi; ++d, costs += row_step) {
         const cv::v_int16x8 apart = (v_d < below_best) | (v_d > above_best);
         least = cv::v_min(least, cv::v_select(apart, cv::v_load(costs), v_no_cost));
@@ -129,20 +137,10 @@ void best_over_band(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int
 
 void right_best_over_band(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int lo, int hi,
                           int xr_first, int xr_end, std::int16_t* right_best_d) {
-  const cv::v_int16x8 v_no_cost = cv::v_setall_s16(kNoCost);
-  const cv::v_int16x8 v_one = cv::v_setall_s16(1);
-  const cv::v_int16x8 v_lo = cv::v_setall_s16(static_cast<short>(lo));
+  // The right window at xr is the left one at xr + d: one more column per disparity.
   for (int xr = xr_first; xr < xr_end; xr += kLanes16) {
-    cv::v_int16x8 best = v_no_cost;
-    cv::v_int16x8 where = v_lo;
-    cv::v_int16x8 v_d = v_lo;
-    const std::int16_t* costs = rows_at_lo + xr + lo;
-    for (int d = lo; d <= hi; ++d, costs += row_step + 1) {
-      const cv::v_int16x8 cost = cv::v_load(costs);
-      where = cv::v_select(cost < best, v_d, where);
-      best = cv::v_min(cost, best);
-      v_d = cv::v_add_wrap(v_d, v_one);
-    }
+    cv::v_int16x8 best, where;
+    argmin_over_band(rows_at_lo + xr + lo, row_step + 1, lo, hi, best, where);
     cv::v_store(right_best_d + xr, where);
   }
 }

@@ -37,9 +37,6 @@ class CoarseGuard {
   void apply(const cv::Mat& left, const cv::Mat& right, const SearchBands& bands,
              const cv::Rect& roi, cv::Mat& disparity16);
 
-  // The coarse disparity of the last apply(), CV_16S in 1/16 px at the coarse size.
-  const cv::Mat& coarse_disparity() const { return coarse16_; }
-
  private:
   int factor_ = 0;
   std::unique_ptr<AreaReducer> reducer_;

@@ -39,7 +39,6 @@ class StereoMatcher {
   // Whether compute() follows the bands: the guided engine with a coarse guard to catch
   // what lies beyond them (at tiny sizes there is none, and the whole range is searched).
   bool guided() const { return guard_ != nullptr && guard_->available(); }
-  const CoarseGuard* guard() const { return guard_.get(); }
   const MatcherParams& params() const { return params_; }
   const DisparityRange& range() const { return range_; }
 

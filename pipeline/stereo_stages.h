@@ -45,8 +45,6 @@ class StereoStages {
   const GroundTracker& ground_tracker() const { return *tracker_; }
   // The rectified left image of the last match(), at the working resolution.
   const cv::Mat& rectified_left() const { return rectified_left_; }
-  // The bands the last match() searched.
-  const SearchBands& search_bands() const { return bands_; }
 
  private:
   std::unique_ptr<StereoRectifier> rectifier_;
