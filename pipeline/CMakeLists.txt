@@ -4,6 +4,7 @@ add_library(stepguard_pipeline STATIC
   area_reducer.cpp
   block_matcher.cpp
   block_matcher_reference.cpp
+  block_kernels_avx2.cpp
   block_kernels_portable.cpp
   block_kernels_simd.cpp
   coarse_guard.cpp
@@ -36,11 +37,18 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
     COMPILE_OPTIONS "-mfpu=neon" COMPILE_DEFINITIONS "CV_CPU_DISPATCH_MODE=NEON")
 endif()
 
+# On x86-64 a third build of the kernels uses AVX2, chosen at run time where the CPU has it
+# (block_kernels_avx2.cpp); only that file is compiled for AVX2.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  set_source_files_properties(block_kernels_avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2" COMPILE_DEFINITIONS "CV_CPU_DISPATCH_MODE=AVX2;STEPGUARD_BUILD_AVX2")
+endif()
+
 # ThreadSanitizer: the matcher's kernels work on buffers one matcher owns, and what they
 # hand to other threads (the disparity image) is written outside them, in instrumented
 # code; the scalar reference is single-threaded test code. Instrumenting their every load
 # made the walk and CLI tests 5x slower under TSan (the CLI test timed out).
 if(STEPGUARD_SANITIZE MATCHES "thread")
-  set_source_files_properties(block_kernels_simd.cpp block_kernels_portable.cpp
-    block_matcher_reference.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=thread")
+  set_property(SOURCE block_kernels_simd.cpp block_kernels_avx2.cpp block_kernels_portable.cpp
+    block_matcher_reference.cpp APPEND PROPERTY COMPILE_OPTIONS "-fno-sanitize=thread")
 endif()

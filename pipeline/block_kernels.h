@@ -2,16 +2,20 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace stepguard {
 
+// Elements (bytes of a pixel row, entries of a cost row) the kernels may load or store past
+// a row's end: callers pad their rows by this much.
+constexpr int kKernelPad = 32;
+
 // The vector kernels of BlockMatcher, on plain rows of pixels and costs. They are built
-// twice from one source (block_kernels_impl.h): once in 128-bit universal intrinsics for
-// the machine's SIMD (SSE2 on x86-64; NEON on ARM, compiled with -mfpu=neon and used only
-// when the CPU reports NEON, as Debian's armhf baseline does not promise it) and once on
-// OpenCV's portable C++ emulation of the same intrinsics. Both give the same bits; tests
-// hold each to the scalar reference. Loads and stores may run up to 16 bytes past a row's
-// end: callers pad their rows.
+// from one source (block_kernels_impl.h) in OpenCV's wide universal intrinsics: for the
+// machine's 128-bit SIMD (SSE2 on x86-64; NEON on ARM, compiled with -mfpu=neon and used
+// only when the CPU reports NEON, as Debian's armhf baseline does not promise it), for
+// 256-bit AVX2 on x86-64 (used only when the CPU has it), and on OpenCV's portable C++
+// emulation. All give the same bits; tests hold each to the scalar reference.
 struct BlockKernels {
   const char* name;
   // StereoBM's x-Sobel prefilter of one row into out[1, width - 1), clipped to [-cap, cap]
@@ -44,11 +48,18 @@ struct BlockKernels {
 // The portable kernels: correct on every CPU.
 const BlockKernels& portable_block_kernels();
 
-// The SIMD kernels, or nullptr where they were not built or the CPU lacks the
+// The 128-bit SIMD kernels, or nullptr where they were not built or the CPU lacks the
 // instructions (getauxval(AT_HWCAP) & HWCAP_NEON on ARM).
 const BlockKernels* simd_block_kernels();
 
+// The 256-bit AVX2 kernels, or nullptr where they were not built (not x86-64) or the CPU
+// lacks AVX2.
+const BlockKernels* avx2_block_kernels();
+
 // The fastest kernels this CPU runs.
 const BlockKernels& best_block_kernels();
+
+// Every build of the kernels this CPU runs, portable first and best_block_kernels() last.
+std::vector<const BlockKernels*> runnable_block_kernels();
 
 }  // namespace stepguard

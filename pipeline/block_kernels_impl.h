@@ -1,58 +1,66 @@
-// The kernels of block_kernels.h, written once in OpenCV's 128-bit universal intrinsics.
-// Included by block_kernels_simd.cpp (native SIMD) and block_kernels_portable.cpp (with
-// CV_FORCE_SIMD128_CPP: OpenCV's C++ emulation, in a namespace of its own so the two
-// builds never meet at link time). Not a header for anything else: it has no guard and
-// defines functions in whatever namespace includes it.
+// The kernels of block_kernels.h, written once in OpenCV's wide universal intrinsics
+// (cv::v_int16 and vx_*: the widest registers the including file is compiled for).
+// Included by block_kernels_simd.cpp (128-bit native SIMD), block_kernels_avx2.cpp
+// (256-bit) and block_kernels_portable.cpp (with CV_FORCE_SIMD128_CPP: OpenCV's C++
+// emulation), each in a namespace of its own so the builds never meet at link time. Not a
+// header for anything else: it has no guard and defines functions in whatever namespace
+// includes it. It uses no std:: template either: an instance emitted here, compiled for
+// AVX2, could be the one the linker keeps for the baseline code.
 //
 // Costs are kept in signed 16-bit lanes because SSE2 has signed compare and min only; the
 // matcher keeps every window cost below 32767.
 
-constexpr int kLanes16 = 8;  // 16-bit lanes of a 128-bit register
-constexpr int kLanes8 = 16;  // 8-bit lanes
+constexpr int kLanes16 = cv::v_int16::nlanes;  // 16-bit lanes of a register
+constexpr int kLanes8 = cv::v_uint8::nlanes;   // 8-bit lanes
 constexpr std::int16_t kNoCost = 32767;
+static_assert(kLanes8 <= kKernelPad, "rows are padded for a register of bytes past their end");
+
+inline int clamp_to(int value, int low, int high) {
+  return value < low ? low : (value > high ? high : value);
+}
 
 void prefilter_row(const std::uint8_t* above, const std::uint8_t* row, const std::uint8_t* below,
                    int width, int cap, std::uint8_t* out) {
-  const cv::v_int16x8 v_cap = cv::v_setall_s16(static_cast<short>(cap));
-  const cv::v_int16x8 v_neg_cap = cv::v_setall_s16(static_cast<short>(-cap));
+  const cv::v_int16 v_cap = cv::vx_setall_s16(static_cast<short>(cap));
+  const cv::v_int16 v_neg_cap = cv::vx_setall_s16(static_cast<short>(-cap));
   int x = 1;
-  // 8 pixels a step: the loads reach x + 8 < width.
+  // A register of pixels a step: the loads reach x + kLanes16 < width.
   for (; x + kLanes16 < width; x += kLanes16) {
     const auto diff = [x](const std::uint8_t* r) {
-      const cv::v_int16x8 right = cv::v_reinterpret_as_s16(cv::v_load_expand(r + x + 1));
-      const cv::v_int16x8 left = cv::v_reinterpret_as_s16(cv::v_load_expand(r + x - 1));
+      const cv::v_int16 right = cv::v_reinterpret_as_s16(cv::vx_load_expand(r + x + 1));
+      const cv::v_int16 left = cv::v_reinterpret_as_s16(cv::vx_load_expand(r + x - 1));
       return right - left;
     };
-    const cv::v_int16x8 centre = diff(row);
-    cv::v_int16x8 g = centre + centre + diff(above) + diff(below);
+    const cv::v_int16 centre = diff(row);
+    cv::v_int16 g = centre + centre + diff(above) + diff(below);
     g = cv::v_min(cv::v_max(g, v_neg_cap), v_cap) + v_cap;
     cv::v_pack_u_store(out + x, g);
   }
   for (; x < width - 1; ++x) {
     const int g = 2 * (row[x + 1] - row[x - 1]) + (above[x + 1] - above[x - 1]) +
                   (below[x + 1] - below[x - 1]);
-    out[x] = static_cast<std::uint8_t>(std::clamp(g, -cap, cap) + cap);
+    out[x] = static_cast<std::uint8_t>(clamp_to(g, -cap, cap) + cap);
   }
 }
 
 void add_row(const std::uint8_t* l, const std::uint8_t* r, std::uint16_t* sums, int x_begin,
              int x_end) {
   for (int x = x_begin; x < x_end; x += kLanes8) {
-    cv::v_uint16x8 ad_lo, ad_hi;
-    cv::v_expand(cv::v_absdiff(cv::v_load(l + x), cv::v_load(r + x)), ad_lo, ad_hi);
-    cv::v_store(sums + x, cv::v_add_wrap(cv::v_load(sums + x), ad_lo));
-    cv::v_store(sums + x + kLanes16, cv::v_add_wrap(cv::v_load(sums + x + kLanes16), ad_hi));
+    cv::v_uint16 ad_lo, ad_hi;
+    cv::v_expand(cv::v_absdiff(cv::vx_load(l + x), cv::vx_load(r + x)), ad_lo, ad_hi);
+    cv::v_store(sums + x, cv::v_add_wrap(cv::vx_load(sums + x), ad_lo));
+    cv::v_store(sums + x + kLanes16, cv::v_add_wrap(cv::vx_load(sums + x + kLanes16), ad_hi));
   }
 }
 
 void slide_row(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::uint8_t* l_out,
                const std::uint8_t* r_out, std::uint16_t* sums, int x_begin, int x_end) {
   for (int x = x_begin; x < x_end; x += kLanes8) {
-    cv::v_uint16x8 in_lo, in_hi, out_lo, out_hi;
-    cv::v_expand(cv::v_absdiff(cv::v_load(l_in + x), cv::v_load(r_in + x)), in_lo, in_hi);
-    cv::v_expand(cv::v_absdiff(cv::v_load(l_out + x), cv::v_load(r_out + x)), out_lo, out_hi);
-    const cv::v_uint16x8 c_lo = cv::v_load(sums + x);
-    const cv::v_uint16x8 c_hi = cv::v_load(sums + x + kLanes16);
+    cv::v_uint16 in_lo, in_hi, out_lo, out_hi;
+    cv::v_expand(cv::v_absdiff(cv::vx_load(l_in + x), cv::vx_load(r_in + x)), in_lo, in_hi);
+    cv::v_expand(cv::v_absdiff(cv::vx_load(l_out + x), cv::vx_load(r_out + x)), out_lo, out_hi);
+    const cv::v_uint16 c_lo = cv::vx_load(sums + x);
+    const cv::v_uint16 c_hi = cv::vx_load(sums + x + kLanes16);
     cv::v_store(sums + x, cv::v_sub_wrap(cv::v_add_wrap(c_lo, in_lo), out_lo));
     cv::v_store(sums + x + kLanes16, cv::v_sub_wrap(cv::v_add_wrap(c_hi, in_hi), out_hi));
   }
@@ -60,10 +68,14 @@ void slide_row(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::ui
 
 // The running sum of a vector's lanes, carried on from `carry` (all lanes equal): lane i
 // becomes carry + a[0] + ... + a[i]. Wrapping: only differences are used.
-inline cv::v_int16x8 running_sum(cv::v_int16x8 a, const cv::v_int16x8& carry) {
+inline cv::v_int16 running_sum(cv::v_int16 a, const cv::v_int16& carry) {
   a = cv::v_add_wrap(a, cv::v_rotate_left<1>(a));
   a = cv::v_add_wrap(a, cv::v_rotate_left<2>(a));
   a = cv::v_add_wrap(a, cv::v_rotate_left<4>(a));
+  if constexpr (kLanes16 > 8) {
+    a = cv::v_add_wrap(a, cv::v_rotate_left<8>(a));
+  }
+  static_assert(kLanes16 <= 16, "the running sum covers 16 lanes at most");
   return cv::v_add_wrap(a, carry);
 }
 
@@ -73,32 +85,32 @@ void window_sums(const std::uint16_t* sums, int x_first, int x_end, int half, st
   const int columns = x_end + half - base;
   const auto* c = reinterpret_cast<const std::int16_t*>(sums) + base;
   running[0] = 0;
-  cv::v_int16x8 carry = cv::v_setzero_s16();
+  cv::v_int16 carry = cv::vx_setzero_s16();
   for (int i = 0; i < columns; i += kLanes16) {
-    const cv::v_int16x8 r = running_sum(cv::v_load(c + i), carry);
+    const cv::v_int16 r = running_sum(cv::vx_load(c + i), carry);
     cv::v_store(running + 1 + i, r);
-    carry = cv::v_setall_s16(cv::v_extract_n<kLanes16 - 1>(r));
+    carry = cv::vx_setall_s16(cv::v_extract_n<kLanes16 - 1>(r));
   }
   // window(x) = running(x + half + 1 - base) - running(x - half - base)
   const int ahead = half + 1 - base;
   const int behind = -half - base;
   for (int x = x_first; x < x_end; x += kLanes16) {
-    cv::v_store(window + x,
-                cv::v_sub_wrap(cv::v_load(running + x + ahead), cv::v_load(running + x + behind)));
+    cv::v_store(window + x, cv::v_sub_wrap(cv::vx_load(running + x + ahead),
+                                           cv::vx_load(running + x + behind)));
   }
-  cv::v_store(window + x_end, cv::v_setall_s16(kNoCost));
+  cv::v_store(window + x_end, cv::vx_setall_s16(kNoCost));
 }
 
 // The least of the costs at costs, costs + step, ... for disparities lo..hi, and the
-// disparity where it lies (the smallest on ties), 8 columns at once.
+// disparity where it lies (the smallest on ties), a register of columns at once.
 inline void argmin_over_band(const std::int16_t* costs, std::ptrdiff_t step, int lo, int hi,
-                             cv::v_int16x8& best, cv::v_int16x8& where) {
-  const cv::v_int16x8 v_one = cv::v_setall_s16(1);
-  cv::v_int16x8 v_d = cv::v_setall_s16(static_cast<short>(lo));
-  best = cv::v_setall_s16(kNoCost);
+                             cv::v_int16& best, cv::v_int16& where) {
+  const cv::v_int16 v_one = cv::vx_setall_s16(1);
+  cv::v_int16 v_d = cv::vx_setall_s16(static_cast<short>(lo));
+  best = cv::vx_setall_s16(kNoCost);
   where = v_d;
   for (int d = lo; d <= hi; ++d, costs += step) {
-    const cv::v_int16x8 cost = cv::v_load(costs);
+    const cv::v_int16 cost = cv::vx_load(costs);
     where = cv::v_select(cost < best, v_d, where);
     best = cv::v_min(cost, best);
     v_d = cv::v_add_wrap(v_d, v_one);
@@ -108,26 +120,26 @@ inline void argmin_over_band(const std::int16_t* costs, std::ptrdiff_t step, int
 void best_over_band(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int lo, int hi,
                     int x_first, int x_end, bool second, std::int16_t* best_cost,
                     std::int16_t* best_d, std::int16_t* second_cost) {
-  const cv::v_int16x8 v_no_cost = cv::v_setall_s16(kNoCost);
-  const cv::v_int16x8 v_one = cv::v_setall_s16(1);
-  const cv::v_int16x8 v_lo = cv::v_setall_s16(static_cast<short>(lo));
-  // Per 8 pixels: the least cost over the band and where it lies, then the least cost
-  // more than one disparity from it. The band's costs for those 8 pixels stay in L1
+  const cv::v_int16 v_no_cost = cv::vx_setall_s16(kNoCost);
+  const cv::v_int16 v_one = cv::vx_setall_s16(1);
+  const cv::v_int16 v_lo = cv::vx_setall_s16(static_cast<short>(lo));
+  // Per register of pixels: the least cost over the band and where it lies, then the least cost
+  // more than one disparity from it. The band's costs for those pixels stay in L1
   // between the two loops.
   for (int x = x_first; x < x_end; x += kLanes16) {
-    cv::v_int16x8 best, where;
+    cv::v_int16 best, where;
     argmin_over_band(rows_at_lo + x, row_step, lo, hi, best, where);
     cv::v_store(best_cost + x, best);
     cv::v_store(best_d + x, where);
     if (second) {
-      cv::v_int16x8 least = v_no_cost;
-      const cv::v_int16x8 below_best = cv::v_sub_wrap(where, v_one);
-      const cv::v_int16x8 above_best = cv::v_add_wrap(where, v_one);
-      cv::v_int16x8 v_d = v_lo;
+      cv::v_int16 least = v_no_cost;
+      const cv::v_int16 below_best = cv::v_sub_wrap(where, v_one);
+      const cv::v_int16 above_best = cv::v_add_wrap(where, v_one);
+      cv::v_int16 v_d = v_lo;
       const std::int16_t* costs = rows_at_lo + x;
       for (int d = lo; d <= hi; ++d, costs += row_step) {
-        const cv::v_int16x8 apart = (v_d < below_best) | (v_d > above_best);
-        least = cv::v_min(least, cv::v_select(apart, cv::v_load(costs), v_no_cost));
+        const cv::v_int16 apart = (v_d < below_best) | (v_d > above_best);
+        least = cv::v_min(least, cv::v_select(apart, cv::vx_load(costs), v_no_cost));
         v_d = cv::v_add_wrap(v_d, v_one);
       }
       cv::v_store(second_cost + x, least);
@@ -139,7 +151,7 @@ void right_best_over_band(const std::int16_t* rows_at_lo, std::ptrdiff_t row_ste
                           int xr_first, int xr_end, std::int16_t* right_best_d) {
   // The right window at xr is the left one at xr + d: one more column per disparity.
   for (int xr = xr_first; xr < xr_end; xr += kLanes16) {
-    cv::v_int16x8 best, where;
+    cv::v_int16 best, where;
     argmin_over_band(rows_at_lo + xr + lo, row_step + 1, lo, hi, best, where);
     cv::v_store(right_best_d + xr, where);
   }

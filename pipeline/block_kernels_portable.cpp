@@ -3,8 +3,6 @@
 // source that the tests compare with the SIMD one.
 #define CV_FORCE_SIMD128_CPP 1
 
-#include <algorithm>
-#include <climits>
 #include <cstdint>
 
 // The emulation asserts with these.

@@ -1,8 +1,6 @@
 // The block matcher's kernels in the machine's 128-bit SIMD: SSE2 on x86-64 (always
 // there), NEON on 32-bit ARM, where this file is compiled with -mfpu=neon (see
 // pipeline/CMakeLists.txt) and used only when the kernel reports NEON in AT_HWCAP.
-#include <algorithm>
-#include <climits>
 #include <cstdint>
 
 #include <opencv2/core/hal/intrin.hpp>
@@ -43,8 +41,17 @@ const BlockKernels* simd_block_kernels() {
 }
 
 const BlockKernels& best_block_kernels() {
-  const BlockKernels* simd = simd_block_kernels();
-  return simd ? *simd : portable_block_kernels();
+  return *runnable_block_kernels().back();
+}
+
+std::vector<const BlockKernels*> runnable_block_kernels() {
+  std::vector<const BlockKernels*> kernels{&portable_block_kernels()};
+  for (const BlockKernels* simd : {simd_block_kernels(), avx2_block_kernels()}) {
+    if (simd != nullptr) {
+      kernels.push_back(simd);
+    }
+  }
+  return kernels;
 }
 
 }  // namespace stepguard

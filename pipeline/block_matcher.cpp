@@ -11,7 +11,7 @@ namespace stepguard {
 
 namespace {
 
-constexpr int kPad = 16;  // bytes the kernels may read or write past a row's end
+constexpr int kPad = kKernelPad;  // elements the kernels may read or write past a row's end
 constexpr int kMaxBlock = 21;
 constexpr std::int16_t kNoCost = 32767;  // above every window cost
 

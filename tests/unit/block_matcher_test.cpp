@@ -101,9 +101,9 @@ TEST(BlockMatcher, PrefilterMatchesTheScalarReference) {
 }
 
 // The vectorised matcher equals the scalar reference bit for bit, with every build of its
-// kernels this machine runs (SIMD, and OpenCV's portable emulation that an ARM core
-// without NEON runs): whole range and wandering bands, with and without the uniqueness,
-// texture and left-right tests, at four window sizes.
+// kernels this machine runs (128-bit SIMD, AVX2 where the CPU has it, and OpenCV's
+// portable emulation that an ARM core without NEON runs): whole range and wandering bands, with and
+// without the uniqueness, texture and left-right tests, at four window sizes.
 TEST(BlockMatcher, EqualsTheScalarReferenceBitForBit) {
   const MiddleburyPair pair = tsukuba();
   ASSERT_FALSE(pair.left.empty());
@@ -117,11 +117,14 @@ TEST(BlockMatcher, EqualsTheScalarReferenceBitForBit) {
       {0, 48, 21, 10, 200, true}, {4, 32, 7, 25, 50, false}, {0, 32, 9, 10, 10, true, 1},
       {2, 16, 5, 0, 0, false, 0},
   };
-  std::vector<const BlockKernels*> kernels{&portable_block_kernels()};
-  if (simd_block_kernels() != nullptr) {
-    kernels.push_back(simd_block_kernels());
-  }
+  const std::vector<const BlockKernels*> kernels = runnable_block_kernels();
+  EXPECT_EQ(kernels.front(), &portable_block_kernels());
   EXPECT_EQ(&best_block_kernels(), kernels.back());
+#if defined(__x86_64__)
+  // This machine's SIMD is SSE2, and AVX2 where the CPU has it: both must be exercised.
+  ASSERT_NE(simd_block_kernels(), nullptr);
+  EXPECT_EQ(kernels.size(), __builtin_cpu_supports("avx2") ? 3U : 2U);
+#endif
   for (const Case& c : cases) {
     MatcherParams params;
     params.engine = MatcherEngine::kGuidedBm;
