@@ -16,6 +16,24 @@ constexpr int kKernelPad = 32;
 // only when the CPU reports NEON, as Debian's armhf baseline does not promise it), for
 // 256-bit AVX2 on x86-64 (used only when the CPU has it), and on OpenCV's portable C++
 // emulation. All give the same bits; tests hold each to the scalar reference.
+// One row's per-pixel results of the cost passes, and the rules that decide each pixel's
+// disparity from them (BlockMatchRules, whose decide() this mirrors lane by lane). Arrays
+// are indexed by column.
+struct DecideRow {
+  const std::int16_t* texture;      // summed |prefiltered - cap| over the window
+  const std::int16_t* best_cost;    // least cost over the band
+  const std::int16_t* best_d;       // where it lies
+  const std::int16_t* second_cost;  // least cost more than one disparity from it
+  const std::int16_t* cost_below;   // cost at best_d - 1 (any value where best_d is lo)
+  const std::int16_t* cost_above;   // cost at best_d + 1 (any value where best_d is hi)
+  const std::int16_t* right_d;      // the right pixel's best disparity; nullptr: no LR test
+  int lo, hi;                       // the row's band
+  int texture_threshold;
+  int uniqueness_ratio;  // percent; 0: no test
+  int lr_max_diff_px;
+  std::int16_t invalid;
+};
+
 struct BlockKernels {
   const char* name;
   // StereoBM's x-Sobel prefilter of one row into out[1, width - 1), clipped to [-cap, cap]
@@ -35,14 +53,19 @@ struct BlockKernels {
                       std::int16_t* running, std::int16_t* window);
   // Over the rows of window costs for disparities lo..hi (row d at rows_at_lo + (d - lo) *
   // row_step), per column x in [x_first, x_end): the least cost, its disparity (the
-  // smallest on ties) and, if `second`, the least cost more than one disparity from it.
+  // smallest on ties), the least cost more than one disparity from it, and the costs at the
+  // disparities either side of it (0 beyond the band).
   void (*best_over_band)(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int lo, int hi,
-                         int x_first, int x_end, bool second, std::int16_t* best_cost,
-                         std::int16_t* best_d, std::int16_t* second_cost);
+                         int x_first, int x_end, std::int16_t* best_cost, std::int16_t* best_d,
+                         std::int16_t* second_cost, std::int16_t* cost_below,
+                         std::int16_t* cost_above);
   // The right image's best disparity per column xr in [xr_first, xr_end): the least of
   // the costs at left column xr + d.
   void (*right_best_over_band)(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int lo,
                                int hi, int xr_first, int xr_end, std::int16_t* right_best_d);
+  // out[x] = BlockMatchRules::decide(...) in 1/16 px for x in [x_first, x_end); out may be
+  // written up to a register past x_end.
+  void (*decide_row)(const DecideRow& row, int x_first, int x_end, std::int16_t* out);
 };
 
 // The portable kernels: correct on every CPU.

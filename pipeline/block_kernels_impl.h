@@ -118,32 +118,37 @@ inline void argmin_over_band(const std::int16_t* costs, std::ptrdiff_t step, int
 }
 
 void best_over_band(const std::int16_t* rows_at_lo, std::ptrdiff_t row_step, int lo, int hi,
-                    int x_first, int x_end, bool second, std::int16_t* best_cost,
-                    std::int16_t* best_d, std::int16_t* second_cost) {
+                    int x_first, int x_end, std::int16_t* best_cost, std::int16_t* best_d,
+                    std::int16_t* second_cost, std::int16_t* cost_below, std::int16_t* cost_above) {
   const cv::v_int16 v_no_cost = cv::vx_setall_s16(kNoCost);
   const cv::v_int16 v_one = cv::vx_setall_s16(1);
   const cv::v_int16 v_lo = cv::vx_setall_s16(static_cast<short>(lo));
-  // Per register of pixels: the least cost over the band and where it lies, then the least cost
-  // more than one disparity from it. The band's costs for those pixels stay in L1
-  // between the two loops.
+  // Per register of pixels: the least cost over the band and where it lies, then the
+  // least cost more than one disparity from it and the costs on either side of it. The
+  // band's costs for those pixels stay in L1 between the two loops.
   for (int x = x_first; x < x_end; x += kLanes16) {
     cv::v_int16 best, where;
     argmin_over_band(rows_at_lo + x, row_step, lo, hi, best, where);
     cv::v_store(best_cost + x, best);
     cv::v_store(best_d + x, where);
-    if (second) {
-      cv::v_int16 least = v_no_cost;
-      const cv::v_int16 below_best = cv::v_sub_wrap(where, v_one);
-      const cv::v_int16 above_best = cv::v_add_wrap(where, v_one);
-      cv::v_int16 v_d = v_lo;
-      const std::int16_t* costs = rows_at_lo + x;
-      for (int d = lo; d <= hi; ++d, costs += row_step) {
-        const cv::v_int16 apart = (v_d < below_best) | (v_d > above_best);
-        least = cv::v_min(least, cv::v_select(apart, cv::vx_load(costs), v_no_cost));
-        v_d = cv::v_add_wrap(v_d, v_one);
-      }
-      cv::v_store(second_cost + x, least);
+    cv::v_int16 least = v_no_cost;
+    cv::v_int16 below = cv::vx_setzero_s16();
+    cv::v_int16 above = below;
+    const cv::v_int16 below_best = cv::v_sub_wrap(where, v_one);
+    const cv::v_int16 above_best = cv::v_add_wrap(where, v_one);
+    cv::v_int16 v_d = v_lo;
+    const std::int16_t* costs = rows_at_lo + x;
+    for (int d = lo; d <= hi; ++d, costs += row_step) {
+      const cv::v_int16 cost = cv::vx_load(costs);
+      const cv::v_int16 apart = (v_d < below_best) | (v_d > above_best);
+      least = cv::v_min(least, cv::v_select(apart, cost, v_no_cost));
+      below = cv::v_select(v_d == below_best, cost, below);
+      above = cv::v_select(v_d == above_best, cost, above);
+      v_d = cv::v_add_wrap(v_d, v_one);
     }
+    cv::v_store(second_cost + x, least);
+    cv::v_store(cost_below + x, below);
+    cv::v_store(cost_above + x, above);
   }
 }
 
@@ -157,6 +162,55 @@ void right_best_over_band(const std::int16_t* rows_at_lo, std::ptrdiff_t row_ste
   }
 }
 
-const BlockKernels kKernels{kKernelsName,         &prefilter_row, &add_row,
-                            &slide_row,           &window_sums,   &best_over_band,
-                            &right_best_over_band};
+void decide_row(const DecideRow& row, int x_first, int x_end, std::int16_t* out) {
+  const cv::v_int16 v_threshold = cv::vx_setall_s16(static_cast<short>(row.texture_threshold));
+  const cv::v_int16 v_lo = cv::vx_setall_s16(static_cast<short>(row.lo));
+  const cv::v_int16 v_hi = cv::vx_setall_s16(static_cast<short>(row.hi));
+  const cv::v_int16 v_ratio = cv::vx_setall_s16(static_cast<short>(row.uniqueness_ratio));
+  const cv::v_int16 v_hundred = cv::vx_setall_s16(100);
+  const cv::v_uint16 v_lr = cv::vx_setall_u16(static_cast<ushort>(row.lr_max_diff_px));
+  const cv::v_int16 v_invalid = cv::vx_setall_s16(row.invalid);
+  const cv::v_int16 v_zero = cv::vx_setzero_s16();
+  const cv::v_int32 v_one32 = cv::vx_setall_s32(1);
+  for (int x = x_first; x < x_end; x += kLanes16) {
+    const cv::v_int16 best = cv::vx_load(row.best_cost + x);
+    const cv::v_int16 d = cv::vx_load(row.best_d + x);
+    cv::v_int16 bad = cv::vx_load(row.texture + x) < v_threshold;
+    if (row.uniqueness_ratio > 0) {
+      // second <= best + best * ratio / 100 (integer division) is, for integers,
+      // 100 (second - best) <= best * ratio: no division.
+      cv::v_int32 apart_lo, apart_hi, allowed_lo, allowed_hi;
+      cv::v_mul_expand(cv::v_sub_wrap(cv::vx_load(row.second_cost + x), best), v_hundred, apart_lo,
+                       apart_hi);
+      cv::v_mul_expand(best, v_ratio, allowed_lo, allowed_hi);
+      bad = bad | cv::v_pack(apart_lo <= allowed_lo, apart_hi <= allowed_hi);
+    }
+    if (row.right_d != nullptr) {
+      bad = bad | cv::v_reinterpret_as_s16(cv::v_absdiff(cv::vx_load(row.right_d + x), d) > v_lr);
+    }
+    // The equiangular fit: offset = floor((16 (below - above) + k) / 2k), k the steeper
+    // side. |offset| <= 8.5 and 2k < 65536, so a float quotient that is not whole lies
+    // more than its rounding error from the next whole number: the floor is exact.
+    const cv::v_int16 below = cv::vx_load(row.cost_below + x);
+    const cv::v_int16 above = cv::vx_load(row.cost_above + x);
+    const cv::v_int16 k = cv::v_sub_wrap(cv::v_max(below, above), best);
+    const cv::v_int16 fitted = (d > v_lo) & (d < v_hi) & (k > v_zero);
+    cv::v_int32 below_lo, below_hi, above_lo, above_hi, k_lo, k_hi;
+    cv::v_expand(below, below_lo, below_hi);
+    cv::v_expand(above, above_lo, above_hi);
+    cv::v_expand(k, k_lo, k_hi);
+    const auto offset = [&v_one32](const cv::v_int32& b, const cv::v_int32& a,
+                                   const cv::v_int32& slope) {
+      const cv::v_int32 numerator = cv::v_shl<4>(b - a) + slope;
+      const cv::v_int32 twice = cv::v_max(slope + slope, v_one32);  // k <= 0 is masked off
+      return cv::v_floor(cv::v_cvt_f32(numerator) / cv::v_cvt_f32(twice));
+    };
+    const cv::v_int16 offset16 =
+        cv::v_pack(offset(below_lo, above_lo, k_lo), offset(below_hi, above_hi, k_hi)) & fitted;
+    cv::v_store(out + x, cv::v_select(bad, v_invalid, cv::v_add_wrap(cv::v_shl<4>(d), offset16)));
+  }
+}
+
+const BlockKernels kKernels{
+    kKernelsName,    &prefilter_row,        &add_row,   &slide_row, &window_sums,
+    &best_over_band, &right_best_over_band, &decide_row};

@@ -67,6 +67,10 @@ BlockMatcher::BlockMatcher(const MatcherParams& params, const DisparityRange& ra
   best_d_.assign(stride, 0);
   second_cost_.assign(stride, 0);
   right_best_d_.assign(stride, 0);
+  cost_below_.assign(stride, 0);
+  cost_above_.assign(stride, 0);
+  right_d_.assign(stride, 0);
+  decided_.assign(stride, 0);
   if (speckle_window_px_ > 0) {
     // filterSpeckles' scratch: an int label and a byte per pixel, and a point per pixel.
     speckle_buffer_.create(1, size.width * size.height * 13, CV_8U);
@@ -132,8 +136,9 @@ void BlockMatcher::match_row(int lo, int hi, std::int16_t* out) {
   }
   const std::int16_t* rows_at_lo = window_row(lo);
   const std::ptrdiff_t row_step = window_stride_;
-  kernels_.best_over_band(rows_at_lo, row_step, lo, hi, x_first, x_end, rules_.uniqueness_ratio > 0,
-                          best_cost_.data(), best_d_.data(), second_cost_.data());
+  kernels_.best_over_band(rows_at_lo, row_step, lo, hi, x_first, x_end, best_cost_.data(),
+                          best_d_.data(), second_cost_.data(), cost_below_.data(),
+                          cost_above_.data());
   // The right image's best disparity per column over the same costs: the window at left
   // column xr + d is the right window at xr. Costs outside the matchable columns hold
   // kNoCost, so they never win.
@@ -142,17 +147,31 @@ void BlockMatcher::match_row(int lo, int hi, std::int16_t* out) {
     kernels_.right_best_over_band(rows_at_lo, row_step, lo, hi, x_first - hi, x_end - lo,
                                   right_best_d_.data());
   }
-  const auto invalid = static_cast<std::int16_t>((range_.min_disparity_px - 1) * 16);
-  for (int x = x_first; x < x_end; ++x) {
-    const auto i = static_cast<std::size_t>(x);
-    const int best_d = best_d_[i];
-    const std::int16_t* costs = rows_at_lo + x + (best_d - lo) * row_step;
-    const int below = best_d > lo ? costs[-row_step] : 0;
-    const int above = best_d < hi ? costs[row_step] : 0;
-    const int right_d = check_right ? right_best_d_[static_cast<std::size_t>(x - best_d)] : best_d;
-    out[x] = rules_.decide(window_texture_[i], best_cost_[i], best_d, second_cost_[i], below, above,
-                           right_d, lo, hi, invalid);
+  // The right pixel's best is gathered here: a lookup per pixel that vector registers do
+  // not do. The rules then run on whole registers.
+  if (check_right) {
+    for (int x = x_first; x < x_end; ++x) {
+      const auto i = static_cast<std::size_t>(x);
+      right_d_[i] = right_best_d_[static_cast<std::size_t>(x - best_d_[i])];
+    }
   }
+  DecideRow row;
+  row.texture = window_texture_.data();
+  row.best_cost = best_cost_.data();
+  row.best_d = best_d_.data();
+  row.second_cost = second_cost_.data();
+  row.cost_below = cost_below_.data();
+  row.cost_above = cost_above_.data();
+  row.right_d = check_right ? right_d_.data() : nullptr;
+  row.lo = lo;
+  row.hi = hi;
+  row.texture_threshold = rules_.texture_threshold;
+  row.uniqueness_ratio = rules_.uniqueness_ratio;
+  row.lr_max_diff_px = rules_.lr_max_diff_px;
+  row.invalid = static_cast<std::int16_t>((range_.min_disparity_px - 1) * 16);
+  // Into a padded row: the kernel may write a register past x_end.
+  kernels_.decide_row(row, x_first, x_end, decided_.data());
+  std::copy(decided_.begin() + x_first, decided_.begin() + x_end, out + x_first);
 }
 
 void BlockMatcher::compute(const cv::Mat& left, const cv::Mat& right, const SearchBands& bands,

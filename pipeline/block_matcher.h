@@ -117,8 +117,10 @@ class BlockMatcher {
   std::vector<std::uint16_t> column_texture_;
   std::vector<std::int16_t> window_texture_;
   std::vector<std::int16_t> best_cost_, best_d_, second_cost_;
-  std::vector<std::int16_t> right_best_d_;  // by right-image column
-  int kept_lo_ = 0, kept_hi_ = -1;          // disparities whose column costs are current
+  std::vector<std::int16_t> right_best_d_;                       // by right-image column
+  std::vector<std::int16_t> cost_below_, cost_above_, right_d_;  // beside best_d, and back
+  std::vector<std::int16_t> decided_;                            // one row of disparities
+  int kept_lo_ = 0, kept_hi_ = -1;  // disparities whose column costs are current
   cv::Mat speckle_buffer_;
 };
 
