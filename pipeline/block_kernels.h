@@ -43,14 +43,18 @@ struct BlockKernels {
   // sums[x] += |l[x] - r[x]| for x in [x_begin, x_end).
   void (*add_row)(const std::uint8_t* l, const std::uint8_t* r, std::uint16_t* sums, int x_begin,
                   int x_end);
-  // sums[x] += |l_in[x] - r_in[x]| - |l_out[x] - r_out[x]| for x in [x_begin, x_end).
-  void (*slide_row)(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::uint8_t* l_out,
-                    const std::uint8_t* r_out, std::uint16_t* sums, int x_begin, int x_end);
-  // window[x] = sums[x - half] + ... + sums[x + half] for x in [x_first, x_end), by the
-  // difference of two running sums kept in `running` (x_end - x_first + 2 half + 32
-  // entries); window[x_end, x_end + 8) = 32767 (no match).
-  void (*window_sums)(const std::uint16_t* sums, int x_first, int x_end, int half,
-                      std::int16_t* running, std::int16_t* window);
+  // For each of `count` disparities d = d_first + i, the column costs at sums + i *
+  // sums_step move down a row: sums[x] += |l_in[x] - r_in[x - d]| - |l_out[x] - r_out[x -
+  // d]| for x in [x_begin, x_end). One call a row for the whole band.
+  void (*slide_band)(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::uint8_t* l_out,
+                     const std::uint8_t* r_out, int d_first, int count, std::uint16_t* sums,
+                     std::ptrdiff_t sums_step, int x_begin, int x_end);
+  // For each of `count` rows of column costs (sums + i * sums_step) and of window costs
+  // (window + i * window_step): window[x] = sums[x - half] + ... + sums[x + half] for x in
+  // [x_first, x_end), each from the one before by the column entering and the one leaving;
+  // window[x_end, x_end + a register) = 32767 (no match).
+  void (*window_band)(const std::uint16_t* sums, std::ptrdiff_t sums_step, int count, int x_first,
+                      int x_end, int half, std::int16_t* window, std::ptrdiff_t window_step);
   // Over the rows of window costs for disparities lo..hi (row d at rows_at_lo + (d - lo) *
   // row_step), per column x in [x_first, x_end): the least cost, its disparity (the
   // smallest on ties), the least cost more than one disparity from it, and the costs at the

@@ -53,8 +53,8 @@ void add_row(const std::uint8_t* l, const std::uint8_t* r, std::uint16_t* sums, 
   }
 }
 
-void slide_row(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::uint8_t* l_out,
-               const std::uint8_t* r_out, std::uint16_t* sums, int x_begin, int x_end) {
+inline void slide_row(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::uint8_t* l_out,
+                      const std::uint8_t* r_out, std::uint16_t* sums, int x_begin, int x_end) {
   for (int x = x_begin; x < x_end; x += kLanes8) {
     cv::v_uint16 in_lo, in_hi, out_lo, out_hi;
     cv::v_expand(cv::v_absdiff(cv::vx_load(l_in + x), cv::vx_load(r_in + x)), in_lo, in_hi);
@@ -79,26 +79,42 @@ inline cv::v_int16 running_sum(cv::v_int16 a, const cv::v_int16& carry) {
   return cv::v_add_wrap(a, carry);
 }
 
-void window_sums(const std::uint16_t* sums, int x_first, int x_end, int half, std::int16_t* running,
-                 std::int16_t* window) {
-  const int base = x_first - half;
-  const int columns = x_end + half - base;
-  const auto* c = reinterpret_cast<const std::int16_t*>(sums) + base;
-  running[0] = 0;
-  cv::v_int16 carry = cv::vx_setzero_s16();
-  for (int i = 0; i < columns; i += kLanes16) {
-    const cv::v_int16 r = running_sum(cv::vx_load(c + i), carry);
-    cv::v_store(running + 1 + i, r);
-    carry = cv::vx_setall_s16(cv::v_extract_n<kLanes16 - 1>(r));
+inline void window_sums(const std::uint16_t* sums, int x_first, int x_end, int half,
+                        std::int16_t* window) {
+  const auto* c = reinterpret_cast<const std::int16_t*>(sums);
+  // window(x) = window(x - 1) + c(x + half) - c(x - half - 1): the first window summed
+  // directly, each next one a register of those differences, summed along the register
+  // and carried on from the last lane.
+  int first = 0;
+  for (int k = x_first - half; k <= x_first + half; ++k) {
+    first += c[k];
   }
-  // window(x) = running(x + half + 1 - base) - running(x - half - base)
-  const int ahead = half + 1 - base;
-  const int behind = -half - base;
-  for (int x = x_first; x < x_end; x += kLanes16) {
-    cv::v_store(window + x, cv::v_sub_wrap(cv::vx_load(running + x + ahead),
-                                           cv::vx_load(running + x + behind)));
+  window[x_first] = static_cast<std::int16_t>(first);
+  cv::v_int16 carry = cv::vx_setall_s16(static_cast<short>(first));
+  for (int x = x_first + 1; x < x_end; x += kLanes16) {
+    const cv::v_int16 step =
+        cv::v_sub_wrap(cv::vx_load(c + x + half), cv::vx_load(c + x - half - 1));
+    const cv::v_int16 w = running_sum(step, carry);
+    cv::v_store(window + x, w);
+    carry = cv::vx_setall_s16(cv::v_extract_n<kLanes16 - 1>(w));
   }
   cv::v_store(window + x_end, cv::vx_setall_s16(kNoCost));
+}
+
+void slide_band(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::uint8_t* l_out,
+                const std::uint8_t* r_out, int d_first, int count, std::uint16_t* sums,
+                std::ptrdiff_t sums_step, int x_begin, int x_end) {
+  for (int i = 0; i < count; ++i) {
+    const int d = d_first + i;
+    slide_row(l_in, r_in - d, l_out, r_out - d, sums + i * sums_step, x_begin, x_end);
+  }
+}
+
+void window_band(const std::uint16_t* sums, std::ptrdiff_t sums_step, int count, int x_first,
+                 int x_end, int half, std::int16_t* window, std::ptrdiff_t window_step) {
+  for (int i = 0; i < count; ++i) {
+    window_sums(sums + i * sums_step, x_first, x_end, half, window + i * window_step);
+  }
 }
 
 // The least of the costs at costs, costs + step, ... for disparities lo..hi, and the
@@ -211,6 +227,6 @@ void decide_row(const DecideRow& row, int x_first, int x_end, std::int16_t* out)
   }
 }
 
-const BlockKernels kKernels{
-    kKernelsName,    &prefilter_row,        &add_row,   &slide_row, &window_sums,
-    &best_over_band, &right_best_over_band, &decide_row};
+const BlockKernels kKernels{kKernelsName,          &prefilter_row, &add_row,
+                            &slide_band,           &window_band,   &best_over_band,
+                            &right_best_over_band, &decide_row};

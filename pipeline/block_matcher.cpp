@@ -60,7 +60,6 @@ BlockMatcher::BlockMatcher(const MatcherParams& params, const DisparityRange& ra
   cap_row_.assign(stride, cap);
   column_costs_.assign(disparities * stride, 0);
   window_costs_.assign(disparities * static_cast<std::size_t>(window_stride_), kNoCost);
-  prefix_.assign(stride + 2 * kPad, 0);
   column_texture_.assign(stride, 0);
   window_texture_.assign(stride, 0);
   best_cost_.assign(stride, 0);
@@ -115,25 +114,29 @@ void BlockMatcher::add_rows(int d, int y_first, int y_last) {
   }
 }
 
-// Moves disparity d's column costs down one row: row y_in enters the window, y_out leaves.
-void BlockMatcher::slide_rows(int d, int y_in, int y_out) {
+// Moves the column costs of disparities d_first..d_last down one row: row y_in enters the
+// window, y_out leaves. The texture channel is d = -1 alone.
+void BlockMatcher::slide_rows(int d_first, int d_last, int y_in, int y_out) {
   const std::uint8_t* l_in = left_.data() + static_cast<std::ptrdiff_t>(y_in) * stride_;
   const std::uint8_t* l_out = left_.data() + static_cast<std::ptrdiff_t>(y_out) * stride_;
-  const std::uint8_t* r_in =
-      d < 0 ? cap_row_.data() : right_.data() + static_cast<std::ptrdiff_t>(y_in) * stride_ - d;
-  const std::uint8_t* r_out =
-      d < 0 ? cap_row_.data() : right_.data() + static_cast<std::ptrdiff_t>(y_out) * stride_ - d;
-  kernels_.slide_row(l_in, r_in, l_out, r_out, column(d), range_.max_disparity_px(), size_.width);
+  const int x_begin = range_.max_disparity_px();
+  if (d_first < 0) {
+    kernels_.slide_band(l_in, cap_row_.data(), l_out, cap_row_.data(), 0, 1, column(-1), 0, x_begin,
+                        size_.width);
+    return;
+  }
+  kernels_.slide_band(l_in, right_.data() + static_cast<std::ptrdiff_t>(y_in) * stride_, l_out,
+                      right_.data() + static_cast<std::ptrdiff_t>(y_out) * stride_, d_first,
+                      d_last - d_first + 1, column(d_first), stride_, x_begin, size_.width);
 }
 
 void BlockMatcher::match_row(int lo, int hi, std::int16_t* out) {
   const int x_first = valid_roi_.x;
   const int x_end = valid_roi_.x + valid_roi_.width;
-  kernels_.window_sums(column_texture_.data(), x_first, x_end, half_, prefix_.data(),
-                       window_texture_.data());
-  for (int d = lo; d <= hi; ++d) {
-    kernels_.window_sums(column(d), x_first, x_end, half_, prefix_.data(), window_row(d));
-  }
+  kernels_.window_band(column_texture_.data(), 0, 1, x_first, x_end, half_, window_texture_.data(),
+                       0);
+  kernels_.window_band(column(lo), stride_, hi - lo + 1, x_first, x_end, half_, window_row(lo),
+                       window_stride_);
   const std::int16_t* rows_at_lo = window_row(lo);
   const std::ptrdiff_t row_step = window_stride_;
   kernels_.best_over_band(rows_at_lo, row_step, lo, hi, x_first, x_end, best_cost_.data(),
@@ -182,10 +185,18 @@ void BlockMatcher::compute(const cv::Mat& left, const cv::Mat& right, const Sear
             bands.hi.size() == bands.lo.size());
   disparity16.create(size_, CV_16S);
   const auto invalid = static_cast<std::int16_t>((range_.min_disparity_px - 1) * 16);
-  // Not Mat::setTo, which allocates on every call in OpenCV 4.6.
+  // What match_row() does not write: the rows and columns outside the valid region. (Not
+  // Mat::setTo, which allocates on every call in OpenCV 4.6.)
+  const int x_first = valid_roi_.x;
+  const int x_end = valid_roi_.x + valid_roi_.width;
   for (int y = 0; y < size_.height; ++y) {
     std::int16_t* row = disparity16.ptr<std::int16_t>(y);
-    std::fill(row, row + size_.width, invalid);
+    if (y < valid_roi_.y || y >= valid_roi_.y + valid_roi_.height) {
+      std::fill(row, row + size_.width, invalid);
+    } else {
+      std::fill(row, row + x_first, invalid);
+      std::fill(row + x_end, row + size_.width, invalid);
+    }
   }
   prefilter(left, left_.data());
   prefilter(right, right_.data());
@@ -201,12 +212,17 @@ void BlockMatcher::compute(const cv::Mat& left, const cv::Mat& right, const Sear
     if (first_row) {
       add_rows(-1, y - half_, y + half_);
     } else {
-      slide_rows(-1, y + half_, y - half_ - 1);
+      slide_rows(-1, -1, y + half_, y - half_ - 1);
+    }
+    // Disparities searched on the row above too move down a row; the others are summed
+    // from scratch.
+    const int slide_lo = first_row ? lo : std::max(lo, kept_lo_);
+    const int slide_hi = first_row ? lo - 1 : std::min(hi, kept_hi_);
+    if (slide_lo <= slide_hi) {
+      slide_rows(slide_lo, slide_hi, y + half_, y - half_ - 1);
     }
     for (int d = lo; d <= hi; ++d) {
-      if (!first_row && d >= kept_lo_ && d <= kept_hi_) {
-        slide_rows(d, y + half_, y - half_ - 1);
-      } else {
+      if (d < slide_lo || d > slide_hi) {
         add_rows(d, y - half_, y + half_);
       }
     }

@@ -94,7 +94,7 @@ class BlockMatcher {
   std::uint16_t* column(int d);
   std::int16_t* window_row(int d);
   void add_rows(int d, int y_first, int y_last);
-  void slide_rows(int d, int y_in, int y_out);
+  void slide_rows(int d_first, int d_last, int y_in, int y_out);
   void match_row(int lo, int hi, std::int16_t* out);
 
   const BlockKernels& kernels_;
@@ -113,7 +113,6 @@ class BlockMatcher {
   std::vector<std::uint8_t> cap_row_;        // a row of prefilter_cap: texture is |left - cap|
   std::vector<std::uint16_t> column_costs_;  // per disparity: SAD down the window's column
   std::vector<std::int16_t> window_costs_;   // per disparity: SAD of the window, this row
-  std::vector<std::int16_t> prefix_;         // running sum of one row of column costs
   std::vector<std::uint16_t> column_texture_;
   std::vector<std::int16_t> window_texture_;
   std::vector<std::int16_t> best_cost_, best_d_, second_cost_;

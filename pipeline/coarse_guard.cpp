@@ -44,6 +44,10 @@ void CoarseGuard::apply(const cv::Mat& left, const cv::Mat& right, const SearchB
   matcher_->compute(coarse_left_, coarse_right_, coarse_bands_, coarse16_);
   const int valid16 = coarse_range_.min_disparity_px * 16;
   const int margin = factor_;
+  const int x_end = roi.x + roi.width;
+  const int last_column = coarse16_.cols - 1;
+  const int first_column = std::min(roi.x / factor_, last_column);
+  const int end_column = std::min((x_end - 1) / factor_, last_column) + 1;
   for (int y = roi.y; y < roi.y + roi.height; ++y) {
     const auto row = static_cast<std::size_t>(y);
     const int lo16 = (bands.lo[row] - margin) * 16;
@@ -51,15 +55,18 @@ void CoarseGuard::apply(const cv::Mat& left, const cv::Mat& right, const SearchB
     const std::int16_t* coarse =
         coarse16_.ptr<std::int16_t>(std::min(y / factor_, coarse16_.rows - 1));
     std::int16_t* fine = disparity16.ptr<std::int16_t>(y);
-    for (int x = roi.x; x < roi.x + roi.width; ++x) {
-      const int c16 = coarse[std::min(x / factor_, coarse16_.cols - 1)];
-      if (c16 < valid16) {
+    // Coarse pixel by coarse pixel: most lie inside the band, and are passed over at once.
+    for (int cx = first_column; cx < end_column; ++cx) {
+      const int c16 = coarse[cx];
+      const int scaled16 = c16 * factor_;
+      if (c16 < valid16 || (scaled16 >= lo16 && scaled16 <= hi16)) {
         continue;
       }
-      const int scaled16 = c16 * factor_;
-      if (scaled16 < lo16 || scaled16 > hi16) {
-        fine[x] = static_cast<std::int16_t>(scaled16);
-      }
+      // The fine columns this coarse pixel covers; the last one also covers the columns
+      // past the coarse image's width.
+      const int x_first = std::max(cx * factor_, roi.x);
+      const int x_last = cx == last_column ? x_end : std::min(cx * factor_ + factor_, x_end);
+      std::fill(fine + x_first, fine + x_last, static_cast<std::int16_t>(scaled16));
     }
   }
 }
