@@ -13,6 +13,7 @@ add_library(stepguard_pipeline STATIC
   disparity_metrics.cpp
   dropoff_classifier.cpp
   ground_geometry.cpp
+  height_tally.cpp
   ground_plane_fitter.cpp
   gait_model.cpp
   ground_tracker.cpp

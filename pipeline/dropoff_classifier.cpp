@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pipeline/ground_geometry.h"
+#include "pipeline/height_tally.h"
 
 namespace stepguard {
 
@@ -88,6 +89,8 @@ DropOffClassifier::DropOffClassifier(const DropOffParams& params, const Rectifie
       (2.0 * mount.camera_height_m + kHistogramDepthBelowFloorM) / params.histogram_bin_m));
   lower_.counts.assign(bins, 0);
   upper_.counts.assign(bins, 0);
+  lower_tally_.assign(bins + 1, 0);
+  upper_tally_.assign(bins + 1, 0);
 }
 
 bool DropOffClassifier::set_mount(const Mount& mount) {
@@ -148,50 +151,40 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
                                           int min_valid_disparity16) {
   CV_Assert(disparity16.type() == CV_16SC1 && disparity16.size() == geometry_.size);
   const cv::Rect area = roi & cv::Rect(cv::Point(0, 0), geometry_.size);
-  std::fill(lower_.counts.begin(), lower_.counts.end(), 0U);
-  std::fill(upper_.counts.begin(), upper_.counts.end(), 0U);
+  std::fill(lower_tally_.begin(), lower_tally_.end(), 0U);
+  std::fill(upper_tally_.begin(), upper_tally_.end(), 0U);
   lower_.valid = lower_.pixels = upper_.valid = upper_.pixels = 0;
-  const auto last_bin = static_cast<int>(lower_.counts.size()) - 1;
-  const auto inverse_bin = static_cast<float>(1.0 / params_.histogram_bin_m);
   const int min_d16 = std::max(1, min_valid_disparity16);
-  double lower_column_sum = 0.0, upper_column_sum = 0.0;
+  std::int64_t lower_column_sum = 0, upper_column_sum = 0;
   std::uint32_t lower_below = 0, upper_below = 0;
 
+  RowHeightParams heights;
+  heights.slope16 = column_slope_ * 16.0F;
+  heights.offset_m = height_offset_m_;
+  heights.inverse_bin = static_cast<float>(1.0 / params_.histogram_bin_m);
+  heights.min_d16 = min_d16;
+  heights.last_bin = static_cast<int>(lower_.counts.size()) - 1;
   const int row_begin = std::max(area.y, upper_first_);
   const int row_end = std::min(area.y + area.height, lower_end_);
   for (int v = row_begin; v < row_end; ++v) {
     const auto i = static_cast<std::size_t>(v);
     const bool lower = v >= lower_first_;
     HeightHistogram& band = lower ? lower_ : upper_;
-    const auto t_g = static_cast<float>(lower ? t_gl_m_ : t_gu_m_);
-    const float coefficient = height_coefficient_[i] * 16.0F;
-    const float slope = column_slope_ * 16.0F;
-    const float offset = height_offset_m_;
-    const short* row = disparity16.ptr<short>(v);
-    std::uint32_t valid = 0, below = 0;
-    double column_sum = 0.0;
-    for (int u = area.x; u < area.x + area.width; ++u) {
-      const int d16 = row[u];
-      if (d16 < min_d16) {
-        continue;
-      }
-      ++valid;
-      const float height =
-          (coefficient + slope * static_cast<float>(u)) / static_cast<float>(d16) + offset;
-      const int bin = std::clamp(static_cast<int>(height * inverse_bin), 0, last_bin);
-      ++band.counts[static_cast<std::size_t>(bin)];
-      if (height > t_g) {
-        ++below;
-        column_sum += u;
-      }
-    }
-    band.valid += valid;
+    heights.t_g_m = static_cast<float>(lower ? t_gl_m_ : t_gu_m_);
+    heights.coefficient16 = height_coefficient_[i] * 16.0F;
+    const RowTally tally =
+        tally_row_heights(disparity16.ptr<std::int16_t>(v), area.x, area.x + area.width, heights,
+                          histograms_ ? (lower ? lower_tally_ : upper_tally_).data() : nullptr);
+    band.valid += tally.valid;
     band.pixels += static_cast<std::uint32_t>(area.width);
-    row_valid_[i] = valid;
-    row_below_[i] = below;
-    (lower ? lower_below : upper_below) += below;
-    (lower ? lower_column_sum : upper_column_sum) += column_sum;
+    row_valid_[i] = tally.valid;
+    row_below_[i] = tally.below;
+    (lower ? lower_below : upper_below) += tally.below;
+    (lower ? lower_column_sum : upper_column_sum) += tally.column_sum;
   }
+  // The tallies' last entry holds the pixels without depth.
+  std::copy(lower_tally_.begin(), lower_tally_.end() - 1, lower_.counts.begin());
+  std::copy(upper_tally_.begin(), upper_tally_.end() - 1, upper_.counts.begin());
 
   DropOffResult result;
   // Algorithm 1's ratio, from the exact count of pixels deeper than T_G (the histograms
@@ -235,7 +228,8 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
     const std::uint32_t below = danger ? lower_below : upper_below;
     if (below > 0) {
       result.side =
-          side_of((danger ? lower_column_sum : upper_column_sum) / below, geometry_.size.width);
+          side_of(static_cast<double>(danger ? lower_column_sum : upper_column_sum) / below,
+                  geometry_.size.width);
     }
   }
   return result;

@@ -65,6 +65,11 @@ class DropOffClassifier {
   DropOffResult classify(const cv::Mat& disparity16, const cv::Rect& roi,
                          int min_valid_disparity16);
 
+  // Whether classify() bins heights into the histograms' counts: training and evaluation
+  // read them, the service does not. Off (the default), counts stay zero; valid and
+  // pixels are kept either way.
+  void set_histograms(bool on) { histograms_ = on; }
+
   // The histograms of the last classify(), for training and evaluation.
   const HeightHistogram& lower_histogram() const { return lower_; }
   const HeightHistogram& upper_histogram() const { return upper_; }
@@ -86,6 +91,7 @@ class DropOffClassifier {
   int upper_first_ = 0, upper_end_ = 0, lower_first_ = 0, lower_end_ = 0;
   Mount mount_;
   bool configured_ = false;
+  bool histograms_ = false;
   double reference_height_m_;     // the constructor's camera height: heights are kept in its frame
   float height_offset_m_ = 0.0F;  // added to every height: reference - tracked camera height
   // height = (coefficient[v] + column_slope * u) * 16 / disparity16
@@ -96,6 +102,7 @@ class DropOffClassifier {
   std::vector<std::uint32_t> row_below_;
   HeightHistogram lower_;
   HeightHistogram upper_;
+  std::vector<std::uint32_t> lower_tally_, upper_tally_;  // counts, and one entry for no depth
 };
 
 }  // namespace stepguard

@@ -41,6 +41,8 @@ class StereoStages {
   const RectifiedGeometry& geometry() const { return rectifier_->geometry(); }
   const StereoMatcher& matcher() const { return *matcher_; }
   const DropOffClassifier& classifier() const { return *classifier_; }
+  // Training and evaluation read the classifier's height histograms; the service does not.
+  void keep_height_histograms(bool on) { classifier_->set_histograms(on); }
   const GroundPlaneFitter& ground_fitter() const { return *fitter_; }
   const GroundTracker& ground_tracker() const { return *tracker_; }
   // The rectified left image of the last match(), at the working resolution.

@@ -183,6 +183,7 @@ TEST_F(DropOffClassifierTest, ATrackedPoseKeepsAPitchedRolledFloorSafeAndItsDrop
   const cv::Mat floor = testing::floor_disparity(geometry_, moved, -1.0, 0.0);
   const cv::Mat curb = testing::floor_disparity(geometry_, moved, 0.9, 0.12);
   DropOffClassifier classifier(params_, geometry_, mount_);
+  classifier.set_histograms(true);
   // Against the configured mount the swung floor reads as a drop-off.
   EXPECT_EQ(classifier.classify(floor, all_, 1).state, DropOffState::kDanger);
   ASSERT_TRUE(classifier.set_mount(moved));
@@ -212,6 +213,41 @@ TEST_F(DropOffClassifierTest, APoseThatLeavesNoBandIsRefusedAndTheLastKept) {
   EXPECT_EQ(
       classifier.classify(testing::floor_disparity(geometry_, mount_, -1.0, 0.0), all_, 1).state,
       DropOffState::kSafe);
+}
+
+}  // namespace
+}  // namespace stepguard
+
+namespace stepguard {
+namespace {
+
+// Binning heights is for training and evaluation: with it off the decision, ratios and
+// distance are the same, and the counts stay empty; with it on every valid pixel is in a
+// bin.
+TEST_F(DropOffClassifierTest, HistogramsOnlyOnRequestAndTheDecisionTheSameEitherWay) {
+  const cv::Mat curb = testing::floor_disparity(geometry_, mount_, 0.80, 0.17);
+  DropOffClassifier plain(params_, geometry_, mount_);
+  DropOffClassifier binning(params_, geometry_, mount_);
+  binning.set_histograms(true);
+  const DropOffResult a = plain.classify(curb, all_, 1);
+  const DropOffResult b = binning.classify(curb, all_, 1);
+  EXPECT_EQ(a.state, DropOffState::kDanger);
+  EXPECT_EQ(a.state, b.state);
+  EXPECT_EQ(a.lower_ratio, b.lower_ratio);
+  EXPECT_EQ(a.upper_ratio, b.upper_ratio);
+  EXPECT_EQ(a.distance_m, b.distance_m);
+  EXPECT_EQ(a.side, b.side);
+  const auto total = [](const HeightHistogram& h) {
+    std::uint64_t n = 0;
+    for (const std::uint32_t c : h.counts) {
+      n += c;
+    }
+    return n;
+  };
+  EXPECT_EQ(total(plain.lower_histogram()), 0U);
+  EXPECT_GT(plain.lower_histogram().valid, 0U);
+  EXPECT_EQ(total(binning.lower_histogram()), binning.lower_histogram().valid);
+  EXPECT_EQ(total(binning.upper_histogram()), binning.upper_histogram().valid);
 }
 
 }  // namespace
