@@ -66,9 +66,9 @@ inline void slide_row(const std::uint8_t* l_in, const std::uint8_t* r_in, const 
   }
 }
 
-// The running sum of a vector's lanes, carried on from `carry` (all lanes equal): lane i
-// becomes carry + a[0] + ... + a[i]. Wrapping: only differences are used.
-inline cv::v_int16 running_sum(cv::v_int16 a, const cv::v_int16& carry) {
+// The running sum of a vector's lanes: lane i becomes a[0] + ... + a[i]. Wrapping: only
+// differences are used.
+inline cv::v_int16 running_sum(cv::v_int16 a) {
   a = cv::v_add_wrap(a, cv::v_rotate_left<1>(a));
   a = cv::v_add_wrap(a, cv::v_rotate_left<2>(a));
   a = cv::v_add_wrap(a, cv::v_rotate_left<4>(a));
@@ -76,29 +76,34 @@ inline cv::v_int16 running_sum(cv::v_int16 a, const cv::v_int16& carry) {
     a = cv::v_add_wrap(a, cv::v_rotate_left<8>(a));
   }
   static_assert(kLanes16 <= 16, "the running sum covers 16 lanes at most");
-  return cv::v_add_wrap(a, carry);
+  return a;
 }
 
-inline void window_sums(const std::uint16_t* sums, int x_first, int x_end, int half,
-                        std::int16_t* window) {
-  const auto* c = reinterpret_cast<const std::int16_t*>(sums);
-  // window(x) = window(x - 1) + c(x + half) - c(x - half - 1): the first window summed
-  // directly, each next one a register of those differences, summed along the register
-  // and carried on from the last lane.
-  int first = 0;
-  for (int k = x_first - half; k <= x_first + half; ++k) {
-    first += c[k];
+inline int first_window(const std::int16_t* c, int x, int half) {
+  int sum = 0;
+  for (int k = x - half; k <= x + half; ++k) {
+    sum += c[k];
   }
-  window[x_first] = static_cast<std::int16_t>(first);
+  return sum;
+}
+
+// window(x) = window(x - 1) + c(x + half) - c(x - half - 1): the first window summed
+// directly, each next register of them the running sum of those differences plus the
+// window before it. The carry from one register to the next is a single add: the running
+// sum and the broadcast of its last lane (a round trip through a general register) do not
+// wait for it, so registers overlap instead of queueing behind the broadcast.
+inline void window_sums(const std::int16_t* c, int x_first, int x_end, int half, std::int16_t* w) {
+  const int first = first_window(c, x_first, half);
+  w[x_first] = static_cast<std::int16_t>(first);
   cv::v_int16 carry = cv::vx_setall_s16(static_cast<short>(first));
   for (int x = x_first + 1; x < x_end; x += kLanes16) {
     const cv::v_int16 step =
         cv::v_sub_wrap(cv::vx_load(c + x + half), cv::vx_load(c + x - half - 1));
-    const cv::v_int16 w = running_sum(step, carry);
-    cv::v_store(window + x, w);
-    carry = cv::vx_setall_s16(cv::v_extract_n<kLanes16 - 1>(w));
+    const cv::v_int16 partial = running_sum(step);
+    cv::v_store(w + x, cv::v_add_wrap(partial, carry));
+    carry = cv::v_add_wrap(carry, cv::vx_setall_s16(cv::v_extract_n<kLanes16 - 1>(partial)));
   }
-  cv::v_store(window + x_end, cv::vx_setall_s16(kNoCost));
+  cv::v_store(w + x_end, cv::vx_setall_s16(kNoCost));
 }
 
 void slide_band(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::uint8_t* l_out,
@@ -112,8 +117,9 @@ void slide_band(const std::uint8_t* l_in, const std::uint8_t* r_in, const std::u
 
 void window_band(const std::uint16_t* sums, std::ptrdiff_t sums_step, int count, int x_first,
                  int x_end, int half, std::int16_t* window, std::ptrdiff_t window_step) {
+  const auto* c = reinterpret_cast<const std::int16_t*>(sums);
   for (int i = 0; i < count; ++i) {
-    window_sums(sums + i * sums_step, x_first, x_end, half, window + i * window_step);
+    window_sums(c + i * sums_step, x_first, x_end, half, window + i * window_step);
   }
 }
 
