@@ -7,6 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <string>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -69,13 +72,9 @@ void run_block_matcher(benchmark::State& state, const BlockKernels& kernels, boo
   state.counters["searched_share"] = guided ? searched_share(s.bands, s.range) : 1.0;
 }
 
-void BM_BlockMatcherGuidedSimd(benchmark::State& state) {
-  run_block_matcher(state, best_block_kernels(), true);
-}
-void BM_BlockMatcherGuidedPortable(benchmark::State& state) {
-  run_block_matcher(state, portable_block_kernels(), true);
-}
-void BM_BlockMatcherFullRangeSimd(benchmark::State& state) {
+// BM_BlockMatcherGuided/<build> is registered in main() for every build of the kernels
+// this CPU runs (portable, SSE2 or NEON, AVX2).
+void BM_BlockMatcherFullRangeBest(benchmark::State& state) {
   run_block_matcher(state, best_block_kernels(), false);
 }
 
@@ -144,9 +143,7 @@ void BM_DropOffClassify(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_BlockMatcherGuidedSimd)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_BlockMatcherGuidedPortable)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_BlockMatcherFullRangeSimd)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BlockMatcherFullRangeBest)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GuidedMatcherWithCoarseGuard)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenCvStereoBm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenCvStereoSgbm)->Unit(benchmark::kMicrosecond);
@@ -159,6 +156,13 @@ BENCHMARK(BM_DropOffClassify)->Unit(benchmark::kMicrosecond);
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
+  for (const stepguard::BlockKernels* kernels : stepguard::runnable_block_kernels()) {
+    std::string name = std::string("BM_BlockMatcherGuided/") + kernels->name;
+    std::replace(name.begin(), name.end(), ' ', '_');
+    benchmark::RegisterBenchmark(name.c_str(), [kernels](benchmark::State& state) {
+      stepguard::run_block_matcher(state, *kernels, true);
+    })->Unit(benchmark::kMicrosecond);
+  }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -1,10 +1,12 @@
 #include "drivers/speech_synth.h"
 
+#include <espeak-ng/espeak_ng.h>
 #include <espeak-ng/speak_lib.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <mutex>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
@@ -37,10 +39,23 @@ std::vector<std::int16_t> synthesise_phrase(const std::string& text, const std::
   static int espeak_rate = 0;
   std::lock_guard lock(espeak_mutex);
   if (espeak_rate <= 0) {
-    espeak_rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, 0);
-    if (espeak_rate <= 0) {
-      throw AudioError("espeak-ng: cannot initialise (is espeak-ng-data installed?)");
+    // espeak-ng's own API, not espeak_Initialize, which calls exit() when its data is
+    // missing: a device without the voice data must lose speech, not the service.
+    espeak_ng_InitializePath(nullptr);
+    espeak_ng_ERROR_CONTEXT context = nullptr;
+    espeak_ng_STATUS status = espeak_ng_Initialize(&context);
+    espeak_ng_ClearErrorContext(&context);
+    if (status == ENS_OK) {
+      status = espeak_ng_InitializeOutput(ENOUTPUT_MODE_SYNCHRONOUS, 0, nullptr);
     }
+    if (status != ENS_OK) {
+      char message[256];
+      espeak_ng_GetStatusCodeMessage(status, message, sizeof message);
+      throw AudioError(std::string("espeak-ng: cannot initialise (is espeak-ng-data "
+                                   "installed?): ") +
+                       message);
+    }
+    espeak_rate = espeak_ng_GetSampleRate();
     espeak_SetSynthCallback(&collect);
   }
   if (espeak_SetVoiceByName(language.c_str()) != EE_OK) {

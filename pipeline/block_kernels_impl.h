@@ -211,8 +211,10 @@ void decide_row(const DecideRow& row, int x_first, int x_end, std::int16_t* out)
       bad = bad | cv::v_reinterpret_as_s16(cv::v_absdiff(cv::vx_load(row.right_d + x), d) > v_lr);
     }
     // The equiangular fit: offset = floor((16 (below - above) + k) / 2k), k the steeper
-    // side. |offset| <= 8.5 and 2k < 65536, so a float quotient that is not whole lies
-    // more than its rounding error from the next whole number: the floor is exact.
+    // side. The float quotient is within one of it everywhere (exact with SSE2 and AVX2;
+    // ARMv7 NEON has no division, and OpenCV refines a reciprocal estimate, found a whole
+    // number off on Tsukuba under qemu's Cortex-A8), and one step of integer arithmetic
+    // puts it right: the floor q is the q with q 2k <= numerator < (q + 1) 2k.
     const cv::v_int16 below = cv::vx_load(row.cost_below + x);
     const cv::v_int16 above = cv::vx_load(row.cost_above + x);
     const cv::v_int16 k = cv::v_sub_wrap(cv::v_max(below, above), best);
@@ -225,7 +227,10 @@ void decide_row(const DecideRow& row, int x_first, int x_end, std::int16_t* out)
                                    const cv::v_int32& slope) {
       const cv::v_int32 numerator = cv::v_shl<4>(b - a) + slope;
       const cv::v_int32 twice = cv::v_max(slope + slope, v_one32);  // k <= 0 is masked off
-      return cv::v_floor(cv::v_cvt_f32(numerator) / cv::v_cvt_f32(twice));
+      const cv::v_int32 q = cv::v_floor(cv::v_cvt_f32(numerator) / cv::v_cvt_f32(twice));
+      const cv::v_int32 product = q * twice;
+      // A true mask is -1: adding it steps down, subtracting it steps up.
+      return q + (product > numerator) - (product + twice <= numerator);
     };
     const cv::v_int16 offset16 =
         cv::v_pack(offset(below_lo, above_lo, k_lo), offset(below_hi, above_hi, k_hi)) & fitted;

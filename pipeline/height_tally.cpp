@@ -1,5 +1,12 @@
 #include "pipeline/height_tally.h"
 
+// Where the build has no SIMD (Debian armhf), OpenCV's header brings its C++ emulation,
+// which needs the limits and OpenCV's asserts.
+#include <climits>
+
+#include <opencv2/core/base.hpp>
+#include <opencv2/core/utility.hpp>
+
 #include <opencv2/core/hal/intrin.hpp>
 
 namespace stepguard {

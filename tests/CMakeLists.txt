@@ -11,6 +11,12 @@ target_compile_definitions(stepguard_unit_tests PRIVATE
   STEPGUARD_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 gtest_discover_tests(stepguard_unit_tests DISCOVERY_TIMEOUT 60)
 
+# A cross build (scripts/test armhf) runs the unit tests on the emulated board; the walks,
+# the CLI, the report and the VM tests run on the host's build.
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+
 # Integration tests: generated walks replayed through the whole pipeline. The walks are
 # rendered once into build/generated and kept, shared by the release and sanitizer builds.
 add_executable(stepguard_integration_tests

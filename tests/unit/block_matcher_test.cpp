@@ -14,6 +14,11 @@
 #include "pipeline/search_bands.h"
 #include "pipeline/stereo_matcher.h"
 
+#if defined(__arm__)
+#include <asm/hwcap.h>
+#include <sys/auxv.h>
+#endif
+
 namespace stepguard {
 namespace {
 
@@ -124,6 +129,12 @@ TEST(BlockMatcher, EqualsTheScalarReferenceBitForBit) {
   // This machine's SIMD is SSE2, and AVX2 where the CPU has it: both must be exercised.
   ASSERT_NE(simd_block_kernels(), nullptr);
   EXPECT_EQ(kernels.size(), __builtin_cpu_supports("avx2") ? 3U : 2U);
+#elif defined(__arm__)
+  // On the board, and on qemu's Cortex-A8, NEON runs wherever the CPU reports it.
+  if ((getauxval(AT_HWCAP) & HWCAP_NEON) != 0) {
+    ASSERT_NE(simd_block_kernels(), nullptr);
+    EXPECT_STREQ(best_block_kernels().name, "NEON");
+  }
 #endif
   for (const Case& c : cases) {
     MatcherParams params;

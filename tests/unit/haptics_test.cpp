@@ -23,7 +23,7 @@ HapticCommand command(Cue cue, Side side = Side::kNone, double distance_m = -1.0
 TEST(HapticPattern, DangerIsContinuousOnItsSide) {
   const HapticParams p;
   const std::uint8_t all = kLeftMotor | kCentreMotor | kRightMotor;
-  for (const std::int64_t t : {0L, 123 * kMs, 5000 * kMs}) {
+  for (const std::int64_t t : {std::int64_t{0}, 123 * kMs, 5000 * kMs}) {
     EXPECT_EQ(motor_state(p, kBands, all, command(Cue::kDanger, Side::kLeft), t).on, kLeftMotor);
   }
   EXPECT_EQ(motor_state(p, kBands, all, command(Cue::kDanger, Side::kCentre), 0).on, kCentreMotor);
