@@ -23,6 +23,8 @@ if(STEPGUARD_SANITIZE)
   add_link_options(-fsanitize=${STEPGUARD_SANITIZE})
 endif()
 
+# imgcodecs only for the scene generator and the tests: Debian's build links GDAL and a dozen
+# more libraries, which the service does not load (drivers/image_files.h reads its images).
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -33,6 +35,7 @@ pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
 pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
+pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 find_path(READERWRITERQUEUE_INCLUDE_DIR readerwriterqueue/readerwriterqueue.h REQUIRED)
 
 # Headers are included by their path from the repository root:

@@ -9,13 +9,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "daemon/eval_report.h"
 #include "daemon/eval_scene.h"
 #include "daemon/json_rates.h"
 #include "daemon/resolution_study.h"
 #include "daemon/service.h"
+#include "drivers/image_files.h"
 #include "pipeline/classification_metrics.h"
 #include "pipeline/stereo_matcher.h"
 
@@ -60,13 +59,15 @@ int score_pair(const Config& config, const std::string& spec, std::vector<Stereo
                  spec.c_str());
     return 2;
   }
-  const cv::Mat left = cv::imread(parts[0], cv::IMREAD_GRAYSCALE);
-  const cv::Mat right = cv::imread(parts[1], cv::IMREAD_GRAYSCALE);
-  const cv::Mat raw = cv::imread(parts[2], cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+  std::string errors[3];
+  const cv::Mat left = read_grey_image(parts[0], GreyDepth::k8Bit, errors[0]);
+  const cv::Mat right = read_grey_image(parts[1], GreyDepth::k8Bit, errors[1]);
+  const cv::Mat raw = read_grey_image(parts[2], GreyDepth::kAsStored, errors[2]);
   for (std::size_t i = 0; i < 3; ++i) {
     const cv::Mat& m = i == 0 ? left : i == 1 ? right : raw;
     if (m.empty()) {
-      std::fprintf(stderr, "stepguard eval: %s: cannot read the image\n", parts[i].c_str());
+      std::fprintf(stderr, "stepguard eval: %s: cannot read the image: %s\n", parts[i].c_str(),
+                   errors[i].c_str());
       return 1;
     }
   }

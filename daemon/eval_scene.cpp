@@ -2,10 +2,10 @@
 
 #include <filesystem>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "daemon/labelled_replay.h"
+#include "drivers/image_files.h"
 #include "drivers/recording_error.h"
 
 namespace stepguard {
@@ -17,9 +17,11 @@ namespace fs = std::filesystem;
 // Ground-truth disparity of one frame (16-bit PNG, disparity x 256, 0 = none) at the
 // working resolution: nearest-neighbour reduction, disparities scaled with the width.
 cv::Mat ground_truth_at(const fs::path& file, const cv::Size& working) {
-  const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  std::string error;
+  const cv::Mat raw = read_grey_image(file.string(), GreyDepth::kAsStored, error);
   if (raw.empty() || raw.type() != CV_16UC1) {
-    throw RecordingError(file.string() + ": not a 16-bit ground-truth disparity PNG");
+    throw RecordingError(file.string() + ": not a 16-bit ground-truth disparity PNG" +
+                         (error.empty() ? "" : " (" + error + ")"));
   }
   cv::Mat gt;
   raw.convertTo(gt, CV_32F, 1.0 / 256.0 * working.width / raw.cols);

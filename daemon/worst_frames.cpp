@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "drivers/image_files.h"
 #include "pipeline/dropoff_classifier.h"
 
 namespace stepguard {
@@ -71,9 +71,8 @@ std::vector<unsigned char> thumbnail(const LabelledFrame& f) {
   cv::putText(image, caption, {6, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, colour_of(decided), 1,
               cv::LINE_AA);
   cv::rectangle(image, {0, 0}, {image.cols - 1, image.rows - 1}, colour_of(decided), 3);
-  std::vector<unsigned char> png;
-  cv::imencode(".png", image, png);
-  return png;
+  const std::vector<std::uint8_t> png = encode_png(image);
+  return {png.begin(), png.end()};
 }
 
 }  // namespace

@@ -8,8 +8,9 @@ add_library(stepguard_drivers STATIC
   labels_csv.cpp
   euroc_index.cpp
   gpiod_motor_lines.cpp
+  image_files.cpp
   replay_source.cpp
   speech_synth.cpp
 )
 target_link_libraries(stepguard_drivers PUBLIC stepguard_alerts stepguard_pipeline yaml-cpp PkgConfig::ALSA
-                                               PkgConfig::ESPEAK_NG PkgConfig::GPIOD)
+                                               PkgConfig::ESPEAK_NG PkgConfig::GPIOD PkgConfig::LIBPNG)

@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <fstream>
 
-#include <opencv2/imgcodecs.hpp>
-
+#include "drivers/image_files.h"
 #include "drivers/recording_error.h"
 #include "pipeline/clock.h"
 
@@ -64,10 +63,11 @@ ReplaySource::ReplaySource(const std::string& recording_dir, const RecordingPara
   }
   // The first pair fixes the size every later image must have.
   const EurocImageRow& first = left_.rows[pairs_.front().left];
-  const cv::Mat header = cv::imread(first.path, cv::IMREAD_GRAYSCALE);
+  std::string error;
+  const cv::Mat header = read_grey_image(first.path, GreyDepth::k8Bit, error);
   if (header.empty()) {
     throw RecordingError(first.path + " (" + left_.csv_path + " row " + std::to_string(first.row) +
-                         ", frame 0): cannot read the image");
+                         ", frame 0): cannot read the image: " + error);
   }
   size_ = header.size();
   first_t_ns_ = first.t_ns;
@@ -110,23 +110,17 @@ bool ReplaySource::load(const EurocImageRow& row, cv::Mat& image, std::uint64_t 
     file_buffer_.resize(bytes);
     in.seekg(0);
     in.read(reinterpret_cast<char*>(file_buffer_.data()), static_cast<std::streamsize>(bytes));
-    // OpenCV 4.6's imdecode into a given Mat reports success on a file it cannot decode,
-    // so decode into a fresh image and copy it into the frame's buffer. PNG decoding
-    // allocates inside libpng in any case; a camera source fills its slots without this.
-    cv::Mat decoded;
-    try {
-      decoded = cv::imdecode(file_buffer_, cv::IMREAD_GRAYSCALE);
-    } catch (const cv::Exception&) {
-      decoded.release();
-    }
-    if (!in || end <= 0 || decoded.empty()) {
-      problem = "cannot decode the image";
-    } else if (decoded.size() != size_) {
-      problem = "image is " + std::to_string(decoded.cols) + "x" + std::to_string(decoded.rows) +
+    // Decoded into the frame's own buffer when it has the size (PNG decoding allocates
+    // inside libpng in any case; a camera source fills its slots without this).
+    std::string error;
+    if (!in || end <= 0 || !decode_grey_image(file_buffer_, GreyDepth::k8Bit, decoded_, error)) {
+      problem = "cannot decode the image" + (error.empty() ? "" : ": " + error);
+    } else if (decoded_.size() != size_) {
+      problem = "image is " + std::to_string(decoded_.cols) + "x" + std::to_string(decoded_.rows) +
                 ", the recording's first is " + std::to_string(size_.width) + "x" +
                 std::to_string(size_.height);
     } else {
-      decoded.copyTo(image);
+      decoded_.copyTo(image);
     }
   }
   if (problem.empty()) {

@@ -68,6 +68,7 @@ class ReplaySource : public FrameSource {
   std::vector<StereoPairing::Pair> pairs_;
   cv::Size size_;
   std::vector<unsigned char> file_buffer_;
+  cv::Mat decoded_;  // the last frame decoded, reused while frames keep their size
   std::size_t next_ = 0;
   std::int64_t first_t_ns_ = 0;
   std::int64_t start_mono_ns_ = 0;

@@ -27,7 +27,8 @@ add_library(stepguard_pipeline STATIC
   operating_curve.cpp
   stereo_rectifier.cpp
 )
-target_link_libraries(stepguard_pipeline PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)
+target_link_libraries(stepguard_pipeline PUBLIC opencv_core opencv_imgproc opencv_calib3d Eigen3::Eigen
+                                                Threads::Threads)
 target_include_directories(stepguard_pipeline SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} ${READERWRITERQUEUE_INCLUDE_DIR})
 
 # On 32-bit ARM the SIMD kernels are NEON, built for it and chosen at run time
