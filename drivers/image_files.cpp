@@ -118,13 +118,18 @@ bool decode_png(std::span<const std::uint8_t> bytes, GreyDepth depth, cv::Mat& o
   PngLayout layout;
   bool ok = begin_png(png, info, &in, depth == GreyDepth::kAsStored, &layout);
   if (ok) {
-    const int type = layout.bytes_per_pixel == 2 ? CV_16UC1 : CV_8UC1;
-    out.create(static_cast<int>(layout.height), static_cast<int>(layout.width), type);
-    std::vector<png_bytep> rows(layout.height);
-    for (png_uint_32 y = 0; y < layout.height; ++y) {
-      rows[y] = out.ptr<png_byte>(static_cast<int>(y));
+    try {
+      const int type = layout.bytes_per_pixel == 2 ? CV_16UC1 : CV_8UC1;
+      out.create(static_cast<int>(layout.height), static_cast<int>(layout.width), type);
+      std::vector<png_bytep> rows(layout.height);
+      for (png_uint_32 y = 0; y < layout.height; ++y) {
+        rows[y] = out.ptr<png_byte>(static_cast<int>(y));
+      }
+      ok = read_png_rows(png, info, rows.data());
+    } catch (...) {  // out of memory: libpng's structures are freed all the same
+      png_destroy_read_struct(&png, &info, nullptr);
+      throw;
     }
-    ok = read_png_rows(png, info, rows.data());
   }
   png_destroy_read_struct(&png, &info, nullptr);
   if (!ok) {
@@ -138,7 +143,8 @@ bool decode_png(std::span<const std::uint8_t> bytes, GreyDepth depth, cv::Mat& o
 // The next header field: whitespace and '#' comments skipped, then decimal digits.
 bool pnm_number(std::span<const std::uint8_t> bytes, std::size_t& at, std::uint32_t& value) {
   for (;;) {
-    while (at < bytes.size() && std::strchr(" \t\r\n\v\f", bytes[at]) != nullptr) {
+    while (at < bytes.size() && bytes[at] != 0 &&
+           std::strchr(" \t\r\n\v\f", bytes[at]) != nullptr) {
       ++at;
     }
     if (at < bytes.size() && bytes[at] == '#') {

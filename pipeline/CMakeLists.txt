@@ -4,6 +4,7 @@ add_library(stepguard_pipeline STATIC
   area_reducer.cpp
   block_matcher.cpp
   block_matcher_reference.cpp
+  block_kernels.cpp
   block_kernels_avx2.cpp
   block_kernels_portable.cpp
   block_kernels_simd.cpp

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "pipeline/block_kernels.h"
+#include "pipeline/block_kernels_builds.h"
 
 #if defined(STEPGUARD_BUILD_AVX2)
 #include <immintrin.h>
@@ -27,16 +28,17 @@ constexpr const char* kKernelsName = "AVX2";
 }  // namespace
 }  // namespace avx2_kernels
 
-const BlockKernels* avx2_block_kernels() {
-  // libgcc's check includes the OS saving the 256-bit registers (XCR0).
-  return __builtin_cpu_supports("avx2") ? &avx2_kernels::kKernels : nullptr;
+// Only the table's address: the CPU check runs in block_kernels.cpp, built for the
+// baseline.
+const BlockKernels* avx2_kernels_built() {
+  return &avx2_kernels::kKernels;
 }
 
 }  // namespace stepguard
 #else
 namespace stepguard {
 
-const BlockKernels* avx2_block_kernels() {
+const BlockKernels* avx2_kernels_built() {
   return nullptr;
 }
 

@@ -73,7 +73,7 @@ void block_match_reference(const cv::Mat& left, const cv::Mat& right, const Sear
           best_d = d;
         }
       }
-      int second = 0xFFFF;  // as the fast matcher's u16 lanes start
+      int second = 32767;  // as the fast matcher's lanes start: no cost at all
       for (int d = lo; d <= hi; ++d) {
         if (d < best_d - 1 || d > best_d + 1) {
           second = std::min(second, costs[static_cast<std::size_t>(d - first)]);
