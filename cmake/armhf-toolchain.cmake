@@ -6,6 +6,9 @@ set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR armv7l)
 set(CMAKE_C_COMPILER arm-linux-gnueabihf-gcc)
 set(CMAKE_CXX_COMPILER arm-linux-gnueabihf-g++)
+# GCC's note that passing some structs changed ABI in GCC 7.1: everything here is built by
+# one compiler, so it only buries real warnings.
+set(CMAKE_CXX_FLAGS_INIT "-Wno-psabi")
 
 set(STEPGUARD_ARMHF_SYSROOT "${CMAKE_CURRENT_LIST_DIR}/../build/armhf-sysroot"
     CACHE PATH "Debian 12 armhf tree with stepguard's -dev packages")

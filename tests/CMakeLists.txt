@@ -14,6 +14,11 @@ gtest_discover_tests(stepguard_unit_tests DISCOVERY_TIMEOUT 60)
 # A cross build (scripts/test armhf) runs the unit tests on the emulated board; the walks,
 # the CLI, the report and the VM tests run on the host's build.
 if(CMAKE_CROSSCOMPILING)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
+    add_test(NAME ArmBaselineHasNoNeon
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/armhf/baseline_has_no_neon.sh
+                     ${CMAKE_OBJDUMP} $<TARGET_FILE:stepguard_pipeline>)
+  endif()
   return()
 endif()
 
