@@ -12,8 +12,9 @@
 
 namespace stepguard {
 
-// The decisions a block matcher makes about one pixel once its SAD costs are known; the
-// vectorised matcher and the scalar reference share them, so the two agree bit for bit.
+// The decisions a block matcher makes about one pixel once its SAD costs are known. The
+// scalar reference calls decide(); the kernels' decide_row (block_kernels.h) mirrors it
+// lane by lane, and BlockMatcher.EqualsTheScalarReferenceBitForBit holds the two equal.
 struct BlockMatchRules {
   int uniqueness_ratio = 10;   // percent; 0 turns the test off
   int texture_threshold = 10;  // minimum summed |prefiltered - cap| in the window
