@@ -114,6 +114,17 @@ std::optional<CueEvent> Arbiter::frames_stopped(std::int64_t silent_ns, std::int
   if (cue_ == Cue::kFault || static_cast<double>(silent_ns) < params_.fault_after_s * 1e9) {
     return std::nullopt;
   }
+  return stall_fault(silent_ns, now_mono_ns);
+}
+
+std::optional<CueEvent> Arbiter::source_lost(std::int64_t silent_ns, std::int64_t now_mono_ns) {
+  if (cue_ == Cue::kFault) {
+    return std::nullopt;
+  }
+  return stall_fault(silent_ns, now_mono_ns);
+}
+
+CueEvent Arbiter::stall_fault(std::int64_t silent_ns, std::int64_t now_mono_ns) {
   // Nothing to see is never a safe floor. What came before the silence no longer counts:
   // recovery needs a fresh window, and nothing holds the fault once it is read.
   frames_seen_ = 0;

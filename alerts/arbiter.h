@@ -36,6 +36,11 @@ class Arbiter {
   // once the silence reaches fault_after_s.
   std::optional<CueEvent> frames_stopped(std::int64_t silent_ns, std::int64_t now_mono_ns);
 
+  // The source says its cameras are gone (a device unplugged, failing, or silent past its
+  // own timeout): the fault is raised at once, without waiting for fault_after_s, and
+  // clears as a stall fault does, once confirm_k readable frames say what lies ahead.
+  std::optional<CueEvent> source_lost(std::int64_t silent_ns, std::int64_t now_mono_ns);
+
   Cue cue() const { return cue_; }
   bool quiet() const { return quiet_; }
 
@@ -43,6 +48,7 @@ class Arbiter {
   static constexpr std::size_t kMaxWindow = 32;
 
   CueEvent change(Cue wanted, const HazardReport& report, std::int64_t now_mono_ns);
+  CueEvent stall_fault(std::int64_t silent_ns, std::int64_t now_mono_ns);
   // Follows standing still; returns the quiet change it makes, if any.
   std::optional<CueEvent> follow_stillness(const HazardReport& report, std::int64_t now_mono_ns);
 

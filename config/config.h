@@ -6,6 +6,7 @@
 #include "alerts/arbiter_params.h"
 #include "alerts/audio_params.h"
 #include "alerts/haptic_params.h"
+#include "drivers/camera_params.h"
 #include "drivers/recording_params.h"
 #include "pipeline/dropoff_params.h"
 #include "pipeline/gait_params.h"
@@ -21,14 +22,15 @@ namespace stepguard {
 // Severity of a log line; journald priorities follow syslog's.
 enum class LogLevel : std::uint8_t { kDebug, kInfo, kWarning, kError };
 
-// Where frames come from. Only recordings exist so far; live cameras are their own issue.
-enum class SourceType : std::uint8_t { kReplay };
+// Where frames come from: a recording, or live cameras through V4L2.
+enum class SourceType : std::uint8_t { kReplay, kV4l2 };
 
 // The frame source of `stepguard run`.
 struct SourceParams {
   SourceType type = SourceType::kReplay;
   std::string path;              // recording folder (EuRoC layout, holding mav0/)
   std::string calibration_file;  // stereo calibration YAML; empty = the recording's sensor.yaml
+                                 // (live cameras need one)
   bool realtime = true;          // replay paced by the recorded timestamps
   bool loop = false;             // start the recording again at its end
 };
@@ -43,6 +45,7 @@ struct LogParams {
 struct Config {
   SourceParams source;
   RecordingParams recording;
+  CameraParams camera;
   Mount mount;
   RectifierParams rectifier;
   MatcherParams matcher;

@@ -163,7 +163,9 @@ std::string block_size_rule(const ParamValue& value) {
   return "must be 0 (auto) or an odd number of at least 5, got " + std::to_string(size);
 }
 
-constexpr std::array<std::string_view, 1> kSourceTypeNames{"replay"};
+constexpr std::array<std::string_view, 2> kSourceTypeNames{"replay", "v4l2"};
+constexpr std::array<std::string_view, 2> kCameraLayoutNames{"two-devices", "side-by-side"};
+constexpr std::array<std::string_view, 3> kPixelFormatNames{"grey", "yuyv", "mjpeg"};
 constexpr std::array<std::string_view, 2> kBadFrameNames{"fail", "skip"};
 constexpr std::array<std::string_view, 3> kMatcherEngineNames{"opencv-bm", "guided-bm",
                                                               "opencv-sgbm"};
@@ -172,6 +174,9 @@ constexpr std::array<std::string_view, 4> kLogLevelNames{"debug", "info", "warni
 constexpr std::array kSections{
     SectionSpec{"source", "Where the frames of `stepguard run` come from."},
     SectionSpec{"recording", "Reading EuRoC/ASL-layout recordings."},
+    SectionSpec{"camera",
+                "Live stereo cameras through V4L2 (source.type: v4l2): devices, format, and "
+                "what counts as a lost camera."},
     SectionSpec{"mount",
                 "Where the stereo rig sits: height above the floor, downward tilt and roll (the "
                 "ground tracker's initial guess and fallback)."},
@@ -198,11 +203,12 @@ constexpr std::array kSections{
 
 constexpr std::array kParameters{
     enumeration<&Config::source, &SourceParams::type, kSourceTypeNames>(
-        "source.type", "Kind of frame source (live cameras are not supported yet)"),
+        "source.type", "Kind of frame source: a recording (replay) or live V4L2 cameras"),
     path<&Config::source, &SourceParams::path>("source.path",
                                                "Recording folder in EuRoC layout, holding mav0/"),
     path<&Config::source, &SourceParams::calibration_file>(
-        "source.calibration_file", "Stereo calibration YAML; empty = the recording's sensor.yaml"),
+        "source.calibration_file",
+        "Stereo calibration YAML; empty = the recording's sensor.yaml (v4l2 needs one)"),
     boolean<&Config::source, &SourceParams::realtime>("source.realtime",
                                                       "Pace the replay by the recorded timestamps"),
     boolean<&Config::source, &SourceParams::loop>("source.loop",
@@ -213,6 +219,33 @@ constexpr std::array kParameters{
         "Left and right frames further apart than this are unpaired"),
     enumeration<&Config::recording, &RecordingParams::on_bad_frame, kBadFrameNames>(
         "recording.on_bad_frame", "What to do with an unusable frame: stop, or skip and count it"),
+
+    path<&Config::camera, &CameraParams::left_device>(
+        "camera.left_device", "V4L2 node of the left camera, or of the side-by-side camera"),
+    path<&Config::camera, &CameraParams::right_device>(
+        "camera.right_device", "V4L2 node of the right camera (two-devices layout)"),
+    enumeration<&Config::camera, &CameraParams::layout, kCameraLayoutNames>(
+        "camera.layout", "One device per camera, or one device with both views side by side"),
+    enumeration<&Config::camera, &CameraParams::pixel_format, kPixelFormatNames>(
+        "camera.pixel_format", "Pixel format asked of the driver; every one becomes 8-bit grey"),
+    integer<&Config::camera, &CameraParams::width_px>("camera.width_px", "px", 16, 4096,
+                                                      "Width of one view as captured"),
+    integer<&Config::camera, &CameraParams::height_px>("camera.height_px", "px", 16, 4096,
+                                                       "Height of one view as captured"),
+    real<&Config::camera, &CameraParams::fps>("camera.fps", "Hz", 1.0, 120.0,
+                                              "Frame rate asked of the driver"),
+    integer<&Config::camera, &CameraParams::buffers>("camera.buffers", "frames", 2, 32,
+                                                     "mmap buffers per device"),
+    real<&Config::camera, &CameraParams::pair_tolerance_ms>(
+        "camera.pair_tolerance_ms", "ms", 0.0, 100.0,
+        "Left and right frames further apart are not a pair (free-running cameras: half a "
+        "frame period)"),
+    real<&Config::camera, &CameraParams::frame_timeout_s>(
+        "camera.frame_timeout_s", "s", 0.05, 5.0,
+        "No frame from a camera for this long: it is lost, a fault"),
+    real<&Config::camera, &CameraParams::reopen_max_s>(
+        "camera.reopen_max_s", "s", 0.1, 60.0,
+        "Longest wait between attempts to reopen a lost camera (the wait doubles from 0.1 s)"),
 
     real<&Config::mount, &Mount::camera_height_m>(
         "mount.camera_height_m", "m", 0.2, 2.5,

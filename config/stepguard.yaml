@@ -7,11 +7,11 @@
 
 # Where the frames of `stepguard run` come from.
 source:
-  # Kind of frame source (live cameras are not supported yet) [one of: replay]
+  # Kind of frame source: a recording (replay) or live V4L2 cameras [one of: replay, v4l2]
   type: replay
   # Recording folder in EuRoC layout, holding mav0/ [path]
   path: ""
-  # Stereo calibration YAML; empty = the recording's sensor.yaml [path]
+  # Stereo calibration YAML; empty = the recording's sensor.yaml (v4l2 needs one) [path]
   calibration_file: ""
   # Pace the replay by the recorded timestamps [true or false]
   realtime: true
@@ -24,6 +24,31 @@ recording:
   pair_tolerance_ms: 2.0
   # What to do with an unusable frame: stop, or skip and count it [one of: fail, skip]
   on_bad_frame: fail
+
+# Live stereo cameras through V4L2 (source.type: v4l2): devices, format, and what counts as a lost camera.
+camera:
+  # V4L2 node of the left camera, or of the side-by-side camera [path]
+  left_device: "/dev/video0"
+  # V4L2 node of the right camera (two-devices layout) [path]
+  right_device: "/dev/video1"
+  # One device per camera, or one device with both views side by side [one of: two-devices, side-by-side]
+  layout: two-devices
+  # Pixel format asked of the driver; every one becomes 8-bit grey [one of: grey, yuyv, mjpeg]
+  pixel_format: yuyv
+  # Width of one view as captured [px, 16 .. 4096]
+  width_px: 640
+  # Height of one view as captured [px, 16 .. 4096]
+  height_px: 480
+  # Frame rate asked of the driver [Hz, 1 .. 120]
+  fps: 30.0
+  # mmap buffers per device [frames, 2 .. 32]
+  buffers: 4
+  # Left and right frames further apart are not a pair (free-running cameras: half a frame period) [ms, 0 .. 100]
+  pair_tolerance_ms: 5.0
+  # No frame from a camera for this long: it is lost, a fault [s, 0.05 .. 5]
+  frame_timeout_s: 0.5
+  # Longest wait between attempts to reopen a lost camera (the wait doubles from 0.1 s) [s, 0.1 .. 60]
+  reopen_max_s: 2.0
 
 # Where the stereo rig sits: height above the floor, downward tilt and roll (the ground tracker's initial guess and fallback).
 mount:

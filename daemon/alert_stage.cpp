@@ -35,7 +35,10 @@ AlertStage::AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* c
       last_report_mono_ns_(monotonic_ns()) {}
 
 void AlertStage::on_idle(std::int64_t now_mono_ns) {
-  if (const auto event = arbiter_.frames_stopped(now_mono_ns - last_report_mono_ns_, now_mono_ns)) {
+  const std::int64_t silent_ns = now_mono_ns - last_report_mono_ns_;
+  const auto event = source_lost_.load() ? arbiter_.source_lost(silent_ns, now_mono_ns)
+                                         : arbiter_.frames_stopped(silent_ns, now_mono_ns);
+  if (event) {
     announce(*event, now_mono_ns);
   }
 }

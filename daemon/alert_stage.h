@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdio>
 
 #include <vector>
@@ -27,6 +28,10 @@ class AlertStage : public ReportSink {
   void on_report(const HazardReport& report) override;
   void on_idle(std::int64_t now_mono_ns) override;
 
+  // The source's cameras are gone (true) or back (false). Called from the capture thread;
+  // the alert thread raises the fault at its next wake-up, within 100 ms.
+  void set_source_lost(bool lost) { source_lost_.store(lost); }
+
   const Arbiter& arbiter() const { return arbiter_; }
   std::uint64_t cue_changes() const { return cue_changes_; }
   // Time the ground was lost, as of the last report.
@@ -44,6 +49,7 @@ class AlertStage : public ReportSink {
   std::int64_t first_t_ns_ = -1;
   std::int64_t last_report_mono_ns_;  // when the last report (or the stage) came
   std::uint64_t cue_changes_ = 0;
+  std::atomic<bool> source_lost_{false};
   bool ground_lost_ = false;
   bool ground_seen_ = false;  // a first report has told the ground's state
   double ground_lost_s_ = 0.0;

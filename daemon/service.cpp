@@ -13,6 +13,7 @@
 #include "drivers/gpiod_motor_lines.h"
 #include "drivers/replay_source.h"
 #include "drivers/speech_synth.h"
+#include "drivers/v4l2_stereo_source.h"
 
 namespace stepguard {
 
@@ -44,7 +45,10 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   params.gait = config.gait;
   params.runtime = config.runtime;
   // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts.
-  params.drop_policy = config.source.realtime ? DropPolicy::kNewestWins : DropPolicy::kLossless;
+  // Live cameras are always paced by the world.
+  params.drop_policy = config.source.realtime || config.source.type == SourceType::kV4l2
+                           ? DropPolicy::kNewestWins
+                           : DropPolicy::kLossless;
   return params;
 }
 
@@ -113,18 +117,75 @@ void apply_process_settings(const Config& config) {
   cv::setNumThreads(config.runtime.opencv_threads);
 }
 
-PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger) {
-  apply_process_settings(config);
+namespace {
+
+// The frame source `stepguard run` reads, as the config names it: a recording, or live
+// cameras whose losses reach the alert stage as a fault at once.
+struct SourcePath {
+  std::unique_ptr<ReplaySource> replay;
+  std::unique_ptr<V4l2StereoSource> cameras;
+  FrameSource* source = nullptr;
+  std::string name;  // for the log
+};
+
+StereoCalibration live_calibration(const Config& config) {
+  if (config.source.calibration_file.empty()) {
+    throw std::invalid_argument(
+        "source.calibration_file: live cameras need a stereo calibration (stepguard "
+        "calibrate writes one)");
+  }
+  return read_calibration_file(config.source.calibration_file);
+}
+
+SourcePath make_source(const Config& config, Logger& logger, AlertStage*& alerts) {
+  SourcePath path;
+  if (config.source.type == SourceType::kV4l2) {
+    const CameraParams& camera = config.camera;
+    path.name = camera.layout == CameraLayout::kSideBySide
+                    ? camera.left_device
+                    : camera.left_device + "," + camera.right_device;
+    path.cameras =
+        std::make_unique<V4l2StereoSource>(camera, [&logger, &alerts](const CameraEvent& event) {
+          // The alert stage exists before the first frame is read; a loss at startup
+          // reaches it through the flag set once it does.
+          if (event.lost) {
+            logger.error("camera lost: " + event.reason,
+                         {{"FAULT", "camera"}, {"DEVICE", event.device}});
+          } else {
+            logger.info("camera back", {{"DEVICE", event.device}});
+          }
+          if (alerts != nullptr) {
+            alerts->set_source_lost(event.lost);
+          }
+        });
+    path.source = path.cameras.get();
+    return path;
+  }
   if (config.source.path.empty()) {
     throw std::invalid_argument("source.path: no recording to replay (set it in the config)");
   }
-  const StereoCalibration calibration = calibration_for(config.source);
-  ReplaySource source(config.source.path, config.recording,
-                      ReplayOptions{config.source.realtime, config.source.loop},
-                      [&logger](std::string_view message) { logger.warning(message); });
+  path.name = config.source.path;
+  path.replay = std::make_unique<ReplaySource>(
+      config.source.path, config.recording,
+      ReplayOptions{config.source.realtime, config.source.loop},
+      [&logger](std::string_view message) { logger.warning(message); });
+  path.source = path.replay.get();
+  return path;
+}
+
+}  // namespace
+
+PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger) {
+  apply_process_settings(config);
+  const StereoCalibration calibration = config.source.type == SourceType::kV4l2
+                                            ? live_calibration(config)
+                                            : calibration_for(config.source);
+  AlertStage* alerts_ready = nullptr;  // set once the alert stage exists
+  SourcePath frames = make_source(config, logger, alerts_ready);
+  FrameSource& source = *frames.source;
   if (source.frame_size() != calibration.image_size) {
     throw std::invalid_argument(
-        config.source.path + ": images are " + std::to_string(source.frame_size().width) + "x" +
+        frames.name + ": images are " + std::to_string(source.frame_size().width) + "x" +
         std::to_string(source.frame_size().height) + " but the calibration is for " +
         std::to_string(calibration.image_size.width) + "x" +
         std::to_string(calibration.image_size.height));
@@ -152,13 +213,17 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
     }
   }
   AlertStage alerts(config.arbiter, logger, outputs.console, outputs.json, cue_outputs);
+  alerts_ready = &alerts;
+  if (frames.cameras && !frames.cameras->streaming()) {
+    alerts.set_source_lost(true);  // missing at startup: the user is told until they come
+  }
   StereoPipeline pipeline(source, alerts, pipeline_params(config, calibration));
   const DisparityRange& range = pipeline.matcher().range();
   const RectifiedGeometry& g = pipeline.geometry();
   logger.info(
       "pipeline ready",
-      {{"RECORDING", config.source.path},
-       {"PAIRS", std::to_string(source.stats().pairs)},
+      {{"SOURCE", frames.name},
+       {"PAIRS", frames.replay ? std::to_string(frames.replay->stats().pairs) : "live"},
        {"WIDTH", std::to_string(g.size.width)},
        {"HEIGHT", std::to_string(g.size.height)},
        {"FOCAL_PX", std::to_string(g.fx_px)},
@@ -205,14 +270,30 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
                                     {"CUE_TO_EDGE_P99_MS", std::to_string(latency.p99_ms)}});
   }
   const PipelineStats stats = pipeline.stats();
-  const ReplayStats& replay = source.stats();
+  std::uint64_t unpaired = 0;
+  std::uint64_t skipped = 0;
+  if (frames.replay) {
+    const ReplayStats& replay = frames.replay->stats();
+    unpaired = replay.unpaired_left + replay.unpaired_right;
+    skipped = replay.skipped_frames + replay.rejected_rows;
+  } else {
+    const CaptureStats& capture = frames.cameras->stats();
+    unpaired = capture.unpaired.load();
+    skipped = capture.corrupt.load();
+    logger.info("cameras stopped",
+                {{"PAIRS", std::to_string(capture.delivered.load())},
+                 {"SUPERSEDED", std::to_string(capture.superseded.load())},
+                 {"DRIVER_DROPPED", std::to_string(capture.driver_dropped.load())},
+                 {"LOSSES", std::to_string(capture.losses.load())},
+                 {"REOPENS", std::to_string(capture.reopens.load())}});
+  }
   logger.info(
       "pipeline stopped",
       {{"FRAMES", std::to_string(stats.frames_reported)},
        {"DROPPED", std::to_string(stats.dropped_before_match + stats.dropped_before_perceive +
                                   stats.dropped_before_alert)},
-       {"UNPAIRED", std::to_string(replay.unpaired_left + replay.unpaired_right)},
-       {"SKIPPED", std::to_string(replay.skipped_frames + replay.rejected_rows)},
+       {"UNPAIRED", std::to_string(unpaired)},
+       {"SKIPPED", std::to_string(skipped)},
        {"CUE_CHANGES", std::to_string(alerts.cue_changes())},
        {"GROUND_LOST_S", std::to_string(alerts.ground_lost_s())}});
   return stats;

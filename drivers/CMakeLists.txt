@@ -1,4 +1,4 @@
-# drivers/: devices: frame sources (recorded sequences now; cameras later), ALSA playback,
+# drivers/: devices: frame sources (recorded sequences, V4L2 cameras), ALSA playback,
 # espeak-ng phrases, GPIO motor lines. Knows no hazard logic.
 add_library(stepguard_drivers STATIC
   alsa_playback.cpp
@@ -8,9 +8,13 @@ add_library(stepguard_drivers STATIC
   labels_csv.cpp
   euroc_index.cpp
   gpiod_motor_lines.cpp
+  grey_converter.cpp
   image_files.cpp
   replay_source.cpp
   speech_synth.cpp
+  v4l2_camera.cpp
+  v4l2_stereo_source.cpp
 )
 target_link_libraries(stepguard_drivers PUBLIC stepguard_alerts stepguard_pipeline yaml-cpp PkgConfig::ALSA
-                                               PkgConfig::ESPEAK_NG PkgConfig::GPIOD PkgConfig::LIBPNG)
+                                               PkgConfig::ESPEAK_NG PkgConfig::GPIOD PkgConfig::LIBPNG
+                                               PkgConfig::LIBJPEG)

@@ -68,14 +68,15 @@ add_test(NAME report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test
                              ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report)
 set_tests_properties(report PROPERTIES TIMEOUT 600 LABELS integration)
 
-# The motors on a real GPIO chip in a qemu VM (tests/vm/run_gpio_vm.sh): the release build's
-# unit-test binary, run in the guest on the host's tree.
+# The motors on a real GPIO chip, the sounds on a loopback card and two vivid cameras in a
+# qemu VM (tests/vm/run_device_vm.sh): the release build's binaries, run in the guest on
+# the host's tree.
 if(NOT STEPGUARD_SANITIZE)
-  add_test(NAME gpio_vm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vm/run_gpio_vm.sh
-                                ${PROJECT_SOURCE_DIR} $<TARGET_FILE:stepguard_unit_tests>
-                                $<TARGET_FILE:stepguard_integration_tests>
-                                ${CMAKE_CURRENT_BINARY_DIR}/vm)
+  add_test(NAME device_vm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vm/run_device_vm.sh
+                                  ${PROJECT_SOURCE_DIR} $<TARGET_FILE:stepguard_unit_tests>
+                                  $<TARGET_FILE:stepguard_integration_tests>
+                                  $<TARGET_FILE:stepguard> ${CMAKE_CURRENT_BINARY_DIR}/vm)
   # The guest sees the host's tree read-only: the walk it replays must be rendered first.
-  set_tests_properties(gpio_vm PROPERTIES TIMEOUT 1200 LABELS "integration;vm"
+  set_tests_properties(device_vm PROPERTIES TIMEOUT 1200 LABELS "integration;vm"
                                           DEPENDS AudioWalk.SoundsFollowTheLabelsOfACurbWalk)
 endif()

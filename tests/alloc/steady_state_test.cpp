@@ -18,6 +18,7 @@
 #include "allocation_counter.h"
 #include "daemon/alert_stage.h"
 #include "daemon/service.h"
+#include "drivers/grey_converter.h"
 #include "drivers/replay_source.h"
 #include "pipeline/clock.h"
 #include "pipeline/ground_geometry.h"
@@ -211,6 +212,38 @@ TEST(SteadyState, ThreadedRuntimeAllocatesNothingPerFrame) {
       static_cast<unsigned long long>(per_call));
   EXPECT_GT(per_call, 0U);
   EXPECT_LE(bm, per_call * 3 * kFrames);
+}
+
+}  // namespace
+}  // namespace stepguard::testing
+
+namespace stepguard::testing {
+namespace {
+
+// A camera's frame turned to grey views, as V4l2StereoSource does for every pair: GREY and
+// YUYV, one device or side by side, allocate nothing once the views exist. (MJPEG is
+// libjpeg's: it allocates its per-image work memory on every frame, so it is not here.)
+TEST(SteadyState, GreyConversionOfCameraFramesAllocatesNothing) {
+  for (const CameraPixelFormat format : {CameraPixelFormat::kGrey, CameraPixelFormat::kYuyv}) {
+    const std::size_t bytes_per_pixel = format == CameraPixelFormat::kYuyv ? 2 : 1;
+    const std::size_t stride = 640 * bytes_per_pixel + 64;
+    std::vector<std::uint8_t> buffer(stride * 240, 77);
+    GreyConverter one(format, {640, 240});
+    GreyConverter split(format, {640, 240});
+    cv::Mat whole(240, 640, CV_8UC1);
+    cv::Mat left(240, 320, CV_8UC1);
+    cv::Mat right(240, 320, CV_8UC1);
+    one.convert(buffer, stride, whole);
+    split.convert(buffer, stride, left, &right);
+    start_counting_allocations();
+    for (int i = 0; i < 100; ++i) {
+      one.convert(buffer, stride, whole);
+      split.convert(buffer, stride, left, &right);
+    }
+    EXPECT_EQ(stop_counting_allocations(), 0U)
+        << (format == CameraPixelFormat::kYuyv ? "YUYV" : "GREY");
+    EXPECT_EQ(whole.at<std::uint8_t>(100, 100), 77);
+  }
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 TEST(HapticWalk, MotorsFollowTheLabelsOfACurbWalk) {
   const char* chip = std::getenv("STEPGUARD_GPIO_CHIP");
   if (chip == nullptr) {
-    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_device_vm.sh)";
   }
   const fs::path walk = generated_walk("curb-12cm", 640, 480);
   const int kmsg = open("/dev/kmsg", O_RDONLY | O_NONBLOCK);

@@ -1,5 +1,5 @@
 // Cue sounds through a real sound card: the kernel's snd-aloop, in the system-test VM
-// (tests/vm/run_gpio_vm.sh loads it). What the player writes to the loopback's playback
+// (tests/vm/run_device_vm.sh loads it). What the player writes to the loopback's playback
 // side is captured from its other side, so the delay from a cue change to its first sound
 // is measured on the card's own clock, buffer included. Skipped where there is no loopback
 // card (STEPGUARD_ALSA_LOOPBACK unset).
@@ -27,7 +27,7 @@ constexpr int kRate = 22050;
 TEST(AlsaLoopback, CueToFirstSoundOnARealCard) {
   const char* card = std::getenv("STEPGUARD_ALSA_LOOPBACK");
   if (card == nullptr) {
-    GTEST_SKIP() << "no loopback card here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+    GTEST_SKIP() << "no loopback card here: run in the system-test VM (tests/vm/run_device_vm.sh)";
   }
   const std::string playback_device = std::string("hw:") + card + ",0,0";
   const std::string capture_device = std::string("hw:") + card + ",1,0";

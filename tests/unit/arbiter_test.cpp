@@ -151,6 +151,22 @@ TEST(Arbiter, FramesThatStopComingRaiseAFaultAndRecoveryNeedsAFreshWindow) {
   EXPECT_EQ(cues[2], Cue::kNone);
 }
 
+TEST(Arbiter, ALostCameraIsAFaultAtOnceAndClearsOnFreshFrames) {
+  Arbiter arbiter(ArbiterParams{});  // fault_after_s 1.0: a silence alone would wait
+  std::int64_t t = 0;
+  drive(arbiter, {S, S, S, S}, &t);
+  ASSERT_EQ(arbiter.cue(), Cue::kNone);
+  EXPECT_FALSE(arbiter.frames_stopped(100'000'000, 0).has_value());
+  const auto fault = arbiter.source_lost(100'000'000, 0);
+  ASSERT_TRUE(fault.has_value());
+  EXPECT_EQ(fault->cue, Cue::kFault);
+  EXPECT_EQ(fault->previous, Cue::kNone);
+  EXPECT_FALSE(arbiter.source_lost(200'000'000, 0).has_value());  // told once
+  const auto cues = drive(arbiter, {S, S, S}, &t);
+  EXPECT_EQ(cues[1], Cue::kFault);
+  EXPECT_EQ(cues[2], Cue::kNone);
+}
+
 // Table-driven: a state sequence and the cue after each frame (N none, W warning,
 // D danger, F fault), at 20 Hz with the default window (3 of 5).
 struct ArbiterCase {

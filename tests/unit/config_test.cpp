@@ -34,6 +34,12 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(source, calibration_file), STEPGUARD_FIELD(source, realtime),
       STEPGUARD_FIELD(source, loop),
       STEPGUARD_FIELD(recording, pair_tolerance_ms), STEPGUARD_FIELD(recording, on_bad_frame),
+      STEPGUARD_FIELD(camera, left_device), STEPGUARD_FIELD(camera, right_device),
+      STEPGUARD_FIELD(camera, layout), STEPGUARD_FIELD(camera, pixel_format),
+      STEPGUARD_FIELD(camera, width_px), STEPGUARD_FIELD(camera, height_px),
+      STEPGUARD_FIELD(camera, fps), STEPGUARD_FIELD(camera, buffers),
+      STEPGUARD_FIELD(camera, pair_tolerance_ms), STEPGUARD_FIELD(camera, frame_timeout_s),
+      STEPGUARD_FIELD(camera, reopen_max_s),
       STEPGUARD_FIELD(mount, camera_height_m), STEPGUARD_FIELD(mount, tilt_deg),
       STEPGUARD_FIELD(mount, roll_deg),
       STEPGUARD_FIELD(rectifier, width_px), STEPGUARD_FIELD(rectifier, height_px),
@@ -203,6 +209,7 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
   const std::vector<std::pair<std::string_view, std::size_t>> counts = {
       {"source", field_count<SourceParams>()},
       {"recording", field_count<RecordingParams>()},
+      {"camera", field_count<CameraParams>()},
       {"mount", field_count<Mount>()},
       {"rectifier", field_count<RectifierParams>()},
       {"matcher", field_count<MatcherParams>()},
@@ -290,12 +297,24 @@ TEST(ConfigDefaults, YamlCommentsEachKeyAndRoundTripsReals) {
 
 TEST(ConfigLoad, NonDefaultFileLoadsEveryValue) {
   const Config config = parse_config(R"(source:
-  type: replay
+  type: v4l2
   path: /data/MH_01_easy
   calibration_file: "cal/stereo rig.yaml"
   realtime: false
   loop: true
 recording: {pair_tolerance_ms: 5.5, on_bad_frame: skip}
+camera:
+  left_device: /dev/v4l/by-path/left
+  right_device: /dev/v4l/by-path/right
+  layout: side-by-side
+  pixel_format: mjpeg
+  width_px: 752
+  height_px: 360
+  fps: 20
+  buffers: 6
+  pair_tolerance_ms: 16.5
+  frame_timeout_s: 0.8
+  reopen_max_s: 5
 mount:
   camera_height_m: 1.1
   tilt_deg: 45
@@ -385,9 +404,14 @@ log: {level: debug}
                                      "site.yaml");
   // clang-format off
   Config expected;
-  expected.source = {.type = SourceType::kReplay, .path = "/data/MH_01_easy",
+  expected.source = {.type = SourceType::kV4l2, .path = "/data/MH_01_easy",
                      .calibration_file = "cal/stereo rig.yaml", .realtime = false, .loop = true};
   expected.recording = {.pair_tolerance_ms = 5.5, .on_bad_frame = BadFramePolicy::kSkip};
+  expected.camera = {.left_device = "/dev/v4l/by-path/left",
+                     .right_device = "/dev/v4l/by-path/right", .layout = CameraLayout::kSideBySide,
+                     .pixel_format = CameraPixelFormat::kMjpeg, .width_px = 752, .height_px = 360,
+                     .fps = 20.0, .buffers = 6, .pair_tolerance_ms = 16.5, .frame_timeout_s = 0.8,
+                     .reopen_max_s = 5.0};
   expected.mount = {.camera_height_m = 1.1, .tilt_deg = 45.0, .roll_deg = -2.5};
   expected.rectifier = {.width_px = 640, .height_px = 480};
   expected.matcher = {.block_size_px = 9, .min_depth_m = 0.4, .max_depth_m = 8.5,
@@ -425,8 +449,9 @@ log: {level: debug}
   expected.log = {.level = LogLevel::kDebug};
   // clang-format on
   expect_config_eq(config, expected);
-  // Every field but the single-choice source.type moved off its default.
-  EXPECT_EQ(differing_fields(config, Config{}).size(), field_probes().size() - 1);
+  // Every field moved off its default.
+  EXPECT_EQ(differing_fields(config, Config{}).size(), field_probes().size())
+      << testing::PrintToString(differing_fields(config, Config{}));
 }
 
 TEST(ConfigLoad, AbsentKeysKeepDefaults) {
@@ -463,8 +488,8 @@ TEST(ConfigErrors, TopLevelMustBeAMap) {
 }
 
 TEST(ConfigErrors, UnknownSection) {
-  EXPECT_EQ(only_issue("mount:\n  tilt_deg: 30\ncamera:\n  x: 1\n"),
-            "site.yaml:3:1: camera: unknown section");
+  EXPECT_EQ(only_issue("mount:\n  tilt_deg: 30\nlidar:\n  x: 1\n"),
+            "site.yaml:3:1: lidar: unknown section");
   EXPECT_EQ(only_issue("mout:\n  tilt_deg: 30\n"),
             "site.yaml:1:1: mout: unknown section; did you mean 'mount'?");
   EXPECT_EQ(only_issue("tilt_deg: 30\n"),

@@ -1,5 +1,5 @@
 // The motors on a real GPIO chip, through the kernel's character device and libgpiod: run
-// in the system-test VM (tests/vm/run_gpio_vm.sh), where the gpio_recorder module logs
+// in the system-test VM (tests/vm/run_device_vm.sh), where the gpio_recorder module logs
 // every line change with its CLOCK_MONOTONIC time to the kernel log. Elsewhere there is no
 // chip and the tests are skipped (STEPGUARD_GPIO_CHIP unset).
 #include <fcntl.h>
@@ -86,7 +86,7 @@ HapticParams recorder_params() {
 
 TEST(GpioChip, MotorPatternsReachTheLinesOnTime) {
   if (chip_name() == nullptr) {
-    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_device_vm.sh)";
   }
   KernelLog log;
   ASSERT_TRUE(log.ok());
@@ -165,7 +165,7 @@ TEST(GpioChip, MotorPatternsReachTheLinesOnTime) {
 
 TEST(GpioChip, AServiceThatCrashesLeavesNoMotorRunning) {
   if (chip_name() == nullptr) {
-    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_device_vm.sh)";
   }
   KernelLog log;
   ASSERT_TRUE(log.ok());
@@ -197,7 +197,7 @@ TEST(GpioChip, AServiceThatCrashesLeavesNoMotorRunning) {
 
 TEST(GpioChip, ALineHeldByAnotherProgramIsAClearStartupError) {
   if (chip_name() == nullptr) {
-    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_gpio_vm.sh)";
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_device_vm.sh)";
   }
   gpiod_chip* chip = gpiod_chip_open_lookup(chip_name());
   ASSERT_NE(chip, nullptr);

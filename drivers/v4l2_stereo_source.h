@@ -1,0 +1,102 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "drivers/camera_params.h"
+#include "drivers/grey_converter.h"
+#include "drivers/v4l2_camera.h"
+#include "pipeline/frame_source.h"
+
+namespace stepguard {
+
+// Counters of live capture, for the log, `stepguard bench` and the tests. Written by the
+// capture thread, read from any.
+struct CaptureStats {
+  std::atomic<std::uint64_t> delivered{0};       // pairs handed to the pipeline
+  std::atomic<std::uint64_t> unpaired{0};        // frames with no partner within tolerance
+  std::atomic<std::uint64_t> superseded{0};      // frames replaced by a newer one unread
+  std::atomic<std::uint64_t> driver_dropped{0};  // gaps in the drivers' frame sequence
+  std::atomic<std::uint64_t> corrupt{0};         // frames the drivers flagged as corrupt
+  std::atomic<std::uint64_t> losses{0};          // times the cameras were lost
+  std::atomic<std::uint64_t> reopens{0};         // times they came back
+  std::atomic<std::int64_t> last_latency_ns{0};  // driver timestamp to delivery, last pair
+  std::atomic<std::int64_t> last_hold_ns{0};  // dequeue of its older frame to delivery, last pair
+};
+
+// A change of the cameras' health, as the source sees it.
+struct CameraEvent {
+  bool lost = false;   // true: frames stopped; false: they are back
+  std::string device;  // the device that failed (or the first one, on recovery)
+  std::string reason;  // why, in words ("capture failed: No such device", "no frame for 0.5 s")
+};
+
+// Live stereo pairs from V4L2 cameras as a FrameSource: two devices paired by their
+// driver timestamps (pair_live()), or one side-by-side device split into its views.
+//
+// read() poll()s the devices and hands over the newest pair, converted to grey; older
+// frames are requeued unread, so the pipeline always gets the latest instant. A camera that
+// disappears (ENODEV, EIO) or sends nothing for frame_timeout_s is lost: both devices are
+// closed, the event callback is told at once (the service turns it into a fault cue), and
+// they are reopened with a backoff doubling from 0.1 s to reopen_max_s until they stream
+// again, when the callback hears they are back and read() resumes. A device that exists
+// but refuses the configuration at startup is a CameraError from the constructor; a device
+// missing at startup is a loss like any other (a daemon waits for its camera).
+class V4l2StereoSource : public FrameSource {
+ public:
+  using EventCallback = std::function<void(const CameraEvent& event)>;
+
+  V4l2StereoSource(const CameraParams& params, EventCallback on_event);
+  ~V4l2StereoSource() override;
+
+  bool read(StereoFrame& frame) override;
+  cv::Size frame_size() const override { return view_size_; }
+  void cancel() override;
+
+  const CaptureStats& stats() const { return stats_; }
+  bool streaming() const { return left_ != nullptr; }
+  // The frame rate the driver of the left device set (0 until it streams).
+  double fps() const { return fps_.load(); }
+
+ private:
+  struct Held {
+    V4l2Buffer buffer;
+    bool valid = false;
+    std::uint32_t next_sequence = 0;
+    bool sequence_known = false;
+    std::int64_t last_frame_mono_ns = 0;  // when the held frame was dequeued
+  };
+
+  void open_cameras();
+  // By value: the device name usually belongs to a camera this closes.
+  void lose(std::string device, const std::string& reason);
+  bool wait_for_reopen();
+  void close_cameras();
+  void take_newest(V4l2Camera& camera, Held& held);
+  void release(V4l2Camera& camera, Held& held);
+  void deliver(StereoFrame& frame);
+
+  CameraParams params_;
+  EventCallback on_event_;
+  cv::Size view_size_;
+  cv::Size device_size_;
+  GreyConverter converter_;
+  std::unique_ptr<V4l2Camera> left_;
+  std::unique_ptr<V4l2Camera> right_;  // none in the side-by-side layout
+  Held held_left_;
+  Held held_right_;
+  bool lost_ = false;  // a loss was reported and not yet its recovery
+  double backoff_s_ = 0.1;
+  std::int64_t next_attempt_mono_ns_ = 0;
+  std::uint64_t next_index_ = 0;
+  int wake_fd_ = -1;  // an eventfd cancel() writes to, so a blocked read() returns at once
+  std::atomic<bool> cancelled_{false};
+  std::atomic<double> fps_{0.0};
+  CaptureStats stats_;
+};
+
+}  // namespace stepguard

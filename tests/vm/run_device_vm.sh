@@ -1,0 +1,157 @@
+#!/usr/bin/env bash
+# The devices the container does not have, real, in a VM: the motors on a real GPIO chip,
+# the sounds on a real sound card (snd-aloop) and two real V4L2 cameras (vivid). Debian
+# 12's kernel has no gpio-sim, so this boots that kernel under qemu (TCG: no KVM needed)
+# with the host's root file system shared read-only over 9p, loads
+# tests/vm/gpio_recorder.ko (built here against the kernel's headers: a GPIO chip that logs
+# every line change with its time) and runs, in the guest:
+#   - the GpioChip tests of the unit-test binary, through the character device and libgpiod
+#     as on the board, and the AlsaLoopback test on the loopback card;
+#   - the V4l2Vivid tests on two vivid capture devices: format negotiation and refusal,
+#     driver timestamps, pairing, and both devices unbound mid-stream and bound again;
+#   - the haptic walk (integration binary) on the GPIO chip;
+#   - `stepguard run` on the vivid cameras from a config file alone, with the cameras
+#     unbound for 1.5 s mid-run: the log must show the loss (FAULT=camera), the fault cue,
+#     the return, and pairs flowing after it.
+#   run_device_vm.sh SOURCE_DIR UNIT_TEST_BINARY INTEGRATION_TEST_BINARY STEPGUARD WORK_DIR
+set -euo pipefail
+source_dir=$1 unit_tests=$(realpath "$2") integration_tests=$(realpath "$3")
+stepguard=$(realpath "$4") work=$5
+mkdir -p "$work"
+work=$(realpath "$work")
+
+headers=$(ls -d /usr/src/linux-headers-*-amd64 2>/dev/null | sort -V | tail -1)
+if [ -z "$headers" ]; then
+  echo "run_device_vm: no linux-headers-*-amd64 (scripts/deps installs linux-headers-amd64)" >&2
+  exit 1
+fi
+version=${headers#/usr/src/linux-headers-}
+
+# The kernel those headers are for, unpacked from its package (not installed).
+kernel=$work/kernel-$version
+if [ ! -f "$kernel/boot/vmlinuz-$version" ]; then
+  (cd "$work" && apt-get download "linux-image-$version" > /dev/null 2>&1)
+  rm -rf "$kernel.partial"
+  dpkg-deb -x "$work"/linux-image-"$version"_*.deb "$kernel.partial"
+  mv "$kernel.partial" "$kernel"
+fi
+
+# The recording GPIO chip, built out of tree.
+rm -rf "$work/module" && mkdir -p "$work/module"
+cp "$source_dir/tests/vm/gpio_recorder.c" "$source_dir/tests/vm/Kbuild" "$work/module/"
+make -s -C "$headers" M="$work/module" modules > "$work/module.log" 2>&1 ||
+  { cat "$work/module.log" >&2; exit 1; }
+
+# An initramfs: busybox, the virtio and 9p modules in load order, the chip, and an init
+# that mounts the host's tree, runs the tests in it and powers off.
+initramfs=$work/initramfs
+rm -rf "$initramfs" && mkdir -p "$initramfs"/{bin,dev,proc,sys,host,modules}
+cp /bin/busybox "$initramfs/bin/busybox"
+modules=(  # each after what it depends on (its modinfo "depends=")
+  drivers/virtio/virtio_ring drivers/virtio/virtio drivers/virtio/virtio_pci_legacy_dev
+  drivers/virtio/virtio_pci_modern_dev drivers/virtio/virtio_pci fs/netfs/netfs
+  fs/fscache/fscache net/9p/9pnet net/9p/9pnet_virtio fs/9p/9p
+  sound/soundcore sound/core/snd sound/core/snd-timer sound/core/snd-pcm sound/drivers/snd-aloop
+  drivers/media/mc/mc drivers/media/v4l2-core/videodev drivers/media/rc/rc-core
+  drivers/media/cec/core/cec drivers/media/v4l2-core/v4l2-dv-timings
+  drivers/media/common/v4l2-tpg/v4l2-tpg drivers/media/common/videobuf2/videobuf2-common
+  drivers/media/common/videobuf2/videobuf2-v4l2 drivers/media/common/videobuf2/videobuf2-memops
+  drivers/media/common/videobuf2/videobuf2-vmalloc
+  drivers/media/common/videobuf2/videobuf2-dma-contig
+)
+for m in "${modules[@]}"; do
+  cp "$kernel/lib/modules/$version/kernel/$m.ko" "$initramfs/modules/"
+done
+cp "$work/module/gpio_recorder.ko" "$initramfs/modules/"
+cp "$kernel/lib/modules/$version/kernel/drivers/media/test-drivers/vivid/vivid.ko" "$initramfs/modules/"
+
+# `stepguard run` on the vivid cameras, configured by files alone (the guest's scratch
+# space is /dev/shm; these go there through the initramfs).
+cat > "$initramfs/vivid.yaml" <<'YAML'
+source: {type: v4l2, calibration_file: /dev/shm/vivid-calibration.yaml}
+camera: {left_device: /dev/video0, right_device: /dev/video1, pixel_format: grey,
+         width_px: 320, height_px: 180, fps: 30, pair_tolerance_ms: 17}
+rectifier: {width_px: 320, height_px: 180}
+audio: {enabled: false}
+haptics: {enabled: false}
+YAML
+cat > "$initramfs/vivid-calibration.yaml" <<'YAML'
+%YAML:1.0
+---
+image_width: 320
+image_height: 180
+K1: !!opencv-matrix {rows: 3, cols: 3, dt: d, data: [300., 0., 160., 0., 300., 90., 0., 0., 1.]}
+D1: !!opencv-matrix {rows: 1, cols: 5, dt: d, data: [0., 0., 0., 0., 0.]}
+K2: !!opencv-matrix {rows: 3, cols: 3, dt: d, data: [300., 0., 160., 0., 300., 90., 0., 0., 1.]}
+D2: !!opencv-matrix {rows: 1, cols: 5, dt: d, data: [0., 0., 0., 0., 0.]}
+R: !!opencv-matrix {rows: 3, cols: 3, dt: d, data: [1., 0., 0., 0., 1., 0., 0., 0., 1.]}
+T: !!opencv-matrix {rows: 3, cols: 1, dt: d, data: [-0.12, 0., 0.]}
+YAML
+cat > "$initramfs/init" <<INIT
+#!/bin/busybox sh
+/bin/busybox --install -s /bin
+mount -t proc proc /proc && mount -t sysfs sys /sys && mount -t devtmpfs dev /dev
+for m in ${modules[*]##*/}; do insmod /modules/\$m.ko || echo "init: cannot load \$m"; done
+mount -t 9p -o trans=virtio,version=9p2000.L,ro host /host
+mount -t proc proc /host/proc && mount -t sysfs sys /host/sys && mount -t devtmpfs dev /host/dev
+# Scratch space in the guest: not over /tmp, where the build being tested may live.
+mkdir -p /host/dev/shm && mount -t tmpfs shm /host/dev/shm
+insmod /modules/gpio_recorder.ko
+insmod /modules/vivid.ko n_devs=2 node_types=0x1,0x1
+echo "init: GPIO chips: \$(ls /dev/gpiochip*)"
+echo "init: sound cards: \$(cat /proc/asound/cards | tr -s ' ' | head -1)"
+echo "init: cameras: \$(ls /host/dev/video*)"
+cp /vivid.yaml /vivid-calibration.yaml /host/dev/shm/
+chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ \\
+  STEPGUARD_GPIO_CHIP=gpio-recorder STEPGUARD_ALSA_LOOPBACK=Loopback \\
+  "$unit_tests" --gtest_color=no --gtest_filter='GpioChip*:AlsaLoopback*'
+echo "init: tests exited \$?"
+chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_VIVID=vivid.0 \\
+  "$unit_tests" --gtest_color=no --gtest_filter='V4l2Vivid*'
+echo "init: cameras exited \$?"
+chroot /host "$stepguard" run -c /dev/shm/vivid.yaml > /host/dev/shm/run.log 2>&1 &
+sleep 4
+echo vivid.0 > /sys/bus/platform/drivers/vivid/unbind
+sleep 1.5
+echo vivid.0 > /sys/bus/platform/drivers/vivid/bind
+sleep 5
+kill -INT \$!
+wait \$!
+echo "init: run exited \$?"
+sed 's/^/run: /' /host/dev/shm/run.log
+chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_GPIO_CHIP=gpio-recorder \\
+  "$integration_tests" --gtest_color=no --gtest_filter='HapticWalk*'
+echo "init: walk exited \$?"
+echo o > /proc/sysrq-trigger
+sleep 10
+INIT
+chmod +x "$initramfs/init"
+(cd "$initramfs" && find . | busybox cpio -o -H newc 2> /dev/null) | gzip -1 > "$work/initramfs.gz"
+
+timeout 900 qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 2 -nographic -no-reboot \
+  -kernel "$kernel/boot/vmlinuz-$version" -initrd "$work/initramfs.gz" \
+  -append "console=ttyS0 panic=-1 loglevel=4" \
+  -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on \
+  > "$work/console.log" 2>&1 || true
+tr -d '\r' < "$work/console.log" > "$work/console.txt"
+grep -E "^(\[|cue to|player|init:|centre motor|GREY|YUYV|lost|refused|run:)" "$work/console.txt" |
+  grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
+status=0
+check() {  # check DESCRIPTION PATTERN: the console must hold a line matching PATTERN
+  if ! grep -qE "$2" "$work/console.txt"; then
+    echo "run_device_vm: FAILED: $1" >&2
+    status=1
+  fi
+}
+check "GPIO and loopback tests" "^init: tests exited 0"
+check "four GPIO and loopback tests passed" "^\[  PASSED  \] 4 tests"
+check "V4L2 tests on vivid" "^init: cameras exited 0"
+check "three V4L2 tests passed" "^\[  PASSED  \] 3 tests"
+check "haptic walk" "^init: walk exited 0"
+check "stepguard run exited cleanly on SIGINT" "^init: run exited 0"
+check "stepguard run read the cameras" "^run: .*pipeline ready.*SOURCE=/dev/video0,/dev/video1"
+check "stepguard run reported the loss as a fault" "^run: .*camera lost.*FAULT=camera"
+check "stepguard run raised the fault cue" "^run: .*CUE=fault"
+check "stepguard run saw the cameras return" "^run: .*camera back"
+check "stepguard run counted one loss and one return" "^run: .*cameras stopped.*LOSSES=1 REOPENS=1"
+exit $status
