@@ -7,6 +7,7 @@
 #include "alerts/audio_params.h"
 #include "alerts/haptic_params.h"
 #include "drivers/camera_params.h"
+#include "drivers/imu_params.h"
 #include "drivers/recording_params.h"
 #include "pipeline/dropoff_params.h"
 #include "pipeline/gait_params.h"
@@ -22,8 +23,8 @@ namespace stepguard {
 // Severity of a log line; journald priorities follow syslog's.
 enum class LogLevel : std::uint8_t { kDebug, kInfo, kWarning, kError };
 
-// Where frames come from: a recording, or live cameras through V4L2.
-enum class SourceType : std::uint8_t { kReplay, kV4l2 };
+// Where frames come from: a recording, or live cameras through V4L2 or libcamera.
+enum class SourceType : std::uint8_t { kReplay, kV4l2, kLibcamera };
 
 // The frame source of `stepguard run`.
 struct SourceParams {
@@ -46,6 +47,7 @@ struct Config {
   SourceParams source;
   RecordingParams recording;
   CameraParams camera;
+  ImuParams imu;
   Mount mount;
   RectifierParams rectifier;
   MatcherParams matcher;

@@ -163,9 +163,10 @@ std::string block_size_rule(const ParamValue& value) {
   return "must be 0 (auto) or an odd number of at least 5, got " + std::to_string(size);
 }
 
-constexpr std::array<std::string_view, 2> kSourceTypeNames{"replay", "v4l2"};
+constexpr std::array<std::string_view, 3> kSourceTypeNames{"replay", "v4l2", "libcamera"};
 constexpr std::array<std::string_view, 2> kCameraLayoutNames{"two-devices", "side-by-side"};
-constexpr std::array<std::string_view, 3> kPixelFormatNames{"grey", "yuyv", "mjpeg"};
+constexpr std::array<std::string_view, 5> kPixelFormatNames{"grey", "yuyv", "mjpeg", "bgr24",
+                                                            "rgb24"};
 constexpr std::array<std::string_view, 2> kBadFrameNames{"fail", "skip"};
 constexpr std::array<std::string_view, 3> kMatcherEngineNames{"opencv-bm", "guided-bm",
                                                               "opencv-sgbm"};
@@ -175,8 +176,11 @@ constexpr std::array kSections{
     SectionSpec{"source", "Where the frames of `stepguard run` come from."},
     SectionSpec{"recording", "Reading EuRoC/ASL-layout recordings."},
     SectionSpec{"camera",
-                "Live stereo cameras through V4L2 (source.type: v4l2): devices, format, and "
+                "Live stereo cameras (source.type: v4l2 or libcamera): devices, format, and "
                 "what counts as a lost camera."},
+    SectionSpec{"imu",
+                "The rig's IMU through Linux IIO (live sources): recorded beside the cameras, "
+                "its loss logged as a fault."},
     SectionSpec{"mount",
                 "Where the stereo rig sits: height above the floor, downward tilt and roll (the "
                 "ground tracker's initial guess and fallback)."},
@@ -203,7 +207,8 @@ constexpr std::array kSections{
 
 constexpr std::array kParameters{
     enumeration<&Config::source, &SourceParams::type, kSourceTypeNames>(
-        "source.type", "Kind of frame source: a recording (replay) or live V4L2 cameras"),
+        "source.type",
+        "Kind of frame source: a recording (replay), or live cameras through V4L2 or libcamera"),
     path<&Config::source, &SourceParams::path>("source.path",
                                                "Recording folder in EuRoC layout, holding mav0/"),
     path<&Config::source, &SourceParams::calibration_file>(
@@ -221,13 +226,16 @@ constexpr std::array kParameters{
         "recording.on_bad_frame", "What to do with an unusable frame: stop, or skip and count it"),
 
     path<&Config::camera, &CameraParams::left_device>(
-        "camera.left_device", "V4L2 node of the left camera, or of the side-by-side camera"),
+        "camera.left_device",
+        "Left camera (or the side-by-side one): a V4L2 node, or a libcamera id or index"),
     path<&Config::camera, &CameraParams::right_device>(
-        "camera.right_device", "V4L2 node of the right camera (two-devices layout)"),
+        "camera.right_device",
+        "Right camera (two-devices layout): a V4L2 node, or a libcamera id or index"),
     enumeration<&Config::camera, &CameraParams::layout, kCameraLayoutNames>(
         "camera.layout", "One device per camera, or one device with both views side by side"),
     enumeration<&Config::camera, &CameraParams::pixel_format, kPixelFormatNames>(
-        "camera.pixel_format", "Pixel format asked of the driver; every one becomes 8-bit grey"),
+        "camera.pixel_format",
+        "Pixel format asked of the driver (bgr24/rgb24 by byte order); all become 8-bit grey"),
     integer<&Config::camera, &CameraParams::width_px>("camera.width_px", "px", 16, 4096,
                                                       "Width of one view as captured"),
     integer<&Config::camera, &CameraParams::height_px>("camera.height_px", "px", 16, 4096,
@@ -246,6 +254,16 @@ constexpr std::array kParameters{
     real<&Config::camera, &CameraParams::reopen_max_s>(
         "camera.reopen_max_s", "s", 0.1, 60.0,
         "Longest wait between attempts to reopen a lost camera (the wait doubles from 0.1 s)"),
+
+    boolean<&Config::imu, &ImuParams::enabled>("imu.enabled", "Read the IMU (with live cameras)"),
+    text<&Config::imu, &ImuParams::device>(
+        "imu.device", "IIO device: its name (e.g. bmi160), iio:deviceN, or its sysfs path"),
+    real<&Config::imu, &ImuParams::rate_hz>(
+        "imu.rate_hz", "Hz", 1.0, 4000.0, "Sampling rate asked of the driver (polled: read rate)"),
+    text<&Config::imu, &ImuParams::trigger>(
+        "imu.trigger", "IIO trigger for buffered capture; empty = the device's own"),
+    real<&Config::imu, &ImuParams::timeout_s>("imu.timeout_s", "s", 0.01, 10.0,
+                                              "No sample for this long: the IMU is lost"),
 
     real<&Config::mount, &Mount::camera_height_m>(
         "mount.camera_height_m", "m", 0.2, 2.5,

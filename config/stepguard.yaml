@@ -7,7 +7,7 @@
 
 # Where the frames of `stepguard run` come from.
 source:
-  # Kind of frame source: a recording (replay) or live V4L2 cameras [one of: replay, v4l2]
+  # Kind of frame source: a recording (replay), or live cameras through V4L2 or libcamera [one of: replay, v4l2, libcamera]
   type: replay
   # Recording folder in EuRoC layout, holding mav0/ [path]
   path: ""
@@ -25,15 +25,15 @@ recording:
   # What to do with an unusable frame: stop, or skip and count it [one of: fail, skip]
   on_bad_frame: fail
 
-# Live stereo cameras through V4L2 (source.type: v4l2): devices, format, and what counts as a lost camera.
+# Live stereo cameras (source.type: v4l2 or libcamera): devices, format, and what counts as a lost camera.
 camera:
-  # V4L2 node of the left camera, or of the side-by-side camera [path]
+  # Left camera (or the side-by-side one): a V4L2 node, or a libcamera id or index [path]
   left_device: "/dev/video0"
-  # V4L2 node of the right camera (two-devices layout) [path]
+  # Right camera (two-devices layout): a V4L2 node, or a libcamera id or index [path]
   right_device: "/dev/video1"
   # One device per camera, or one device with both views side by side [one of: two-devices, side-by-side]
   layout: two-devices
-  # Pixel format asked of the driver; every one becomes 8-bit grey [one of: grey, yuyv, mjpeg]
+  # Pixel format asked of the driver (bgr24/rgb24 by byte order); all become 8-bit grey [one of: grey, yuyv, mjpeg, bgr24, rgb24]
   pixel_format: yuyv
   # Width of one view as captured [px, 16 .. 4096]
   width_px: 640
@@ -49,6 +49,19 @@ camera:
   frame_timeout_s: 0.5
   # Longest wait between attempts to reopen a lost camera (the wait doubles from 0.1 s) [s, 0.1 .. 60]
   reopen_max_s: 2.0
+
+# The rig's IMU through Linux IIO (live sources): recorded beside the cameras, its loss logged as a fault.
+imu:
+  # Read the IMU (with live cameras) [true or false]
+  enabled: false
+  # IIO device: its name (e.g. bmi160), iio:deviceN, or its sysfs path [text]
+  device: ""
+  # Sampling rate asked of the driver (polled: read rate) [Hz, 1 .. 4000]
+  rate_hz: 200.0
+  # IIO trigger for buffered capture; empty = the device's own [text]
+  trigger: ""
+  # No sample for this long: the IMU is lost [s, 0.01 .. 10]
+  timeout_s: 0.5
 
 # Where the stereo rig sits: height above the floor, downward tilt and roll (the ground tracker's initial guess and fallback).
 mount:

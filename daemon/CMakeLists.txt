@@ -2,6 +2,9 @@
 add_library(stepguard_daemon STATIC
   alert_stage.cpp
   bench.cpp
+  calibrate.cpp
+  configured_source.cpp
+  record.cpp
   eval.cpp
   eval_report.cpp
   eval_scene.cpp

@@ -12,8 +12,10 @@
 #include "config/config_loader.h"
 #include "config/config_render.h"
 #include "daemon/bench.h"
+#include "daemon/calibrate.h"
 #include "daemon/eval.h"
 #include "daemon/logger.h"
+#include "daemon/record.h"
 #include "daemon/service.h"
 #include "daemon/stage_bench.h"
 #include "daemon/train.h"
@@ -69,6 +71,23 @@ int main_with_exceptions(int argc, char** argv) {
   // run
   CLI::App* run = app.add_subcommand("run", "run the service with the source its config names");
   add_common(*run, common, true);
+
+  // record
+  RecordRequest record_request;
+  CLI::App* record =
+      app.add_subcommand("record",
+                         "record the source the config names (live cameras, or a recording) in the "
+                         "EuRoC layout");
+  add_common(*record, common, false);
+  record->add_option("out", record_request.out_dir, "folder to write (created; mav0/ inside)")
+      ->required();
+  record->add_option("--frames", record_request.max_pairs, "stop after N pairs (default: none)");
+  record->add_option("--seconds", record_request.max_seconds,
+                     "stop after S seconds (default: at the source's end, or SIGINT)");
+  record
+      ->add_option("--queue", record_request.queue_frames,
+                   "pairs that may wait for the writer before new ones are dropped")
+      ->check(CLI::Range(1, 256));
 
   // replay
   std::string recording, calibration, json_path;
@@ -201,6 +220,69 @@ int main_with_exceptions(int argc, char** argv) {
   train->add_option("--write", train_request.write_path,
                     "write the trained thresholds as a config overlay to FILE");
 
+  // calibrate
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate", "calibrate the stereo rig (stereo) or its mount over the floor (mount)");
+  calibrate->require_subcommand(1);
+  StereoCalibrateRequest stereo_request;
+  std::string stereo_board = "9x6";
+  CLI::App* calibrate_stereo = calibrate->add_subcommand(
+      "stereo", "calibrate the stereo pair from chessboard views and write the calibration file");
+  add_common(*calibrate_stereo, common, false);
+  calibrate_stereo
+      ->add_option("input", stereo_request.input,
+                   "folder of leftNAME/rightNAME images (jpg, png, pgm), or an EuRoC recording "
+                   "(holds mav0/)")
+      ->check(CLI::ExistingDirectory);
+  calibrate_stereo->add_flag("--live", stereo_request.live,
+                             "take the views from the cameras of the config's camera section "
+                             "(default config " +
+                                 std::string(kDefaultConfig) + ")");
+  calibrate_stereo->add_option("--board", stereo_board,
+                               "inner corners of the chessboard, COLSxROWS (default 9x6)");
+  calibrate_stereo
+      ->add_option("--square-mm", stereo_request.square_mm,
+                   "side of one chessboard square, mm (the baseline is written in metres)")
+      ->required();
+  calibrate_stereo->add_option("--every", stereo_request.every_s,
+                               "recordings and --live: one view at most every S seconds "
+                               "(default 2)");
+  calibrate_stereo->add_option(
+      "--views", stereo_request.views,
+      "recordings and --live: stop after N views with the board in both images (default 20; "
+      "0 = a recording's end)");
+  calibrate_stereo->add_option("--reject-outliers", stereo_request.outlier_factor,
+                               "reject views whose stereo RMS exceeds F x the median (and "
+                               "0.5 px), then solve again (default 0: keep every view)");
+  calibrate_stereo->add_flag("--refine-intrinsics", stereo_request.refine_intrinsics,
+                             "refine both cameras' intrinsics with R and T in stereoCalibrate "
+                             "(default: intrinsics fixed from each camera's own calibration)");
+  calibrate_stereo->add_flag("--rational", stereo_request.rational,
+                             "rational distortion model k1..k6 (default k1, k2, p1, p2, k3)");
+  calibrate_stereo->add_option("--write", stereo_request.write_path,
+                               "write the calibration (K1, D1, K2, D2, R, T in m) to FILE");
+  MountCalibrateRequest mount_request;
+  CLI::App* calibrate_mount = calibrate->add_subcommand(
+      "mount",
+      "measure camera height, tilt and roll over the floor from a recording made "
+      "standing still, and write them as a config overlay");
+  add_common(*calibrate_mount, common, false);
+  calibrate_mount
+      ->add_option("recording", mount_request.recording,
+                   "recording folder (EuRoC layout) of open flat floor, the rig held still")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  calibrate_mount
+      ->add_option("--calibration", mount_request.calibration,
+                   "stereo calibration file (default: source.calibration_file, else the "
+                   "recording's sensor.yaml)")
+      ->check(CLI::ExistingFile);
+  calibrate_mount->add_option("--frames", mount_request.max_frames,
+                              "fit the first N frames (default 0: all)");
+  calibrate_mount->add_option("--write", mount_request.write_path,
+                              "write mount.camera_height_m, tilt_deg and roll_deg as a config "
+                              "overlay to FILE (-c site.yaml -c FILE)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -246,7 +328,32 @@ int main_with_exceptions(int argc, char** argv) {
     return run_train(load(common, false), train_request);
   }
 
+  if (calibrate_stereo->parsed()) {
+    if (stereo_request.live == !stereo_request.input.empty()) {
+      std::fprintf(stderr, "stepguard calibrate stereo: name a folder or a recording, or --live\n");
+      return 2;
+    }
+    int cols = 0, rows = 0;
+    char end = 0;
+    if (std::sscanf(stereo_board.c_str(), "%dx%d%c", &cols, &rows, &end) != 2) {
+      std::fprintf(stderr, "stepguard calibrate stereo: --board %s: expected COLSxROWS, e.g. 9x6\n",
+                   stereo_board.c_str());
+      return 2;
+    }
+    stereo_request.board = {cols, rows};
+    return run_calibrate_stereo(load(common, stereo_request.live), stereo_request);
+  }
+  if (calibrate_mount->parsed()) {
+    return run_calibrate_mount(load(common, false), mount_request);
+  }
+
   block_stop_signals();
+  if (record->parsed()) {
+    Config config = load(common, false);
+    Logger logger(config.log.level);
+    const RecordStats stats = record_session(config, record_request, logger);
+    return stats.written > 0 || stats.captured == 0 ? 0 : 1;
+  }
   if (bench->parsed()) {
     Config config = load(common, false);
     config.source.path = bench_recording;

@@ -8,12 +8,12 @@
 #include "alerts/audio_cue_player.h"
 #include "alerts/haptic_player.h"
 #include "daemon/alert_stage.h"
+#include "daemon/configured_source.h"
 #include "drivers/alsa_playback.h"
 #include "drivers/calibration_io.h"
 #include "drivers/gpiod_motor_lines.h"
 #include "drivers/replay_source.h"
 #include "drivers/speech_synth.h"
-#include "drivers/v4l2_stereo_source.h"
 
 namespace stepguard {
 
@@ -46,7 +46,7 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   params.runtime = config.runtime;
   // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts.
   // Live cameras are always paced by the world.
-  params.drop_policy = config.source.realtime || config.source.type == SourceType::kV4l2
+  params.drop_policy = config.source.realtime || config.source.type != SourceType::kReplay
                            ? DropPolicy::kNewestWins
                            : DropPolicy::kLossless;
   return params;
@@ -117,71 +117,17 @@ void apply_process_settings(const Config& config) {
   cv::setNumThreads(config.runtime.opencv_threads);
 }
 
-namespace {
-
-// The frame source `stepguard run` reads, as the config names it: a recording, or live
-// cameras whose losses reach the alert stage as a fault at once.
-struct SourcePath {
-  std::unique_ptr<ReplaySource> replay;
-  std::unique_ptr<V4l2StereoSource> cameras;
-  FrameSource* source = nullptr;
-  std::string name;  // for the log
-};
-
-StereoCalibration live_calibration(const Config& config) {
-  if (config.source.calibration_file.empty()) {
-    throw std::invalid_argument(
-        "source.calibration_file: live cameras need a stereo calibration (stepguard "
-        "calibrate writes one)");
-  }
-  return read_calibration_file(config.source.calibration_file);
-}
-
-SourcePath make_source(const Config& config, Logger& logger, AlertStage*& alerts) {
-  SourcePath path;
-  if (config.source.type == SourceType::kV4l2) {
-    const CameraParams& camera = config.camera;
-    path.name = camera.layout == CameraLayout::kSideBySide
-                    ? camera.left_device
-                    : camera.left_device + "," + camera.right_device;
-    path.cameras =
-        std::make_unique<V4l2StereoSource>(camera, [&logger, &alerts](const CameraEvent& event) {
-          // The alert stage exists before the first frame is read; a loss at startup
-          // reaches it through the flag set once it does.
-          if (event.lost) {
-            logger.error("camera lost: " + event.reason,
-                         {{"FAULT", "camera"}, {"DEVICE", event.device}});
-          } else {
-            logger.info("camera back", {{"DEVICE", event.device}});
-          }
-          if (alerts != nullptr) {
-            alerts->set_source_lost(event.lost);
-          }
-        });
-    path.source = path.cameras.get();
-    return path;
-  }
-  if (config.source.path.empty()) {
-    throw std::invalid_argument("source.path: no recording to replay (set it in the config)");
-  }
-  path.name = config.source.path;
-  path.replay = std::make_unique<ReplaySource>(
-      config.source.path, config.recording,
-      ReplayOptions{config.source.realtime, config.source.loop},
-      [&logger](std::string_view message) { logger.warning(message); });
-  path.source = path.replay.get();
-  return path;
-}
-
-}  // namespace
-
 PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger) {
   apply_process_settings(config);
-  const StereoCalibration calibration = config.source.type == SourceType::kV4l2
-                                            ? live_calibration(config)
-                                            : calibration_for(config.source);
-  AlertStage* alerts_ready = nullptr;  // set once the alert stage exists
-  SourcePath frames = make_source(config, logger, alerts_ready);
+  const StereoCalibration calibration = configured_calibration(config);
+  // The alert stage is made after the source (it needs the outputs, which start only with
+  // the pipeline); a loss at startup reaches it through streaming() below.
+  AlertStage* alerts_ready = nullptr;
+  ConfiguredSource frames = open_configured_source(config, logger, [&alerts_ready](bool lost) {
+    if (alerts_ready != nullptr) {
+      alerts_ready->set_source_lost(lost);
+    }
+  });
   FrameSource& source = *frames.source;
   if (source.frame_size() != calibration.image_size) {
     throw std::invalid_argument(
@@ -214,7 +160,7 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
   }
   AlertStage alerts(config.arbiter, logger, outputs.console, outputs.json, cue_outputs);
   alerts_ready = &alerts;
-  if (frames.cameras && !frames.cameras->streaming()) {
+  if (frames.live() && !frames.streaming()) {
     alerts.set_source_lost(true);  // missing at startup: the user is told until they come
   }
   StereoPipeline pipeline(source, alerts, pipeline_params(config, calibration));
@@ -277,7 +223,7 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
     unpaired = replay.unpaired_left + replay.unpaired_right;
     skipped = replay.skipped_frames + replay.rejected_rows;
   } else {
-    const CaptureStats& capture = frames.cameras->stats();
+    const CaptureStats& capture = *frames.capture_stats();
     unpaired = capture.unpaired.load();
     skipped = capture.corrupt.load();
     logger.info("cameras stopped",

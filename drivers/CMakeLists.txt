@@ -6,10 +6,16 @@ add_library(stepguard_drivers STATIC
   csv_rows.cpp
   euroc_imu.cpp
   labels_csv.cpp
+  libcamera_stereo_source.cpp
   euroc_index.cpp
+  euroc_writer.cpp
   gpiod_motor_lines.cpp
   grey_converter.cpp
+  iio_imu.cpp
+  iio_scan.cpp
   image_files.cpp
+  imu_stream.cpp
+  jpeg_file.cpp
   replay_source.cpp
   speech_synth.cpp
   v4l2_camera.cpp
@@ -17,4 +23,4 @@ add_library(stepguard_drivers STATIC
 )
 target_link_libraries(stepguard_drivers PUBLIC stepguard_alerts stepguard_pipeline yaml-cpp PkgConfig::ALSA
                                                PkgConfig::ESPEAK_NG PkgConfig::GPIOD PkgConfig::LIBPNG
-                                               PkgConfig::LIBJPEG)
+                                               PkgConfig::LIBJPEG PkgConfig::LIBCAMERA)

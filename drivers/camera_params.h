@@ -9,10 +9,13 @@ namespace stepguard {
 // whose every frame holds both views side by side (left view in the left half).
 enum class CameraLayout : std::uint8_t { kTwoDevices, kSideBySide };
 
-// The pixel format asked of the cameras; every one is turned into 8-bit grey.
-enum class CameraPixelFormat : std::uint8_t { kGrey, kYuyv, kMjpeg };
+// The pixel format asked of the cameras; every one is turned into 8-bit grey. The packed
+// colour formats are named by their bytes in memory, as OpenCV names them: bgr24 is
+// V4L2's BGR3 and libcamera's RGB888, rgb24 is V4L2's RGB3 and libcamera's BGR888.
+enum class CameraPixelFormat : std::uint8_t { kGrey, kYuyv, kMjpeg, kBgr24, kRgb24 };
 
-// Live stereo capture through V4L2.
+// Live stereo capture, through V4L2 or libcamera. With libcamera the devices are camera
+// ids as `cam --list` prints them, or their index in that list ("0", "1").
 struct CameraParams {
   std::string left_device = "/dev/video0";   // the left camera, or the side-by-side device
   std::string right_device = "/dev/video1";  // the right camera (two-devices layout)

@@ -8,8 +8,9 @@
 #include <jpeglib.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
-#include "drivers/camera_error.h"
+#include "drivers/device_error.h"
 
 namespace stepguard {
 
@@ -95,7 +96,7 @@ GreyConverter::~GreyConverter() = default;
 
 void GreyConverter::decode_jpeg(std::span<const std::uint8_t> data, cv::Mat& out) {
   if (!decode_grey_jpeg(jpeg_->info, jpeg_->errors, data.data(), data.size(), out)) {
-    throw CameraError(std::string("MJPEG frame cannot be decoded: ") + jpeg_->errors.message,
+    throw DeviceError(std::string("MJPEG frame cannot be decoded: ") + jpeg_->errors.message,
                       false);
   }
 }
@@ -106,7 +107,7 @@ void GreyConverter::convert(std::span<const std::uint8_t> data, std::size_t byte
   const cv::Size view(frame_size_.width / views, frame_size_.height);
   if (left.size() != view || left.type() != CV_8UC1 ||
       (right != nullptr && (right->size() != view || right->type() != CV_8UC1))) {
-    throw CameraError("grey views are not " + size_text(view) + " 8-bit", false);
+    throw DeviceError("grey views are not " + size_text(view) + " 8-bit", false);
   }
   if (format_ == CameraPixelFormat::kMjpeg) {
     if (right == nullptr && left.isContinuous()) {
@@ -120,24 +121,25 @@ void GreyConverter::convert(std::span<const std::uint8_t> data, std::size_t byte
     }
     return;
   }
-  const std::size_t bytes_per_pixel = format_ == CameraPixelFormat::kYuyv ? 2 : 1;
+  const bool colour = format_ == CameraPixelFormat::kBgr24 || format_ == CameraPixelFormat::kRgb24;
+  const std::size_t bytes_per_pixel = format_ == CameraPixelFormat::kYuyv ? 2 : colour ? 3 : 1;
   const std::size_t line_bytes = static_cast<std::size_t>(frame_size_.width) * bytes_per_pixel;
   if (bytes_per_line < line_bytes) {
-    throw CameraError("rows of " + std::to_string(bytes_per_line) + " bytes are shorter than " +
+    throw DeviceError("rows of " + std::to_string(bytes_per_line) + " bytes are shorter than " +
                           std::to_string(line_bytes),
                       false);
   }
   const std::size_t needed =
       bytes_per_line * static_cast<std::size_t>(frame_size_.height - 1) + line_bytes;
   if (data.size() < needed) {
-    throw CameraError("frame of " + std::to_string(data.size()) + " bytes is shorter than the " +
+    throw DeviceError("frame of " + std::to_string(data.size()) + " bytes is shorter than the " +
                           std::to_string(needed) + " a " + size_text(frame_size_) + " image needs",
                       false);
   }
   // The captured frame as OpenCV sees it, without a copy: rows of bytes_per_line.
   // NOLINTNEXTLINE(cppcoreguidelines-pro-type-const-cast): cv::Mat has no const view.
   auto* base = const_cast<std::uint8_t*>(data.data());
-  const int type = format_ == CameraPixelFormat::kYuyv ? CV_8UC2 : CV_8UC1;
+  const int type = format_ == CameraPixelFormat::kYuyv ? CV_8UC2 : colour ? CV_8UC3 : CV_8UC1;
   const cv::Mat frame(frame_size_, type, base, bytes_per_line);
   for (int v = 0; v < views; ++v) {
     const cv::Mat half = frame.colRange(v * view.width, (v + 1) * view.width);
@@ -147,6 +149,10 @@ void GreyConverter::convert(std::span<const std::uint8_t> data, std::size_t byte
       // OpenCV's mixChannels is vectorised and writes into the caller's image.
       const int from_to[] = {0, 0};
       cv::mixChannels(&half, 1, &out, 1, from_to, 1);
+    } else if (colour) {
+      // ITU-R BT.601 luma, as the cameras' own grey and YUYV's Y are.
+      cv::cvtColor(half, out,
+                   format_ == CameraPixelFormat::kBgr24 ? cv::COLOR_BGR2GRAY : cv::COLOR_RGB2GRAY);
     } else {
       half.copyTo(out);
     }

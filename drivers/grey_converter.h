@@ -12,12 +12,13 @@
 namespace stepguard {
 
 // Turns one captured frame into 8-bit grey views, at the frame's own size: GREY is
-// copied row by row (drivers may pad rows), YUYV keeps its luma bytes, MJPEG is decoded
-// by libjpeg-turbo straight to grey (no chroma work). With `right` given, the frame holds
+// copied row by row (drivers may pad rows), YUYV keeps its luma bytes, packed BGR/RGB
+// becomes BT.601 luma, MJPEG is decoded by libjpeg-turbo straight to grey (no chroma
+// work). With `right` given, the frame holds
 // both views side by side and each half goes to its view. The views must be allocated by
-// the caller (the queue slots' images, reused frame after frame); GREY and YUYV allocate
-// nothing, MJPEG allocates libjpeg's per-image work memory. A frame that does not fit
-// (short, undecodable, another size) throws CameraError naming what was wrong.
+// the caller (the queue slots' images, reused frame after frame); GREY, YUYV and BGR/RGB
+// allocate nothing, MJPEG allocates libjpeg's per-image work memory. A frame that does not fit
+// (short, undecodable, another size) throws DeviceError naming what was wrong.
 class GreyConverter {
  public:
   // `frame_size` is the whole captured frame (both views when side by side).

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <string>
 
-#include "drivers/camera_error.h"
+#include "drivers/device_error.h"
 
 namespace stepguard {
 
@@ -56,6 +56,10 @@ std::uint32_t v4l2_fourcc_of(CameraPixelFormat format) {
       return V4L2_PIX_FMT_YUYV;
     case CameraPixelFormat::kMjpeg:
       return V4L2_PIX_FMT_MJPEG;
+    case CameraPixelFormat::kBgr24:
+      return V4L2_PIX_FMT_BGR24;
+    case CameraPixelFormat::kRgb24:
+      return V4L2_PIX_FMT_RGB24;
   }
   return 0;
 }
@@ -106,7 +110,7 @@ V4l2Camera::~V4l2Camera() {
 }
 
 void V4l2Camera::fail(const std::string& what, int error) const {
-  throw CameraError(request_.device + ": " + what + ": " + std::strerror(error), is_loss(error));
+  throw DeviceError(request_.device + ": " + what + ": " + std::strerror(error), is_loss(error));
 }
 
 void V4l2Camera::negotiate() {
@@ -119,7 +123,7 @@ void V4l2Camera::negotiate() {
   const std::uint32_t device_caps =
       (caps.capabilities & V4L2_CAP_DEVICE_CAPS) != 0 ? caps.device_caps : caps.capabilities;
   if ((device_caps & V4L2_CAP_VIDEO_CAPTURE) == 0 || (device_caps & V4L2_CAP_STREAMING) == 0) {
-    throw CameraError(
+    throw DeviceError(
         request_.device + " (" + card_ + "): not a video capture device with streaming I/O", false);
   }
 
@@ -140,7 +144,7 @@ void V4l2Camera::negotiate() {
   // Drivers adjust rather than refuse: what came back is what the frames will be.
   if (format.fmt.pix.pixelformat != asked_fourcc || format.fmt.pix.width != asked_width ||
       format.fmt.pix.height != asked_height) {
-    throw CameraError(request_.device + " (" + card_ + "): asked for " + fourcc_text(asked_fourcc) +
+    throw DeviceError(request_.device + " (" + card_ + "): asked for " + fourcc_text(asked_fourcc) +
                           " " + size_text(asked_width, asked_height) + ", the driver gives " +
                           fourcc_text(format.fmt.pix.pixelformat) + " " +
                           size_text(format.fmt.pix.width, format.fmt.pix.height) + " (it offers " +
@@ -149,7 +153,7 @@ void V4l2Camera::negotiate() {
                       false);
   }
   if (format.fmt.pix.field != V4L2_FIELD_NONE && format.fmt.pix.field != V4L2_FIELD_ANY) {
-    throw CameraError(
+    throw DeviceError(
         request_.device + " (" + card_ + "): gives interlaced fields; stereo needs whole frames",
         false);
   }
@@ -179,7 +183,7 @@ void V4l2Camera::map_buffers() {
     fail("cannot allocate mmap buffers", errno);
   }
   if (buffers.count < 2) {
-    throw CameraError(request_.device + ": the driver gave " + std::to_string(buffers.count) +
+    throw DeviceError(request_.device + ": the driver gave " + std::to_string(buffers.count) +
                           " buffer(s); streaming needs at least 2",
                       false);
   }
@@ -199,7 +203,7 @@ void V4l2Camera::map_buffers() {
     }
     mappings_.push_back({start, buffer.length});
     if ((buffer.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) != V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC) {
-      throw CameraError(
+      throw DeviceError(
           request_.device + " (" + card_ + "): the driver's timestamps are not CLOCK_MONOTONIC",
           false);
     }

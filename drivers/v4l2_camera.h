@@ -33,9 +33,9 @@ struct V4l2Buffer {
 //
 // The constructor opens the node, negotiates the format, size and frame rate, maps the
 // buffers, queues them all and starts streaming; what the device refuses (a format it
-// does not offer, another size) is a CameraError naming the device, what was asked, what
+// does not offer, another size) is a DeviceError naming the device, what was asked, what
 // it gave and the formats it has. dequeue() never blocks: the caller poll()s fd(). A device
-// that is gone or failing (ENODEV, EIO) throws a CameraError with lost() set. Frames carry
+// that is gone or failing (ENODEV, EIO) throws a DeviceError with lost() set. Frames carry
 // the driver's CLOCK_MONOTONIC timestamps; a driver without them is refused, since pairing
 // and latency need them.
 class V4l2Camera {

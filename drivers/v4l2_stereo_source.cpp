@@ -10,7 +10,7 @@
 #include <ctime>
 #include <utility>
 
-#include "drivers/camera_error.h"
+#include "drivers/device_error.h"
 #include "pipeline/live_pairing.h"
 
 namespace stepguard {
@@ -39,11 +39,11 @@ V4l2StereoSource::V4l2StereoSource(const CameraParams& params, EventCallback on_
       converter_(params.pixel_format, device_size_) {
   wake_fd_ = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   if (wake_fd_ < 0) {
-    throw CameraError("cannot create the capture wake-up eventfd", false);
+    throw DeviceError("cannot create the capture wake-up eventfd", false);
   }
   try {
     open_cameras();
-  } catch (const CameraError& e) {
+  } catch (const DeviceError& e) {
     if (!e.lost()) {
       ::close(wake_fd_);
       throw;  // there, but refusing the configuration: reopening will not help
@@ -152,7 +152,7 @@ void V4l2StereoSource::deliver(StereoFrame& frame) {
     if (!side_by_side) {
       converter_.convert(held_right_.buffer.data, right_->bytes_per_line(), frame.right);
     }
-  } catch (const CameraError&) {
+  } catch (const DeviceError&) {
     ++stats_.corrupt;  // an undecodable frame: the next one will do
     release(*left_, held_left_);
     if (right_) {
@@ -187,7 +187,7 @@ bool V4l2StereoSource::read(StereoFrame& frame) {
       }
       try {
         open_cameras();
-      } catch (const CameraError& e) {
+      } catch (const DeviceError& e) {
         lose(params_.left_device, e.what());
       }
       continue;
@@ -220,7 +220,7 @@ bool V4l2StereoSource::read(StereoFrame& frame) {
       if (right_ && fds[2].revents != 0) {
         take_newest(*right_, held_right_);
       }
-    } catch (const CameraError& e) {
+    } catch (const DeviceError& e) {
       lose(failing->device(), e.what());
       continue;
     }
@@ -260,7 +260,7 @@ bool V4l2StereoSource::read(StereoFrame& frame) {
           ++stats_.unpaired;
           break;
       }
-    } catch (const CameraError& e) {
+    } catch (const DeviceError& e) {
       if (e.lost()) {
         lose(params_.left_device, e.what());
       }

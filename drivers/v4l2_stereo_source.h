@@ -7,33 +7,13 @@
 #include <string>
 #include <string_view>
 
+#include "drivers/camera_event.h"
 #include "drivers/camera_params.h"
 #include "drivers/grey_converter.h"
 #include "drivers/v4l2_camera.h"
 #include "pipeline/frame_source.h"
 
 namespace stepguard {
-
-// Counters of live capture, for the log, `stepguard bench` and the tests. Written by the
-// capture thread, read from any.
-struct CaptureStats {
-  std::atomic<std::uint64_t> delivered{0};       // pairs handed to the pipeline
-  std::atomic<std::uint64_t> unpaired{0};        // frames with no partner within tolerance
-  std::atomic<std::uint64_t> superseded{0};      // frames replaced by a newer one unread
-  std::atomic<std::uint64_t> driver_dropped{0};  // gaps in the drivers' frame sequence
-  std::atomic<std::uint64_t> corrupt{0};         // frames the drivers flagged as corrupt
-  std::atomic<std::uint64_t> losses{0};          // times the cameras were lost
-  std::atomic<std::uint64_t> reopens{0};         // times they came back
-  std::atomic<std::int64_t> last_latency_ns{0};  // driver timestamp to delivery, last pair
-  std::atomic<std::int64_t> last_hold_ns{0};  // dequeue of its older frame to delivery, last pair
-};
-
-// A change of the cameras' health, as the source sees it.
-struct CameraEvent {
-  bool lost = false;   // true: frames stopped; false: they are back
-  std::string device;  // the device that failed (or the first one, on recovery)
-  std::string reason;  // why, in words ("capture failed: No such device", "no frame for 0.5 s")
-};
 
 // Live stereo pairs from V4L2 cameras as a FrameSource: two devices paired by their
 // driver timestamps (pair_live()), or one side-by-side device split into its views.
@@ -44,7 +24,7 @@ struct CameraEvent {
 // closed, the event callback is told at once (the service turns it into a fault cue), and
 // they are reopened with a backoff doubling from 0.1 s to reopen_max_s until they stream
 // again, when the callback hears they are back and read() resumes. A device that exists
-// but refuses the configuration at startup is a CameraError from the constructor; a device
+// but refuses the configuration at startup is a DeviceError from the constructor; a device
 // missing at startup is a loss like any other (a daemon waits for its camera).
 class V4l2StereoSource : public FrameSource {
  public:

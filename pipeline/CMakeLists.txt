@@ -2,6 +2,7 @@
 # devices, files, YAML or systemd.
 add_library(stepguard_pipeline STATIC
   area_reducer.cpp
+  chessboard_corners.cpp
   block_matcher.cpp
   block_matcher_reference.cpp
   block_kernels.cpp
@@ -19,6 +20,7 @@ add_library(stepguard_pipeline STATIC
   gait_model.cpp
   ground_tracker.cpp
   hazard_report.cpp
+  mount_calibration.cpp
   latency_recorder.cpp
   stereo_matcher.cpp
   stereo_pairing.cpp
@@ -27,6 +29,7 @@ add_library(stepguard_pipeline STATIC
   threshold_training.cpp
   operating_curve.cpp
   stereo_rectifier.cpp
+  stereo_calibrator.cpp
 )
 target_link_libraries(stepguard_pipeline PUBLIC opencv_core opencv_imgproc opencv_calib3d Eigen3::Eigen
                                                 Threads::Threads)

@@ -12,8 +12,11 @@ namespace stepguard {
 
 // What a queue does when its consumer falls behind.
 enum class DropPolicy : std::uint8_t {
-  kNewestWins,  // realtime: the consumer takes the newest frame; older waiting ones are dropped
-  kLossless,    // offline: the producer waits for a free slot; no frame is lost
+  kNewestWins,    // realtime: the consumer takes the newest frame; older waiting ones are dropped
+  kLossless,      // offline: the producer waits for a free slot; no frame is lost
+  kDropIncoming,  // recording: every queued frame is taken in order; a producer that finds
+                  // no free slot (the writer has fallen behind) drops its frame, counted,
+                  // and capture never waits
 };
 
 // A bounded single-producer single-consumer queue of preallocated frame slots between two
@@ -46,7 +49,7 @@ class FrameQueue {
     if (cancelled_.load(std::memory_order_acquire)) {
       return nullptr;
     }
-    if (policy_ == DropPolicy::kNewestWins) {
+    if (policy_ != DropPolicy::kLossless) {
       if (!free_.try_dequeue(slot)) {
         dropped_.fetch_add(1, std::memory_order_relaxed);
         return nullptr;

@@ -17,7 +17,7 @@ if [ ! -f "$walk/labels.csv" ]; then
     rm -rf "$walk" && mv "$walk.partial" "$walk"
 fi
 
-for verb in run replay check-config bench eval train; do
+for verb in run replay record check-config bench eval train; do
   check "$verb --help" bash -c "'$stepguard' $verb --help | grep -q Usage"
 done
 
@@ -159,6 +159,50 @@ for signal in INT TERM; do
   check "SIG$signal stops promptly (${elapsed_ms} ms)" test $elapsed_ms -lt 5000
   check "SIG$signal is logged" grep -q "stopping on signal" "$work/signal.err"
 done
+
+# record: a replayed walk recorded at full speed (every pair kept), then replayed: the same
+# decisions, frame for frame, as the original gave.
+rm -rf "$work/recorded"
+"$stepguard" record "$work/recorded" --set source.path="$walk" --set source.realtime=false \
+  2> "$work/record.err"
+check "record exits 0" test $? -eq 0
+check "record writes every pair" \
+  test "$(grep -vc '^#' "$work/recorded/mav0/cam0/data.csv")" -eq "$frames"
+check "record writes a PNG per row" \
+  test "$(ls "$work/recorded/mav0/cam1/data" | wc -l)" -eq "$frames"
+check "record logs its counts" grep -q "recording closed (.*WRITTEN=$frames DROPPED=0" "$work/record.err"
+"$stepguard" replay --fast --json "$work/recorded.jsonl" -q "$work/recorded" 2> /dev/null
+decisions() { grep -o '"t_ns":[0-9]*,"frame":[0-9]*,"state":"[a-z]*"\|"cue":"[a-z]*"' "$1"; }
+check "a recording replays to the same decisions, frame for frame" \
+  diff <(decisions "$work/frames.jsonl") <(decisions "$work/recorded.jsonl")
+"$stepguard" replay --fast -q --calibration "$work/recorded/calibration.yaml" "$work/recorded" 2> /dev/null
+check "a recording's calibration.yaml is a calibration the replay reads" test $? -eq 0
+# A replayed recording's IMU rows within the recorded time are copied beside the images.
+rm -rf "$work/with-imu" "$work/recorded-imu" && cp -r "$walk" "$work/with-imu"
+mkdir -p "$work/with-imu/mav0/imu0"
+printf '#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n1600000000010000000,0.1,0.2,0.3,0.0,9.81,0.5\n1600000002000000000,0.1,0.2,0.3,0.0,9.81,0.5\n1600000090000000000,0.1,0.2,0.3,0.0,9.81,0.5\n' \
+  > "$work/with-imu/mav0/imu0/data.csv"
+"$stepguard" record "$work/recorded-imu" --set source.path="$work/with-imu" \
+  --set source.realtime=false 2> /dev/null
+check "record copies the IMU rows of the recorded time" \
+  test "$(grep -vc '^#' "$work/recorded-imu/mav0/imu0/data.csv")" -eq 2
+# Paced like a camera and cut short by SIGINT: every queued pair is written, every row has
+# its images, and the cut recording replays.
+rm -rf "$work/cut"
+"$stepguard" record "$work/cut" --set source.path="$walk" 2> "$work/cut.err" &
+pid=$!
+sleep 2
+kill -INT $pid
+wait $pid
+check "record stops cleanly on SIGINT" test $? -eq 0
+cut_rows=$(grep -vc '^#' "$work/cut/mav0/cam0/data.csv")
+check "a cut recording has pairs (${cut_rows})" test "$cut_rows" -gt 5
+check "a cut recording has an image for every row" \
+  test "$(ls "$work/cut/mav0/cam0/data" | wc -l)" -eq "$cut_rows"
+"$stepguard" replay --fast -q "$work/cut" 2> /dev/null
+check "a cut recording replays" test $? -eq 0
+"$stepguard" record "$work/nowhere-rec" --set source.path="$work/nowhere" 2> "$work/record-bad.err"
+check "record of a missing recording is an error" test $? -ne 0
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -40,6 +40,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(camera, fps), STEPGUARD_FIELD(camera, buffers),
       STEPGUARD_FIELD(camera, pair_tolerance_ms), STEPGUARD_FIELD(camera, frame_timeout_s),
       STEPGUARD_FIELD(camera, reopen_max_s),
+      STEPGUARD_FIELD(imu, enabled), STEPGUARD_FIELD(imu, device), STEPGUARD_FIELD(imu, rate_hz),
+      STEPGUARD_FIELD(imu, trigger), STEPGUARD_FIELD(imu, timeout_s),
       STEPGUARD_FIELD(mount, camera_height_m), STEPGUARD_FIELD(mount, tilt_deg),
       STEPGUARD_FIELD(mount, roll_deg),
       STEPGUARD_FIELD(rectifier, width_px), STEPGUARD_FIELD(rectifier, height_px),
@@ -210,6 +212,7 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
       {"source", field_count<SourceParams>()},
       {"recording", field_count<RecordingParams>()},
       {"camera", field_count<CameraParams>()},
+      {"imu", field_count<ImuParams>()},
       {"mount", field_count<Mount>()},
       {"rectifier", field_count<RectifierParams>()},
       {"matcher", field_count<MatcherParams>()},
@@ -315,6 +318,7 @@ camera:
   pair_tolerance_ms: 16.5
   frame_timeout_s: 0.8
   reopen_max_s: 5
+imu: {enabled: true, device: bmi160, rate_hz: 400, trigger: bmi160-dev0, timeout_s: 0.2}
 mount:
   camera_height_m: 1.1
   tilt_deg: 45
@@ -412,6 +416,8 @@ log: {level: debug}
                      .pixel_format = CameraPixelFormat::kMjpeg, .width_px = 752, .height_px = 360,
                      .fps = 20.0, .buffers = 6, .pair_tolerance_ms = 16.5, .frame_timeout_s = 0.8,
                      .reopen_max_s = 5.0};
+  expected.imu = {.enabled = true, .device = "bmi160", .rate_hz = 400.0, .trigger = "bmi160-dev0",
+                  .timeout_s = 0.2};
   expected.mount = {.camera_height_m = 1.1, .tilt_deg = 45.0, .roll_deg = -2.5};
   expected.rectifier = {.width_px = 640, .height_px = 480};
   expected.matcher = {.block_size_px = 9, .min_depth_m = 0.4, .max_depth_m = 8.5,

@@ -95,6 +95,28 @@ TEST(FrameQueue, NewestWinsUnderASlowConsumerDropsButStaysInOrder) {
   EXPECT_EQ(static_cast<std::uint64_t>(received) + q.dropped(), static_cast<std::uint64_t>(kCount));
 }
 
+TEST(FrameQueue, DropIncomingKeepsQueuedFramesInOrderAndDropsWhatFindsNoSlot) {
+  FrameQueue<Item> q(1, DropPolicy::kDropIncoming, [](Item&) {});  // 3 slots
+  int published = 0;
+  for (int i = 0; i < 5; ++i) {
+    if (Item* slot = q.acquire()) {
+      slot->value = i;
+      q.publish(slot);
+      ++published;
+    }
+  }
+  EXPECT_EQ(published, 3);  // the writer has fallen behind: frames 3 and 4 are dropped
+  EXPECT_EQ(q.dropped(), 2U);
+  q.close();
+  for (int i = 0; i < 3; ++i) {  // every queued frame, oldest first (not only the newest)
+    Item* slot = q.receive();
+    ASSERT_NE(slot, nullptr);
+    EXPECT_EQ(slot->value, i);
+    q.release(slot);
+  }
+  EXPECT_EQ(q.receive(), nullptr);
+}
+
 TEST(FrameQueue, CancelWakesAWaitingConsumerAndProducer) {
   FrameQueue<Item> q(1, DropPolicy::kLossless, [](Item&) {});
   std::thread consumer([&] { EXPECT_EQ(q.receive(), nullptr); });

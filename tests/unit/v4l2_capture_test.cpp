@@ -21,7 +21,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "drivers/camera_error.h"
+#include "drivers/device_error.h"
 #include "drivers/grey_converter.h"
 #include "drivers/v4l2_camera.h"
 #include "drivers/v4l2_stereo_source.h"
@@ -120,20 +120,20 @@ TEST(GreyConverter, FramesThatDoNotFitAreRefusedWithTheReason) {
   try {
     yuyv.convert(short_frame, 128, out);
     FAIL() << "a short frame was converted";
-  } catch (const CameraError& e) {
+  } catch (const DeviceError& e) {
     EXPECT_FALSE(e.lost());
     EXPECT_NE(std::string(e.what()).find("shorter than the 6144"), std::string::npos) << e.what();
   }
 
   GreyConverter mjpeg(CameraPixelFormat::kMjpeg, {64, 48});
   const std::vector<std::uint8_t> not_jpeg(500, 0x42);
-  EXPECT_THROW(mjpeg.convert(not_jpeg, 0, out), CameraError);
+  EXPECT_THROW(mjpeg.convert(not_jpeg, 0, out), DeviceError);
   std::vector<std::uint8_t> other_size;
   ASSERT_TRUE(cv::imencode(".jpg", test_pattern({32, 24}, 6), other_size));
   try {
     mjpeg.convert(other_size, 0, out);
     FAIL() << "a 32x24 JPEG was taken for a 64x48 one";
-  } catch (const CameraError& e) {
+  } catch (const DeviceError& e) {
     EXPECT_NE(std::string(e.what()).find("JPEG is 32x24, not 64x48"), std::string::npos)
         << e.what();
   }
@@ -157,7 +157,7 @@ TEST(V4l2Camera, AMissingNodeIsALossAndAFileThatIsNoCameraIsRefused) {
     V4l2Camera camera(
         V4l2Request{"/dev/video-stepguard-none", CameraPixelFormat::kGrey, {320, 240}, 30.0, 4});
     FAIL() << "opened a device that does not exist";
-  } catch (const CameraError& e) {
+  } catch (const DeviceError& e) {
     EXPECT_TRUE(e.lost());  // it may be plugged in later
     EXPECT_NE(std::string(e.what()).find("/dev/video-stepguard-none: cannot open"),
               std::string::npos)
@@ -166,7 +166,7 @@ TEST(V4l2Camera, AMissingNodeIsALossAndAFileThatIsNoCameraIsRefused) {
   try {
     V4l2Camera camera(V4l2Request{"/dev/null", CameraPixelFormat::kGrey, {320, 240}, 30.0, 4});
     FAIL() << "took /dev/null for a camera";
-  } catch (const CameraError& e) {
+  } catch (const DeviceError& e) {
     EXPECT_FALSE(e.lost());
     EXPECT_NE(std::string(e.what()).find("/dev/null: not a V4L2 device"), std::string::npos)
         << e.what();
@@ -249,7 +249,7 @@ TEST(V4l2Vivid, NegotiatesTheAskedFormatAndRefusesOneTheDriverLacksByName) {
   try {
     V4l2Camera camera(V4l2Request{"/dev/video0", CameraPixelFormat::kMjpeg, {320, 180}, 30.0, 4});
     FAIL() << "vivid gave MJPEG";
-  } catch (const CameraError& e) {
+  } catch (const DeviceError& e) {
     const std::string what = e.what();
     EXPECT_FALSE(e.lost());
     EXPECT_NE(what.find("asked for MJPG 320x180, the driver gives"), std::string::npos) << what;
@@ -259,7 +259,7 @@ TEST(V4l2Vivid, NegotiatesTheAskedFormatAndRefusesOneTheDriverLacksByName) {
   try {
     V4l2Camera camera(V4l2Request{"/dev/video0", CameraPixelFormat::kGrey, {333, 200}, 30.0, 4});
     FAIL() << "vivid's webcam gave 333x200";
-  } catch (const CameraError& e) {
+  } catch (const DeviceError& e) {
     EXPECT_NE(std::string(e.what()).find("asked for GREY 333x200"), std::string::npos) << e.what();
   }
 }

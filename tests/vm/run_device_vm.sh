@@ -36,6 +36,25 @@ if [ ! -f "$kernel/boot/vmlinuz-$version" ]; then
   mv "$kernel.partial" "$kernel"
 fi
 
+# vimc (the kernel's virtual media-controller camera, which libcamera's vimc pipeline
+# drives) is not in Debian's kernel build; its source is, in linux-source: built out of
+# tree against the same headers, as the GPIO chip is.
+vimc=$work/vimc
+if [ ! -f "$vimc/vimc.ko" ]; then
+  source_version=$(dpkg-query -W -f='${Version}' "linux-headers-$version")
+  rm -rf "$work/linux-source" && mkdir -p "$work/linux-source"
+  series=$(echo "$version" | cut -d. -f1,2)  # 6.1.0-58-amd64: linux-source-6.1
+  (cd "$work/linux-source" && apt-get download "linux-source-$series=$source_version" > /dev/null 2>&1)
+  dpkg-deb --fsys-tarfile "$work"/linux-source/linux-source-*.deb |
+    tar -x -C "$work/linux-source" --wildcards './usr/src/linux-source-*.tar.xz'
+  tar -xJf "$work"/linux-source/usr/src/linux-source-*.tar.xz -C "$work/linux-source" \
+    --wildcards 'linux-source-*/drivers/media/test-drivers/vimc'
+  rm -rf "$vimc" && cp -r "$work"/linux-source/linux-source-*/drivers/media/test-drivers/vimc "$vimc"
+  rm -rf "$work/linux-source"
+  sed 's/obj-$(CONFIG_VIDEO_VIMC)/obj-m/' "$vimc/Makefile" > "$vimc/Kbuild"
+  make -s -C "$headers" M="$vimc" modules > "$work/vimc.log" 2>&1 || { cat "$work/vimc.log" >&2; exit 1; }
+fi
+
 # The recording GPIO chip, built out of tree.
 rm -rf "$work/module" && mkdir -p "$work/module"
 cp "$source_dir/tests/vm/gpio_recorder.c" "$source_dir/tests/vm/Kbuild" "$work/module/"
@@ -64,6 +83,7 @@ for m in "${modules[@]}"; do
 done
 cp "$work/module/gpio_recorder.ko" "$initramfs/modules/"
 cp "$kernel/lib/modules/$version/kernel/drivers/media/test-drivers/vivid/vivid.ko" "$initramfs/modules/"
+cp "$vimc/vimc.ko" "$initramfs/modules/"
 
 # `stepguard run` on the vivid cameras, configured by files alone (the guest's scratch
 # space is /dev/shm; these go there through the initramfs).
@@ -98,9 +118,11 @@ mount -t proc proc /host/proc && mount -t sysfs sys /host/sys && mount -t devtmp
 mkdir -p /host/dev/shm && mount -t tmpfs shm /host/dev/shm
 insmod /modules/gpio_recorder.ko
 insmod /modules/vivid.ko n_devs=2 node_types=0x1,0x1
+insmod /modules/vimc.ko || echo "init: cannot load vimc"
 echo "init: GPIO chips: \$(ls /dev/gpiochip*)"
 echo "init: sound cards: \$(cat /proc/asound/cards | tr -s ' ' | head -1)"
-echo "init: cameras: \$(ls /host/dev/video*)"
+echo "init: cameras:" /host/dev/video*
+echo "init: media devices:" /host/dev/media*
 cp /vivid.yaml /vivid-calibration.yaml /host/dev/shm/
 chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ \\
   STEPGUARD_GPIO_CHIP=gpio-recorder STEPGUARD_ALSA_LOOPBACK=Loopback \\
@@ -109,6 +131,17 @@ echo "init: tests exited \$?"
 chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_VIVID=vivid.0 \\
   "$unit_tests" --gtest_color=no --gtest_filter='V4l2Vivid*'
 echo "init: cameras exited \$?"
+# libcamera lists only devices udev has initialised (udev_enumerate_add_match_is_initialized),
+# and learns of removals from udev's monitor: run udevd for it, its database on a tmpfs.
+mount -t tmpfs run /host/run
+# (systemd's tools refuse to act in a chroot unless told to ignore it.)
+chroot /host /usr/bin/env SYSTEMD_IGNORE_CHROOT=1 /lib/systemd/systemd-udevd --daemon
+chroot /host /usr/bin/env SYSTEMD_IGNORE_CHROOT=1 /bin/udevadm trigger --action=add
+chroot /host /usr/bin/env SYSTEMD_IGNORE_CHROOT=1 /bin/udevadm settle --timeout=30
+echo "init: udev initialised:" /host/run/udev/data/c* | cut -c1-200
+chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_VIMC=vimc.0 \\
+  LIBCAMERA_LOG_LEVELS=*:WARN "$unit_tests" --gtest_color=no --gtest_filter='LibcameraVimc*'
+echo "init: libcamera exited \$?"
 chroot /host "$stepguard" run -c /dev/shm/vivid.yaml > /host/dev/shm/run.log 2>&1 &
 sleep 4
 echo vivid.0 > /sys/bus/platform/drivers/vivid/unbind
@@ -134,7 +167,7 @@ timeout 900 qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 2 -nographic -no
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on \
   > "$work/console.log" 2>&1 || true
 tr -d '\r' < "$work/console.log" > "$work/console.txt"
-grep -E "^(\[|cue to|player|init:|centre motor|GREY|YUYV|lost|refused|run:)" "$work/console.txt" |
+ grep -E "^(\[|cue to|player|init:|centre motor|GREY|YUYV|lost|refused|run:|libcamera)" "$work/console.txt" |
   grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
 status=0
 check() {  # check DESCRIPTION PATTERN: the console must hold a line matching PATTERN
@@ -147,6 +180,8 @@ check "GPIO and loopback tests" "^init: tests exited 0"
 check "four GPIO and loopback tests passed" "^\[  PASSED  \] 4 tests"
 check "V4L2 tests on vivid" "^init: cameras exited 0"
 check "three V4L2 tests passed" "^\[  PASSED  \] 3 tests"
+check "libcamera tests on vimc" "^init: libcamera exited 0"
+check "two libcamera tests passed" "^\\[  PASSED  \\] 2 tests"
 check "haptic walk" "^init: walk exited 0"
 check "stepguard run exited cleanly on SIGINT" "^init: run exited 0"
 check "stepguard run read the cameras" "^run: .*pipeline ready.*SOURCE=/dev/video0,/dev/video1"

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "config/config.h"
+#include "daemon/logger.h"
+#include "drivers/libcamera_stereo_source.h"
+#include "drivers/replay_source.h"
+#include "drivers/v4l2_stereo_source.h"
+#include "pipeline/stereo_calibration.h"
+
+namespace stepguard {
+
+// The frame source a config names (source.type): a recording, or live cameras through
+// V4L2 or libcamera, owned here, with a name for the log. Exactly one of replay, cameras
+// and libcamera is set; source is it.
+struct ConfiguredSource {
+  std::unique_ptr<ReplaySource> replay;
+  std::unique_ptr<V4l2StereoSource> cameras;
+  std::unique_ptr<LibcameraStereoSource> libcamera;
+  FrameSource* source = nullptr;
+  std::string name;  // the recording folder, or the camera devices
+
+  bool live() const { return cameras != nullptr || libcamera != nullptr; }
+  // Live cameras streaming now (false while lost, as when missing at startup).
+  bool streaming() const {
+    return cameras ? cameras->streaming() : libcamera ? libcamera->streaming() : true;
+  }
+  // Live capture's counters; nullptr for a recording.
+  const CaptureStats* capture_stats() const {
+    return cameras ? &cameras->stats() : libcamera ? &libcamera->stats() : nullptr;
+  }
+};
+
+// Opens the configured source. Camera losses and returns are logged (`camera lost`,
+// FAULT=camera DEVICE=; `camera back`) and handed to on_camera(lost), from the capture
+// thread. Configuration errors (no recording, a format the camera refuses) throw.
+ConfiguredSource open_configured_source(const Config& config, Logger& logger,
+                                        std::function<void(bool lost)> on_camera = {});
+
+// The calibration the configured source needs: source.calibration_file, else (recordings
+// only) the recording's sensor.yaml. Live cameras without a calibration file are an error.
+StereoCalibration configured_calibration(const Config& config);
+
+}  // namespace stepguard
