@@ -211,7 +211,11 @@ TEST(SteadyState, ThreadedRuntimeAllocatesNothingPerFrame) {
       static_cast<unsigned long long>(bm), 3 * kFrames, static_cast<double>(bm) / (3 * kFrames),
       static_cast<unsigned long long>(per_call));
   EXPECT_GT(per_call, 0U);
-  EXPECT_LE(bm, per_call * 3 * kFrames);
+  // Counting starts when the capture thread reads the warm-up frame; on a loaded machine
+  // the match thread may then still be on frames before it (at most the queue's slots),
+  // whose StereoBM calls are counted too.
+  const auto in_flight = static_cast<std::uint64_t>(config.runtime.queue_capacity + 2);
+  EXPECT_LE(bm, per_call * (3 * kFrames + in_flight));
 }
 
 }  // namespace
