@@ -7,7 +7,7 @@
 #include <string>
 #include <thread>
 
-#include <readerwriterqueue/readerwriterqueue.h>
+#include <readerwriterqueue/readerwritercircularbuffer.h>
 
 #include "drivers/euroc_imu.h"
 #include "drivers/iio_imu.h"
@@ -16,7 +16,8 @@
 namespace stepguard {
 
 // A live IIO IMU read on its own thread into a bounded lock-free queue for one consumer
-// (moodycamel's ReaderWriterQueue, allocated once): when the consumer falls behind,
+// (moodycamel's BlockingReaderWriterCircularBuffer, allocated once, as the frame queues;
+// its ReaderWriterQueue uses fences ThreadSanitizer cannot follow): when the consumer falls behind,
 // samples are dropped and counted, never waited for. A device that fails or stays silent
 // for timeout_s is reported once through the event callback (lost), closed, and reopened
 // with a backoff doubling from 0.1 s to 2 s until it delivers again (back). A device that
@@ -46,7 +47,7 @@ class ImuStream {
   EventCallback on_event_;
   IioRoots roots_;
   std::unique_ptr<IioImu> imu_;
-  moodycamel::ReaderWriterQueue<ImuSample> samples_{kCapacity};
+  moodycamel::BlockingReaderWriterCircularBuffer<ImuSample> samples_{kCapacity};
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> delivered_{0};
   std::atomic<std::uint64_t> dropped_{0};

@@ -142,6 +142,9 @@ echo "init: udev initialised:" /host/run/udev/data/c* | cut -c1-200
 chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_VIMC=vimc.0 \\
   LIBCAMERA_LOG_LEVELS=*:WARN "$unit_tests" --gtest_color=no --gtest_filter='LibcameraVimc*'
 echo "init: libcamera exited \$?"
+# The cameras first (bound again by the V4l2Vivid test, their nodes handled by udevd).
+for i in \$(seq 50); do [ -e /host/dev/video0 ] && [ -e /host/dev/video1 ] && break; sleep 0.2; done
+echo "init: before the run:" /host/dev/video*
 chroot /host "$stepguard" run -c /dev/shm/vivid.yaml > /host/dev/shm/run.log 2>&1 &
 sleep 4
 echo vivid.0 > /sys/bus/platform/drivers/vivid/unbind
@@ -186,6 +189,12 @@ check "haptic walk" "^init: walk exited 0"
 check "stepguard run exited cleanly on SIGINT" "^init: run exited 0"
 check "stepguard run read the cameras" "^run: .*pipeline ready.*SOURCE=/dev/video0,/dev/video1"
 check "stepguard run reported the loss as a fault" "^run: .*camera lost.*FAULT=camera"
+# Mid-run, not at startup: the cameras delivered (a cue from their frames) before the loss.
+if ! awk '/^run: .*cue danger/ && !cue { cue = NR } /^run: .*camera lost/ && !lost { lost = NR }
+          END { exit !(cue && lost && cue < lost) }' "$work/console.txt"; then
+  echo "run_device_vm: FAILED: the cameras were not lost mid-run, after frames" >&2
+  status=1
+fi
 check "stepguard run raised the fault cue" "^run: .*CUE=fault"
 check "stepguard run saw the cameras return" "^run: .*camera back"
 check "stepguard run counted one loss and one return" "^run: .*cameras stopped.*LOSSES=1 REOPENS=1"
