@@ -16,18 +16,13 @@
 #include <sstream>
 
 #include "drivers/device_error.h"
+#include "pipeline/clock.h"
 
 namespace stepguard {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::int64_t monotonic_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
 
 std::optional<std::string> read_text(const std::string& path) {
   std::ifstream file(path);

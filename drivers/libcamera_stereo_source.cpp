@@ -12,17 +12,12 @@
 #include <libcamera/libcamera.h>
 
 #include "drivers/device_error.h"
+#include "pipeline/clock.h"
 #include "pipeline/live_pairing.h"
 
 namespace stepguard {
 
 namespace {
-
-std::int64_t monotonic_now_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
 
 libcamera::PixelFormat libcamera_format_of(CameraPixelFormat format) {
   switch (format) {
@@ -171,7 +166,7 @@ void LibcameraStereoSource::open_view(View& view, const std::string& wanted, std
   for (const std::unique_ptr<libcamera::Request>& request : view.requests) {
     view.camera->queueRequest(request.get());
   }
-  view.last_frame_mono_ns = monotonic_now_ns();
+  view.last_frame_mono_ns = monotonic_ns();
 }
 
 void LibcameraStereoSource::open_cameras() {
@@ -254,14 +249,14 @@ void LibcameraStereoSource::lose(std::string device, const std::string& reason) 
                         [this] { return disconnected_ || cancelled_.load(); });
   }
   close_cameras();
-  next_attempt_mono_ns_ = monotonic_now_ns() + static_cast<std::int64_t>(backoff_s_ * 1e9);
+  next_attempt_mono_ns_ = monotonic_ns() + static_cast<std::int64_t>(backoff_s_ * 1e9);
   backoff_s_ = std::min(2.0 * backoff_s_, params_.reopen_max_s);
 }
 
 bool LibcameraStereoSource::wait_for_reopen() {
   std::unique_lock lock(mutex_);
   while (!cancelled_.load()) {
-    const std::int64_t wait_ns = next_attempt_mono_ns_ - monotonic_now_ns();
+    const std::int64_t wait_ns = next_attempt_mono_ns_ - monotonic_ns();
     if (wait_ns <= 0) {
       return true;
     }
@@ -314,7 +309,7 @@ void LibcameraStereoSource::deliver(StereoFrame& frame, libcamera::Request* left
   frame.index = next_index_++;
   frame.t_ns = t_ns;
   frame.t_mono_ns = t_ns;  // the driver's capture time, CLOCK_MONOTONIC
-  stats_.last_latency_ns.store(monotonic_now_ns() - t_ns);
+  stats_.last_latency_ns.store(monotonic_ns() - t_ns);
   ++stats_.delivered;
 }
 
@@ -345,7 +340,7 @@ bool LibcameraStereoSource::read(StereoFrame& frame) {
                });
       });
       disconnected = disconnected_;
-      const std::int64_t now = monotonic_now_ns();
+      const std::int64_t now = monotonic_ns();
       for (std::unique_ptr<View>& view : views_) {
         for (libcamera::Request* request : view->done) {
           if (view->held != nullptr) {
@@ -365,7 +360,7 @@ bool LibcameraStereoSource::read(StereoFrame& frame) {
       lose(views_.front()->id, "camera disconnected");
       continue;
     }
-    const std::int64_t now = monotonic_now_ns();
+    const std::int64_t now = monotonic_ns();
     bool timed_out = false;
     for (const std::unique_ptr<View>& view : views_) {
       if (now - view->last_frame_mono_ns > timeout_ns) {

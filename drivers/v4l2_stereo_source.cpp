@@ -11,17 +11,12 @@
 #include <utility>
 
 #include "drivers/device_error.h"
+#include "pipeline/clock.h"
 #include "pipeline/live_pairing.h"
 
 namespace stepguard {
 
 namespace {
-
-std::int64_t monotonic_now_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
 
 std::int64_t seconds_to_ns(double s) {
   return static_cast<std::int64_t>(s * 1e9);
@@ -71,7 +66,7 @@ void V4l2StereoSource::open_cameras() {
     }
   }
   fps_.store(left_->fps());
-  const std::int64_t now = monotonic_now_ns();
+  const std::int64_t now = monotonic_ns();
   held_left_ = Held{};
   held_right_ = Held{};
   held_left_.last_frame_mono_ns = now;
@@ -103,13 +98,13 @@ void V4l2StereoSource::lose(std::string device, const std::string& reason) {
       on_event_(CameraEvent{true, std::move(device), reason});
     }
   }
-  next_attempt_mono_ns_ = monotonic_now_ns() + seconds_to_ns(backoff_s_);
+  next_attempt_mono_ns_ = monotonic_ns() + seconds_to_ns(backoff_s_);
   backoff_s_ = std::min(2.0 * backoff_s_, params_.reopen_max_s);
 }
 
 bool V4l2StereoSource::wait_for_reopen() {
   while (!cancelled_.load()) {
-    const std::int64_t wait_ns = next_attempt_mono_ns_ - monotonic_now_ns();
+    const std::int64_t wait_ns = next_attempt_mono_ns_ - monotonic_ns();
     if (wait_ns <= 0) {
       return true;
     }
@@ -133,7 +128,7 @@ void V4l2StereoSource::take_newest(V4l2Camera& camera, Held& held) {
     held.next_sequence = buffer.sequence + 1;
     held.buffer = buffer;
     held.valid = true;
-    held.last_frame_mono_ns = monotonic_now_ns();
+    held.last_frame_mono_ns = monotonic_ns();
   }
 }
 
@@ -170,7 +165,7 @@ void V4l2StereoSource::deliver(StereoFrame& frame) {
   if (right_) {
     release(*right_, held_right_);
   }
-  const std::int64_t now = monotonic_now_ns();
+  const std::int64_t now = monotonic_ns();
   stats_.last_latency_ns.store(now - frame.t_ns);
   stats_.last_hold_ns.store(now - dequeued_ns);
   ++stats_.delivered;
@@ -192,7 +187,7 @@ bool V4l2StereoSource::read(StereoFrame& frame) {
       }
       continue;
     }
-    const std::int64_t now = monotonic_now_ns();
+    const std::int64_t now = monotonic_ns();
     const std::int64_t oldest =
         right_ ? std::min(held_left_.last_frame_mono_ns, held_right_.last_frame_mono_ns)
                : held_left_.last_frame_mono_ns;
@@ -224,7 +219,7 @@ bool V4l2StereoSource::read(StereoFrame& frame) {
       lose(failing->device(), e.what());
       continue;
     }
-    const std::int64_t after = monotonic_now_ns();
+    const std::int64_t after = monotonic_ns();
     for (const auto& [camera, held] :
          {std::pair{left_.get(), &held_left_}, std::pair{right_.get(), &held_right_}}) {
       if (camera != nullptr && after - held->last_frame_mono_ns > timeout_ns) {
