@@ -69,9 +69,8 @@ RecordStats record_session(const Config& config, const RecordRequest& request, L
         }
         StereoFrame& target = slot != nullptr ? *slot : spare;
         if (!source.read(target)) {
-          if (slot != nullptr) {
-            queue.release(slot);  // back to the free ring: nothing to write
-          }
+          // The slot stays out of circulation: only the consumer may return slots to the
+          // free ring (it is single-producer), and the session is ending anyway.
           break;
         }
         ++stats.captured;
