@@ -15,6 +15,7 @@ add_library(stepguard_drivers STATIC
   iio_scan.cpp
   image_files.cpp
   imu_stream.cpp
+  jpeg_decoder.cpp
   jpeg_file.cpp
   replay_source.cpp
   speech_synth.cpp

@@ -1,16 +1,14 @@
 #include "drivers/grey_converter.h"
 
-#include <csetjmp>
 #include <cstdio>
 #include <cstring>
 #include <string>
-
-#include <jpeglib.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "drivers/device_error.h"
+#include "drivers/jpeg_decoder.h"
 
 namespace stepguard {
 
@@ -20,74 +18,12 @@ std::string size_text(cv::Size size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height);
 }
 
-// libjpeg reports errors through a callback that must not return; it jumps back to the
-// decode call, which turns the message into an exception outside libjpeg's frames.
-struct JpegErrors {
-  jpeg_error_mgr manager;
-  std::jmp_buf resume;
-  char message[JMSG_LENGTH_MAX];
-};
-
-[[noreturn]] void jpeg_error_exit(j_common_ptr info) {
-  auto* errors = reinterpret_cast<JpegErrors*>(info->err);
-  (*info->err->format_message)(info, errors->message);
-  std::longjmp(errors->resume, 1);
-}
-
-void jpeg_quiet(j_common_ptr, int) {}  // corrupt-data warnings: the frame is used or refused
-
-// Decodes into `out` (of the JPEG's size) without any C++ object alive across setjmp.
-// Returns false with the reason in errors.message.
-bool decode_grey_jpeg(jpeg_decompress_struct& info, JpegErrors& errors, const std::uint8_t* data,
-                      std::size_t bytes, cv::Mat& out) {
-  if (setjmp(errors.resume) != 0) {
-    jpeg_abort_decompress(&info);
-    return false;
-  }
-  jpeg_mem_src(&info, data, static_cast<unsigned long>(bytes));
-  jpeg_read_header(&info, TRUE);
-  if (static_cast<int>(info.image_width) != out.cols ||
-      static_cast<int>(info.image_height) != out.rows) {
-    std::snprintf(errors.message, sizeof errors.message, "JPEG is %ux%u, not %dx%d",
-                  info.image_width, info.image_height, out.cols, out.rows);
-    jpeg_abort_decompress(&info);
-    return false;
-  }
-  // Luma only: a YCbCr JPEG decoded to grey skips the chroma planes' IDCT, upsampling and
-  // colour conversion, most of the work on a Cortex-A8. The exact integer IDCT (NEON in
-  // libjpeg-turbo) gives the grey cv::imdecode gives; the fast one was 4 levels off.
-  info.out_color_space = JCS_GRAYSCALE;
-  info.dct_method = JDCT_ISLOW;
-  jpeg_start_decompress(&info);
-  while (info.output_scanline < info.output_height) {
-    JSAMPROW row = out.ptr<JSAMPLE>(static_cast<int>(info.output_scanline));
-    jpeg_read_scanlines(&info, &row, 1);
-  }
-  jpeg_finish_decompress(&info);
-  return true;
-}
-
 }  // namespace
-
-struct GreyConverter::Jpeg {
-  jpeg_decompress_struct info{};
-  JpegErrors errors{};
-
-  Jpeg() {
-    info.err = jpeg_std_error(&errors.manager);
-    errors.manager.error_exit = &jpeg_error_exit;
-    errors.manager.emit_message = &jpeg_quiet;
-    jpeg_create_decompress(&info);
-  }
-  ~Jpeg() { jpeg_destroy_decompress(&info); }
-  Jpeg(const Jpeg&) = delete;
-  Jpeg& operator=(const Jpeg&) = delete;
-};
 
 GreyConverter::GreyConverter(CameraPixelFormat format, cv::Size frame_size)
     : format_(format), frame_size_(frame_size) {
   if (format_ == CameraPixelFormat::kMjpeg) {
-    jpeg_ = std::make_unique<Jpeg>();
+    jpeg_ = std::make_unique<JpegDecoder>();
     whole_.create(frame_size_, CV_8UC1);
   }
 }
@@ -95,9 +31,18 @@ GreyConverter::GreyConverter(CameraPixelFormat format, cv::Size frame_size)
 GreyConverter::~GreyConverter() = default;
 
 void GreyConverter::decode_jpeg(std::span<const std::uint8_t> data, cv::Mat& out) {
-  if (!decode_grey_jpeg(jpeg_->info, jpeg_->errors, data.data(), data.size(), out)) {
-    throw DeviceError(std::string("MJPEG frame cannot be decoded: ") + jpeg_->errors.message,
+  cv::Size size;
+  std::string error;
+  if (!jpeg_->read_header(data, size, error)) {
+    throw DeviceError("MJPEG frame cannot be decoded: " + error, false);
+  }
+  if (size != out.size()) {
+    throw DeviceError("MJPEG frame cannot be decoded: JPEG is " + size_text(size) + ", not " +
+                          size_text(out.size()),
                       false);
+  }
+  if (!jpeg_->decode(out, error)) {
+    throw DeviceError("MJPEG frame cannot be decoded: " + error, false);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "drivers/camera_params.h"
+#include "drivers/jpeg_decoder.h"
 
 namespace stepguard {
 
@@ -31,14 +32,12 @@ class GreyConverter {
                cv::Mat* right = nullptr);
 
  private:
-  struct Jpeg;
-
   void decode_jpeg(std::span<const std::uint8_t> data, cv::Mat& out);
 
   CameraPixelFormat format_;
   cv::Size frame_size_;
-  cv::Mat whole_;  // a decoded MJPEG frame before it is split
-  std::unique_ptr<Jpeg> jpeg_;
+  cv::Mat whole_;                      // a decoded MJPEG frame before it is split
+  std::unique_ptr<JpegDecoder> jpeg_;  // MJPEG only
 };
 
 }  // namespace stepguard
