@@ -260,14 +260,22 @@ bool decode_grey_image(std::span<const std::uint8_t> bytes, GreyDepth depth, cv:
   return false;
 }
 
-cv::Mat read_grey_image(const std::string& path, GreyDepth depth, std::string& error) {
+bool read_file_bytes(const std::string& path, std::vector<std::uint8_t>& bytes,
+                     std::string& error) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = "missing or unreadable file";
+    return false;
+  }
+  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return true;
+}
+
+cv::Mat read_grey_image(const std::string& path, GreyDepth depth, std::string& error) {
+  std::vector<std::uint8_t> bytes;
+  if (!read_file_bytes(path, bytes, error)) {
     return {};
   }
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                        std::istreambuf_iterator<char>());
   cv::Mat image;
   if (!decode_grey_image(bytes, depth, image, error)) {
     return {};

@@ -25,6 +25,9 @@ enum class GreyDepth {
 bool decode_grey_image(std::span<const std::uint8_t> bytes, GreyDepth depth, cv::Mat& out,
                        std::string& error);
 
+// The whole file at `path`; false, with the reason in `error`, when it cannot be read.
+bool read_file_bytes(const std::string& path, std::vector<std::uint8_t>& bytes, std::string& error);
+
 // The file at `path`, decoded by decode_grey_image(). Returns an empty image, with the
 // reason in `error`, when the file cannot be read or decoded.
 cv::Mat read_grey_image(const std::string& path, GreyDepth depth, std::string& error);

@@ -1,8 +1,6 @@
 #include "drivers/jpeg_file.h"
 
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <vector>
 
 #include "drivers/image_files.h"
@@ -42,13 +40,10 @@ bool decode_jpeg_to_grey(std::span<const std::uint8_t> bytes, cv::Mat& out, std:
 }
 
 cv::Mat read_grey_picture(const std::string& path, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = "missing or unreadable file";
+  std::vector<std::uint8_t> bytes;
+  if (!read_file_bytes(path, bytes, error)) {
     return {};
   }
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                        std::istreambuf_iterator<char>());
   cv::Mat image;
   const bool jpeg = bytes.size() >= 2 && bytes[0] == 0xFF && bytes[1] == 0xD8;
   const bool decoded = jpeg ? decode_jpeg_to_grey(bytes, image, error)
