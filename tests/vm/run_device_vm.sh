@@ -146,7 +146,10 @@ echo "init: libcamera exited \$?"
 for i in \$(seq 50); do [ -e /host/dev/video0 ] && [ -e /host/dev/video1 ] && break; sleep 0.2; done
 echo "init: before the run:" /host/dev/video*
 chroot /host "$stepguard" run -c /dev/shm/vivid.yaml > /host/dev/shm/run.log 2>&1 &
-sleep 4
+# Unplug only once the cameras have delivered (a cue from their frames): a fixed sleep lost
+# the race on a loaded CI machine, where the service had not yet opened the devices.
+for i in \$(seq 300); do grep -q "cue danger" /host/dev/shm/run.log && break; sleep 0.2; done
+sleep 1
 echo vivid.0 > /sys/bus/platform/drivers/vivid/unbind
 sleep 1.5
 echo vivid.0 > /sys/bus/platform/drivers/vivid/bind
