@@ -7,6 +7,7 @@
 #include "alerts/audio_params.h"
 #include "alerts/haptic_params.h"
 #include "drivers/camera_params.h"
+#include "drivers/depth_params.h"
 #include "drivers/imu_params.h"
 #include "drivers/recording_params.h"
 #include "pipeline/dropoff_params.h"
@@ -23,13 +24,25 @@ namespace stepguard {
 // Severity of a log line; journald priorities follow syslog's.
 enum class LogLevel : std::uint8_t { kDebug, kInfo, kWarning, kError };
 
-// Where frames come from: a recording, or live cameras through V4L2 or libcamera.
-enum class SourceType : std::uint8_t { kReplay, kV4l2, kLibcamera };
+// Where frames come from: a recording, live cameras through V4L2 or libcamera, or a depth
+// camera's TUM RGB-D sequence.
+enum class SourceType : std::uint8_t { kReplay, kV4l2, kLibcamera, kTumRgbd };
+
+// Whether frames of this source carry depth rather than a right view.
+inline bool is_depth_source(SourceType type) {
+  return type == SourceType::kTumRgbd;
+}
+
+// Whether this source plays a recording (stereo or depth) rather than live cameras.
+inline bool is_recording_source(SourceType type) {
+  return type == SourceType::kReplay || type == SourceType::kTumRgbd;
+}
 
 // The frame source of `stepguard run`.
 struct SourceParams {
   SourceType type = SourceType::kReplay;
-  std::string path;              // recording folder (EuRoC layout, holding mav0/)
+  std::string path;              // recording folder (EuRoC layout, holding mav0/; TUM RGB-D
+                                 // layout, holding depth.txt, for tum-rgbd)
   std::string calibration_file;  // stereo calibration YAML; empty = the recording's sensor.yaml
                                  // (live cameras need one)
   bool realtime = true;          // replay paced by the recorded timestamps
@@ -47,6 +60,7 @@ struct Config {
   SourceParams source;
   RecordingParams recording;
   CameraParams camera;
+  DepthParams depth;
   ImuParams imu;
   Mount mount;
   RectifierParams rectifier;

@@ -163,7 +163,8 @@ std::string block_size_rule(const ParamValue& value) {
   return "must be 0 (auto) or an odd number of at least 5, got " + std::to_string(size);
 }
 
-constexpr std::array<std::string_view, 3> kSourceTypeNames{"replay", "v4l2", "libcamera"};
+constexpr std::array<std::string_view, 4> kSourceTypeNames{"replay", "v4l2", "libcamera",
+                                                           "tum-rgbd"};
 constexpr std::array<std::string_view, 2> kCameraLayoutNames{"two-devices", "side-by-side"};
 constexpr std::array<std::string_view, 5> kPixelFormatNames{"grey", "yuyv", "mjpeg", "bgr24",
                                                             "rgb24"};
@@ -178,6 +179,9 @@ constexpr std::array kSections{
     SectionSpec{"camera",
                 "Live stereo cameras (source.type: v4l2 or libcamera): devices, format, and "
                 "what counts as a lost camera."},
+    SectionSpec{"depth",
+                "Depth cameras (source.type: tum-rgbd): the camera's intrinsics and the units "
+                "of its readings."},
     SectionSpec{"imu",
                 "The rig's IMU through Linux IIO (live sources): recorded beside the cameras, "
                 "its loss logged as a fault."},
@@ -208,9 +212,12 @@ constexpr std::array kSections{
 constexpr std::array kParameters{
     enumeration<&Config::source, &SourceParams::type, kSourceTypeNames>(
         "source.type",
-        "Kind of frame source: a recording (replay), or live cameras through V4L2 or libcamera"),
-    path<&Config::source, &SourceParams::path>("source.path",
-                                               "Recording folder in EuRoC layout, holding mav0/"),
+        "Kind of frame source: a stereo recording (replay), live cameras through V4L2 or "
+        "libcamera, or a depth camera's TUM RGB-D sequence (tum-rgbd)"),
+    path<&Config::source, &SourceParams::path>(
+        "source.path",
+        "Recording folder: EuRoC layout holding mav0/ (replay), TUM RGB-D layout holding "
+        "depth.txt (tum-rgbd)"),
     path<&Config::source, &SourceParams::calibration_file>(
         "source.calibration_file",
         "Stereo calibration YAML; empty = the recording's sensor.yaml (v4l2 needs one)"),
@@ -254,6 +261,24 @@ constexpr std::array kParameters{
     real<&Config::camera, &CameraParams::reopen_max_s>(
         "camera.reopen_max_s", "s", 0.1, 60.0,
         "Longest wait between attempts to reopen a lost camera (the wait doubles from 0.1 s)"),
+
+    integer<&Config::depth, &DepthParams::width_px>(
+        "depth.width_px", "px", 16, 4096, "Depth frame width the intrinsics are given for"),
+    integer<&Config::depth, &DepthParams::height_px>(
+        "depth.height_px", "px", 16, 4096, "Depth frame height the intrinsics are given for"),
+    real<&Config::depth, &DepthParams::focal_px>(
+        "depth.focal_px", "px", 1.0, 20000.0,
+        "Focal length of the depth camera at depth.width_px (TUM's default Kinect: 525)"),
+    real<&Config::depth, &DepthParams::cx_px>("depth.cx_px", "px", 0.0, 4096.0,
+                                              "Principal point x at depth.width_px"),
+    real<&Config::depth, &DepthParams::cy_px>("depth.cy_px", "px", 0.0, 4096.0,
+                                              "Principal point y at depth.height_px"),
+    real<&Config::depth, &DepthParams::units_per_m>(
+        "depth.units_per_m", "1/m", 1.0, 100000.0,
+        "Readings per metre in a replayed sequence's 16-bit PNGs (TUM RGB-D: 5000)"),
+    real<&Config::depth, &DepthParams::rgb_tolerance_ms>(
+        "depth.rgb_tolerance_ms", "ms", 0.0, 1000.0,
+        "A replayed depth frame's grey view is the nearest rgb.txt frame this close"),
 
     boolean<&Config::imu, &ImuParams::enabled>("imu.enabled", "Read the IMU (with live cameras)"),
     text<&Config::imu, &ImuParams::device>(

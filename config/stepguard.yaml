@@ -7,9 +7,9 @@
 
 # Where the frames of `stepguard run` come from.
 source:
-  # Kind of frame source: a recording (replay), or live cameras through V4L2 or libcamera [one of: replay, v4l2, libcamera]
+  # Kind of frame source: a stereo recording (replay), live cameras through V4L2 or libcamera, or a depth camera's TUM RGB-D sequence (tum-rgbd) [one of: replay, v4l2, libcamera, tum-rgbd]
   type: replay
-  # Recording folder in EuRoC layout, holding mav0/ [path]
+  # Recording folder: EuRoC layout holding mav0/ (replay), TUM RGB-D layout holding depth.txt (tum-rgbd) [path]
   path: ""
   # Stereo calibration YAML; empty = the recording's sensor.yaml (v4l2 needs one) [path]
   calibration_file: ""
@@ -49,6 +49,23 @@ camera:
   frame_timeout_s: 0.5
   # Longest wait between attempts to reopen a lost camera (the wait doubles from 0.1 s) [s, 0.1 .. 60]
   reopen_max_s: 2.0
+
+# Depth cameras (source.type: tum-rgbd): the camera's intrinsics and the units of its readings.
+depth:
+  # Depth frame width the intrinsics are given for [px, 16 .. 4096]
+  width_px: 640
+  # Depth frame height the intrinsics are given for [px, 16 .. 4096]
+  height_px: 480
+  # Focal length of the depth camera at depth.width_px (TUM's default Kinect: 525) [px, 1 .. 20000]
+  focal_px: 525.0
+  # Principal point x at depth.width_px [px, 0 .. 4096]
+  cx_px: 319.5
+  # Principal point y at depth.height_px [px, 0 .. 4096]
+  cy_px: 239.5
+  # Readings per metre in a replayed sequence's 16-bit PNGs (TUM RGB-D: 5000) [1/m, 1 .. 1e+05]
+  units_per_m: 5000.0
+  # A replayed depth frame's grey view is the nearest rgb.txt frame this close [ms, 0 .. 1000]
+  rgb_tolerance_ms: 20.0
 
 # The rig's IMU through Linux IIO (live sources): recorded beside the cameras, its loss logged as a fault.
 imu:

@@ -269,8 +269,8 @@ StereoCalibrationRun calibrate_stereo_input(const Config& config,
   if (request.live) {
     // The cameras the config names, through its backend (V4L2 unless it says libcamera).
     Config live = config;
-    if (live.source.type == SourceType::kReplay) {
-      live.source.type = SourceType::kV4l2;
+    if (live.source.type == SourceType::kReplay || is_depth_source(live.source.type)) {
+      live.source.type = SourceType::kV4l2;  // a depth camera has no stereo pair to calibrate
     }
     Logger logger(LogLevel::kInfo);
     ConfiguredSource cameras = open_configured_source(live, logger);

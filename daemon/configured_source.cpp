@@ -5,6 +5,7 @@
 
 #include "daemon/service.h"
 #include "drivers/calibration_io.h"
+#include "pipeline/depth_to_disparity.h"
 
 namespace stepguard {
 
@@ -41,15 +42,36 @@ ConfiguredSource open_configured_source(const Config& config, Logger& logger,
     throw std::invalid_argument("source.path: no recording to replay (set it in the config)");
   }
   opened.name = config.source.path;
-  opened.replay = std::make_unique<ReplaySource>(
-      config.source.path, config.recording,
-      ReplayOptions{config.source.realtime, config.source.loop},
-      [&logger](std::string_view message) { logger.warning(message); });
+  auto warn = [&logger](std::string_view message) { logger.warning(message); };
+  const ReplayOptions options{config.source.realtime, config.source.loop};
+  if (config.source.type == SourceType::kTumRgbd) {
+    opened.depth_replay = std::make_unique<TumRgbdSource>(config.source.path, config.depth,
+                                                          config.recording, options, warn);
+    opened.source = opened.depth_replay.get();
+    return opened;
+  }
+  opened.replay =
+      std::make_unique<ReplaySource>(config.source.path, config.recording, options, warn);
   opened.source = opened.replay.get();
   return opened;
 }
 
+StereoCalibration depth_camera_calibration(const DepthParams& depth) {
+  StereoCalibration c;
+  c.left.K = cv::Matx33d(depth.focal_px, 0.0, depth.cx_px, 0.0, depth.focal_px, depth.cy_px, 0.0,
+                         0.0, 1.0);
+  c.left.D.assign(5, 0.0);
+  c.right = c.left;
+  c.R = cv::Matx33d::eye();
+  c.T = cv::Vec3d(-kDepthCameraBaselineM, 0.0, 0.0);
+  c.image_size = cv::Size(depth.width_px, depth.height_px);
+  return c;
+}
+
 StereoCalibration configured_calibration(const Config& config) {
+  if (is_depth_source(config.source.type)) {
+    return depth_camera_calibration(config.depth);
+  }
   if (config.source.type != SourceType::kReplay) {
     if (config.source.calibration_file.empty()) {
       throw std::invalid_argument(

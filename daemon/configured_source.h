@@ -8,16 +8,18 @@
 #include "daemon/logger.h"
 #include "drivers/libcamera_stereo_source.h"
 #include "drivers/replay_source.h"
+#include "drivers/tum_rgbd_source.h"
 #include "drivers/v4l2_stereo_source.h"
 #include "pipeline/stereo_calibration.h"
 
 namespace stepguard {
 
-// The frame source a config names (source.type): a recording, or live cameras through
-// V4L2 or libcamera, owned here, with a name for the log. Exactly one of replay, cameras
-// and libcamera is set; source is it.
+// The frame source a config names (source.type): a recording, live cameras through V4L2
+// or libcamera, or a depth camera's sequence, owned here, with a name for the log. Exactly
+// one of replay, depth_replay, cameras and libcamera is set; source is it.
 struct ConfiguredSource {
   std::unique_ptr<ReplaySource> replay;
+  std::unique_ptr<TumRgbdSource> depth_replay;
   std::unique_ptr<V4l2StereoSource> cameras;
   std::unique_ptr<LibcameraStereoSource> libcamera;
   FrameSource* source = nullptr;
@@ -27,6 +29,10 @@ struct ConfiguredSource {
   // Live cameras streaming now (false while lost, as when missing at startup).
   bool streaming() const {
     return cameras ? cameras->streaming() : libcamera ? libcamera->streaming() : true;
+  }
+  // A recording's counters; nullptr for live capture.
+  const ReplayStats* replay_stats() const {
+    return replay ? &replay->stats() : depth_replay ? &depth_replay->stats() : nullptr;
   }
   // Live capture's counters; nullptr for a recording.
   const CaptureStats* capture_stats() const {
@@ -42,6 +48,11 @@ ConfiguredSource open_configured_source(const Config& config, Logger& logger,
 
 // The calibration the configured source needs: source.calibration_file, else (recordings
 // only) the recording's sensor.yaml. Live cameras without a calibration file are an error.
+// A depth camera is the rectified pair of depth_camera_calibration().
 StereoCalibration configured_calibration(const Config& config);
+
+// A depth camera as the pipeline sees it: the depth section's pinhole camera, undistorted,
+// paired with a twin kDepthCameraBaselineM to its right (pipeline/depth_to_disparity.h).
+StereoCalibration depth_camera_calibration(const DepthParams& depth);
 
 }  // namespace stepguard

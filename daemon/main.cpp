@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +23,8 @@
 
 namespace stepguard {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr const char* kDefaultConfig = "/etc/stepguard/stepguard.yaml";
 
@@ -97,7 +100,9 @@ int main_with_exceptions(int argc, char** argv) {
   CLI::App* replay =
       app.add_subcommand("replay", "run the pipeline on a recording, printing the cues it gives");
   add_common(*replay, common, false);
-  replay->add_option("recording", recording, "recording folder (EuRoC layout, holds mav0/)")
+  replay
+      ->add_option("recording", recording,
+                   "recording folder (EuRoC layout, holds mav0/; or TUM RGB-D, holds depth.txt)")
       ->required()
       ->check(CLI::ExistingDirectory);
   replay->add_flag("--fast", fast, "as fast as possible, every frame scored (default: paced)");
@@ -395,6 +400,14 @@ int main_with_exceptions(int argc, char** argv) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> json_file(nullptr, &std::fclose);
   if (replay->parsed()) {
     config.source.path = recording;
+    // A folder holding only a TUM RGB-D sequence is a depth camera's; one holding both
+    // layouts (a generated walk) plays as the config says.
+    if (!fs::exists(fs::path(recording) / "mav0") &&
+        fs::exists(fs::path(recording) / "depth.txt")) {
+      config.source.type = SourceType::kTumRgbd;
+    } else if (config.source.type != SourceType::kTumRgbd) {
+      config.source.type = SourceType::kReplay;
+    }
     config.source.realtime = !fast;
     config.source.loop = loop;
     if (!calibration.empty()) {

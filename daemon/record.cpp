@@ -16,6 +16,11 @@
 namespace stepguard {
 
 RecordStats record_session(const Config& config, const RecordRequest& request, Logger& logger) {
+  if (is_depth_source(config.source.type)) {
+    throw std::invalid_argument(
+        "source.type: stepguard record writes stereo recordings (EuRoC layout); a depth "
+        "camera's frames are not recorded");
+  }
   const StereoCalibration calibration = configured_calibration(config);
   ConfiguredSource frames = open_configured_source(config, logger);
   FrameSource& source = *frames.source;

@@ -46,7 +46,7 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   params.runtime = config.runtime;
   // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts.
   // Live cameras are always paced by the world.
-  params.drop_policy = config.source.realtime || config.source.type != SourceType::kReplay
+  params.drop_policy = config.source.realtime || !is_recording_source(config.source.type)
                            ? DropPolicy::kNewestWins
                            : DropPolicy::kLossless;
   return params;
@@ -134,7 +134,10 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
         frames.name + ": images are " + std::to_string(source.frame_size().width) + "x" +
         std::to_string(source.frame_size().height) + " but the calibration is for " +
         std::to_string(calibration.image_size.width) + "x" +
-        std::to_string(calibration.image_size.height));
+        std::to_string(calibration.image_size.height) +
+        (is_depth_source(config.source.type)
+             ? " (depth.width_px and depth.height_px, with the intrinsics at that size)"
+             : ""));
   }
   AudioPath audio;
   if (outputs.audio && config.audio.enabled) {
@@ -169,7 +172,7 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
   logger.info(
       "pipeline ready",
       {{"SOURCE", frames.name},
-       {"PAIRS", frames.replay ? std::to_string(frames.replay->stats().pairs) : "live"},
+       {"PAIRS", frames.replay_stats() ? std::to_string(frames.replay_stats()->pairs) : "live"},
        {"WIDTH", std::to_string(g.size.width)},
        {"HEIGHT", std::to_string(g.size.height)},
        {"FOCAL_PX", std::to_string(g.fx_px)},
@@ -218,8 +221,8 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
   const PipelineStats stats = pipeline.stats();
   std::uint64_t unpaired = 0;
   std::uint64_t skipped = 0;
-  if (frames.replay) {
-    const ReplayStats& replay = frames.replay->stats();
+  if (const ReplayStats* replay_stats = frames.replay_stats()) {
+    const ReplayStats& replay = *replay_stats;
     unpaired = replay.unpaired_left + replay.unpaired_right;
     skipped = replay.skipped_frames + replay.rejected_rows;
   } else {

@@ -18,6 +18,9 @@ add_library(stepguard_drivers STATIC
   jpeg_decoder.cpp
   jpeg_file.cpp
   replay_source.cpp
+  replay_clock.cpp
+  tum_index.cpp
+  tum_rgbd_source.cpp
   speech_synth.cpp
   v4l2_camera.cpp
   v4l2_stereo_source.cpp

@@ -29,7 +29,8 @@ ReplaySource::ReplaySource(const std::string& recording_dir, const RecordingPara
       warn_(std::move(warn)),
       left_(read_euroc_image_index(recording_dir + "/mav0/cam0")),
       right_(read_euroc_image_index(recording_dir + "/mav0/cam1")),
-      imu_(read_euroc_imu(recording_dir + "/mav0")) {
+      imu_(read_euroc_imu(recording_dir + "/mav0")),
+      clock_(options.realtime) {
   for (const std::vector<std::string>* problems :
        {&left_.problems, &right_.problems, &imu_.problems}) {
     if (!problems->empty() && params_.on_bad_frame == BadFramePolicy::kFail) {
@@ -74,11 +75,7 @@ ReplaySource::ReplaySource(const std::string& recording_dir, const RecordingPara
 }
 
 void ReplaySource::cancel() {
-  {
-    std::lock_guard lock(cancel_mutex_);
-    cancelled_ = true;
-  }
-  cancel_wake_.notify_all();
+  clock_.cancel();
 }
 
 void ReplaySource::warn(const std::string& message) {
@@ -146,11 +143,8 @@ bool ReplaySource::read(StereoFrame& frame) {
         return false;
       }
       // Keep timestamps increasing across loops, one frame period after the last.
-      const std::int64_t last = left_.rows[pairs_.back().left].t_ns;
-      const std::int64_t period =
-          pairs_.size() > 1 ? (last - first_t_ns_) / static_cast<std::int64_t>(pairs_.size() - 1)
-                            : 50'000'000;
-      loop_offset_ns_ += last - first_t_ns_ + period;
+      loop_offset_ns_ += ReplayClock::loop_length_ns(
+          first_t_ns_, left_.rows[pairs_.back().left].t_ns, pairs_.size());
       next_ = 0;
     }
     const std::uint64_t index = next_;
@@ -158,22 +152,8 @@ bool ReplaySource::read(StereoFrame& frame) {
     const EurocImageRow& left = left_.rows[pair.left];
     const EurocImageRow& right = right_.rows[pair.right];
     const std::int64_t t_ns = left.t_ns + loop_offset_ns_;
-    if (options_.realtime) {
-      if (start_mono_ns_ == 0) {
-        start_mono_ns_ = monotonic_ns();
-      }
-      const std::int64_t due = start_mono_ns_ + (t_ns - first_t_ns_);
-      const std::int64_t now = monotonic_ns();
-      std::unique_lock lock(cancel_mutex_);
-      // steady_clock is CLOCK_MONOTONIC on Linux, the clock `due` is on.
-      cancel_wake_.wait_for(lock, std::chrono::nanoseconds(std::max<std::int64_t>(0, due - now)),
-                            [this] { return cancelled_; });
-    }
-    {
-      std::lock_guard lock(cancel_mutex_);
-      if (cancelled_) {
-        return false;
-      }
+    if (!clock_.wait_due(t_ns, first_t_ns_)) {
+      return false;
     }
     const std::int64_t read_start_ns = monotonic_ns();
     if (!load(left, frame.left, index) || !load(right, frame.right, index)) {
@@ -182,9 +162,8 @@ bool ReplaySource::read(StereoFrame& frame) {
     }
     frame.index = index;
     frame.t_ns = t_ns;
-    // A camera stamps the exposure; a replay stamps the moment the pair is due (or, as fast
-    // as possible, the moment its reading began), so latencies include the decoding.
-    frame.t_mono_ns = options_.realtime ? start_mono_ns_ + (t_ns - first_t_ns_) : read_start_ns;
+    // A camera stamps the exposure; a replay stamps the moment the pair is due.
+    frame.t_mono_ns = clock_.capture_mono_ns(t_ns, first_t_ns_, read_start_ns);
     ++stats_.delivered;
     return true;
   }

@@ -1,9 +1,7 @@
 #pragma once
 
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
-#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,6 +9,7 @@
 #include "drivers/euroc_imu.h"
 #include "drivers/euroc_index.h"
 #include "drivers/recording_params.h"
+#include "drivers/replay_clock.h"
 #include "pipeline/frame_source.h"
 #include "pipeline/stereo_pairing.h"
 
@@ -71,12 +70,9 @@ class ReplaySource : public FrameSource {
   cv::Mat decoded_;  // the last frame decoded, reused while frames keep their size
   std::size_t next_ = 0;
   std::int64_t first_t_ns_ = 0;
-  std::int64_t start_mono_ns_ = 0;
   std::int64_t loop_offset_ns_ = 0;
+  ReplayClock clock_;
   ReplayStats stats_;
-  std::mutex cancel_mutex_;
-  std::condition_variable cancel_wake_;
-  bool cancelled_ = false;  // guarded by cancel_mutex_
 };
 
 }  // namespace stepguard

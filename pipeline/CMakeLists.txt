@@ -26,6 +26,7 @@ add_library(stepguard_pipeline STATIC
   stereo_pairing.cpp
   stereo_pipeline.cpp
   stereo_stages.cpp
+  depth_to_disparity.cpp
   threshold_training.cpp
   operating_curve.cpp
   stereo_rectifier.cpp

@@ -7,7 +7,8 @@
 namespace stepguard {
 
 // The matching stage's output for one pair: disparity at the working resolution, in 1/16
-// px (CV_16S, StereoBM's format), and how long rectification and matching took.
+// px (CV_16S, StereoBM's format), and how long rectification and matching took. A depth
+// camera's frame arrives here converted to the same disparity (DepthToDisparity).
 struct DisparityFrame {
   std::uint64_t index = 0;
   std::int64_t t_ns = 0;
@@ -16,6 +17,7 @@ struct DisparityFrame {
   std::int64_t rectify_ns = 0;  // rectify + resize alone
   double searched_share = 1.0;  // share of the whole disparity range the matcher searched
   cv::Mat disparity16;
+  cv::Rect valid_roi;  // where disparity could be measured (the matcher's window margin)
 };
 
 }  // namespace stepguard

@@ -111,4 +111,18 @@ void StereoRectifier::rectify(const cv::Mat& left, const cv::Mat& right, cv::Mat
   reducer_.reduce(*r, right_out);
 }
 
+void StereoRectifier::reduce_left(const cv::Mat& left, cv::Mat& left_out) {
+  if (left.size() != input_size_ || left.type() != CV_8UC1) {
+    throw std::invalid_argument("grey view is " + std::to_string(left.cols) + "x" +
+                                std::to_string(left.rows) + ", expected 8-bit " +
+                                std::to_string(input_size_.width) + "x" +
+                                std::to_string(input_size_.height));
+  }
+  if (geometry_.size == input_size_) {
+    left.copyTo(left_out);
+    return;
+  }
+  reducer_.reduce(left, left_out);
+}
+
 }  // namespace stepguard

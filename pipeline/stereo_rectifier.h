@@ -24,6 +24,10 @@ class StereoRectifier {
   // in place at the working resolution.
   void rectify(const cv::Mat& left, const cv::Mat& right, cv::Mat& left_out, cv::Mat& right_out);
 
+  // One view alone, already registered (a depth camera's grey image): reduced to the
+  // working resolution without remapping.
+  void reduce_left(const cv::Mat& left, cv::Mat& left_out);
+
   // The rectified camera at the working resolution.
   const RectifiedGeometry& geometry() const { return geometry_; }
 

@@ -23,6 +23,15 @@ StereoStages::StereoStages(const StereoCalibration& calibration, const Rectifier
 
 void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   const std::int64_t start = monotonic_ns();
+  out.index = in.index;
+  out.t_ns = in.t_ns;
+  out.t_mono_ns = in.t_mono_ns;
+  if (!in.depth.empty()) {
+    convert_depth(in, out);
+    out.match_ns = monotonic_ns() - start;
+    return;
+  }
+  out.valid_roi = matcher_->valid_roi();
   rectifier_->rectify(in.left, in.right, rectified_left_, rectified_right_);
   out.rectify_ns = monotonic_ns() - start;
   out.searched_share = 1.0;
@@ -39,10 +48,24 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
     // OpenCV's StereoBM, or the ground lost: the whole range.
     matcher_->compute(rectified_left_, rectified_right_, out.disparity16);
   }
-  out.index = in.index;
-  out.t_ns = in.t_ns;
-  out.t_mono_ns = in.t_mono_ns;
   out.match_ns = monotonic_ns() - start;
+}
+
+void StereoStages::convert_depth(const StereoFrame& in, DisparityFrame& out) {
+  const std::int64_t start = monotonic_ns();
+  if (!in.left.empty()) {
+    // The grey view keeps the working resolution's image for the stages that look at it.
+    rectifier_->reduce_left(in.left, rectified_left_);
+  }
+  out.rectify_ns = monotonic_ns() - start;
+  if (!depth_ || depth_->depth_size() != in.depth.size()) {
+    depth_ = std::make_unique<DepthToDisparity>(in.depth.size(), rectifier_->geometry(),
+                                                matcher_->range().min_disparity_px);
+  }
+  depth_->convert(in.depth, in.depth_units_per_m, out.disparity16);
+  // Nothing was searched, and every pixel could hold a reading.
+  out.searched_share = 0.0;
+  out.valid_roi = cv::Rect(cv::Point(0, 0), rectifier_->geometry().size);
 }
 
 void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
@@ -52,7 +75,7 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
     // Dynamic ground plane recalibration: fit where the motion model expects the floor,
     // fuse, and classify against the result (robotic-sensing section 3.2).
     const GroundFit& fit =
-        fitter_->fit(in.disparity16, matcher_->valid_roi(), min_d16, tracker_->predict(in.t_ns));
+        fitter_->fit(in.disparity16, in.valid_roi, min_d16, tracker_->predict(in.t_ns));
     out.ground = tracker_->update(in.t_ns, fit);
     if (!classifier_->set_mount(out.ground.mount)) {
       out.ground.mount = classifier_->mount();  // a pose whose bands would vanish: keep the last
@@ -62,7 +85,7 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
   }
   prior_.publish(out.ground);
   out.ground_ns = monotonic_ns() - start;
-  out.dropoff = classifier_->classify(in.disparity16, matcher_->valid_roi(), min_d16);
+  out.dropoff = classifier_->classify(in.disparity16, in.valid_roi, min_d16);
   const HeightHistogram& lower = classifier_->lower_histogram();
   const HeightHistogram& upper = classifier_->upper_histogram();
   const std::uint32_t pixels = lower.pixels + upper.pixels;

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "pipeline/depth_to_disparity.h"
 #include "pipeline/disparity_frame.h"
 #include "pipeline/dropoff_classifier.h"
 #include "pipeline/dropoff_params.h"
@@ -26,6 +27,8 @@ namespace stepguard {
 // is guided) and perceive (ground fit and tracking, then drop-off
 // classification against the tracked floor). The threaded
 // runtime calls match() and perceive() on two stage threads; evaluation calls them in one.
+// A depth camera's frame skips the matcher: its depth becomes the same disparity
+// (DepthToDisparity) and the stages after it cannot tell the two apart.
 // Each method is used by one thread at a time; none allocates once warmed up (but for
 // StereoBM's own buffers).
 class StereoStages {
@@ -49,11 +52,14 @@ class StereoStages {
   const cv::Mat& rectified_left() const { return rectified_left_; }
 
  private:
+  void convert_depth(const StereoFrame& in, DisparityFrame& out);
+
   std::unique_ptr<StereoRectifier> rectifier_;
   std::unique_ptr<StereoMatcher> matcher_;
   std::unique_ptr<DropOffClassifier> classifier_;
   std::unique_ptr<GroundPlaneFitter> fitter_;
   std::unique_ptr<GroundTracker> tracker_;
+  std::unique_ptr<DepthToDisparity> depth_;  // built on the first depth frame
   bool track_ground_;
   FloorBandParams band_params_;
   GroundPrior prior_;

@@ -17,9 +17,11 @@
 #include "alerts/arbiter.h"
 #include "allocation_counter.h"
 #include "daemon/alert_stage.h"
+#include "daemon/configured_source.h"
 #include "daemon/service.h"
 #include "drivers/grey_converter.h"
 #include "drivers/replay_source.h"
+#include "drivers/tum_rgbd_source.h"
 #include "pipeline/clock.h"
 #include "pipeline/ground_geometry.h"
 #include "pipeline/search_bands.h"
@@ -248,6 +250,39 @@ TEST(SteadyState, GreyConversionOfCameraFramesAllocatesNothing) {
         << (format == CameraPixelFormat::kYuyv ? "YUYV" : "GREY");
     EXPECT_EQ(whole.at<std::uint8_t>(100, 100), 77);
   }
+}
+
+// A depth camera's frames through the stages: converting depth to disparity, and what
+// follows it, allocate nothing once the first frames have sized the buffers. (Reading the
+// TUM sequence's PNGs is libpng's, as for a stereo recording.)
+TEST(SteadyState, DepthCameraFramesAllocateNothingInTheStages) {
+  const std::filesystem::path walk = generated_walk("stairs-down", 640, 480);
+  Config config;
+  config.source.type = SourceType::kTumRgbd;
+  config.depth.focal_px = 1000.0;  // the preset's rig at 640x480
+  config.rectifier = {160, 120};
+  TumRgbdSource source(walk.string(), config.depth, config.recording,
+                       ReplayOptions{false, false, 0});
+  std::vector<StereoFrame> frames(12);
+  for (StereoFrame& frame : frames) {
+    ASSERT_TRUE(source.read(frame));
+  }
+  const PipelineParams p = pipeline_params(config, configured_calibration(config));
+  StereoStages stages(p.calibration, p.rectifier, p.matcher, p.mount, p.dropoff, p.ground,
+                      p.ground_fit, p.gait);
+  DisparityFrame disparity;
+  HazardReport report;
+  for (std::size_t i = 0; i < 3; ++i) {
+    stages.match(frames[i], disparity);
+    stages.perceive(disparity, report);
+  }
+  start_counting_allocations();
+  for (std::size_t i = 3; i < frames.size(); ++i) {
+    stages.match(frames[i], disparity);
+    stages.perceive(disparity, report);
+  }
+  EXPECT_EQ(stop_counting_allocations(), 0U);
+  EXPECT_GT(report.valid_depth_share, 0.5);
 }
 
 }  // namespace

@@ -12,8 +12,9 @@ check() {  # check NAME COMMAND...: the command must succeed
 }
 
 walk=$work/curb-12cm-320x240-100
-if [ ! -f "$walk/labels.csv" ]; then
-  "$scenegen" --preset curb-12cm --width 320 --height 240 --frames 100 --out "$walk.partial" >/dev/null &&
+if [ ! -f "$walk/labels.csv" ] || [ ! -f "$walk/depth.txt" ]; then
+  "$scenegen" --preset curb-12cm --width 320 --height 240 --frames 100 --tum-rgbd \
+    --out "$walk.partial" >/dev/null &&
     rm -rf "$walk" && mv "$walk.partial" "$walk"
 fi
 
@@ -48,6 +49,23 @@ check "bad --set is named" grep -q "command line: mount.tilt_deg" "$work/overrid
 
 "$stepguard" replay --fast "$work/nowhere" 2>/dev/null
 check "missing recording is an error" test $? -ne 0
+
+# The same walk as a depth camera's TUM RGB-D sequence: the rendered camera's intrinsics
+# (the preset's 1000 px at 640x480, halved), and the same warnings.
+depth_only=$work/curb-12cm-depth
+rm -rf "$depth_only" && mkdir -p "$depth_only" &&
+  cp -r "$walk/depth" "$walk/depth.txt" "$walk/rgb" "$walk/rgb.txt" "$depth_only/"
+"$stepguard" replay --fast --json "$work/depth.jsonl" -q --set depth.width_px=320 \
+  --set depth.height_px=240 --set depth.focal_px=500 --set depth.cx_px=159.5 \
+  --set depth.cy_px=119.5 "$depth_only" 2> "$work/depth.err"
+check "replay of a TUM RGB-D sequence exits 0" test $? -eq 0
+check "one JSON line per depth frame" test "$(wc -l < "$work/depth.jsonl")" -eq "$frames"
+check "the depth camera sees the curb" grep -q '"state":"danger"' "$work/depth.jsonl"
+check "the depth camera is safe where the walk is" \
+  bash -c "head -1 '$work/depth.jsonl' | grep -q '\"state\":\"safe\"'"
+"$stepguard" replay --fast -q "$depth_only" 2> "$work/depth-size.err"
+check "depth frames of another size than the intrinsics are refused" test $? -ne 0
+check "the refusal names the depth keys" grep -q "depth.width_px and depth.height_px" "$work/depth-size.err"
 
 "$stepguard" eval --json "$work/eval.json" "$walk" > "$work/eval.txt" 2>&1
 check "eval exits 0" test $? -eq 0

@@ -6,8 +6,10 @@
 
 #include <unistd.h>
 
+#include "daemon/configured_source.h"
 #include "daemon/service.h"
 #include "drivers/replay_source.h"
+#include "drivers/tum_rgbd_source.h"
 #include "pipeline/stereo_pipeline.h"
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/sequence.h"
@@ -19,18 +21,21 @@ namespace fs = std::filesystem;
 fs::path generated_walk(const std::string& preset, int width, int height) {
   const fs::path dir = fs::path(STEPGUARD_GENERATED_DIR) /
                        (preset + "-" + std::to_string(width) + "x" + std::to_string(height));
-  if (fs::exists(dir / "labels.csv")) {
+  // depth.txt is written last but for labels.csv's flush: a walk of an older layout, without
+  // the depth camera's sequence, is rendered again.
+  if (fs::exists(dir / "labels.csv") && fs::exists(dir / "depth.txt")) {
     return dir;
   }
   scenegen::Scene scene = scenegen::preset(preset);
   scenegen::set_resolution(scene, width, height);
+  scene.output.tum_rgbd = true;  // the same walk as a depth camera saw it
   // Rendered under a name of this process's own and renamed when complete, so a killed run
   // leaves no half-written walk and two test processes never write into one folder.
   const fs::path partial = dir.string() + ".partial-" + std::to_string(::getpid());
   fs::remove_all(partial);
   scenegen::write_sequence(scene, partial.string());
   std::error_code error;
-  if (fs::exists(dir) && !fs::exists(dir / "labels.csv")) {
+  if (fs::exists(dir) && !(fs::exists(dir / "labels.csv") && fs::exists(dir / "depth.txt"))) {
     fs::remove_all(dir, error);  // what an interrupted run of an older layout left
   }
   fs::rename(partial, dir, error);
@@ -55,6 +60,31 @@ std::vector<HazardReport> replay_walk(const fs::path& walk, const Config& config
   ReplaySource source(c.source.path, c.recording, ReplayOptions{false, false, 0});
   CollectingSink sink;
   StereoPipeline pipeline(source, sink, pipeline_params(c, calibration_for(c.source)));
+  pipeline.start();
+  pipeline.wait();
+  return sink.reports;
+}
+
+std::vector<HazardReport> replay_depth_walk(const fs::path& walk, const std::string& preset,
+                                            const Config& config) {
+  Config c = config;
+  c.source.type = SourceType::kTumRgbd;
+  c.source.path = walk.string();
+  c.source.realtime = false;
+  // The rendered rig's left camera is the depth camera, at the walk's size.
+  const cv::Size size =
+      TumRgbdSource(c.source.path, c.depth, c.recording, ReplayOptions{false, false, 0})
+          .frame_size();
+  scenegen::Scene scene = scenegen::preset(preset);
+  scenegen::set_resolution(scene, size.width, size.height);
+  c.depth.width_px = size.width;
+  c.depth.height_px = size.height;
+  c.depth.focal_px = scene.rig.focal_px;
+  c.depth.cx_px = scene.rig.cx();
+  c.depth.cy_px = scene.rig.cy();
+  TumRgbdSource source(c.source.path, c.depth, c.recording, ReplayOptions{false, false, 0});
+  CollectingSink sink;
+  StereoPipeline pipeline(source, sink, pipeline_params(c, configured_calibration(c)));
   pipeline.start();
   pipeline.wait();
   return sink.reports;

@@ -32,4 +32,9 @@ class CollectingSink : public ReportSink {
 // Runs the pipeline (lossless, as fast as possible) over a walk with a config.
 std::vector<HazardReport> replay_walk(const std::filesystem::path& walk, const Config& config);
 
+// The same over the walk's depth camera sequence (TUM RGB-D layout, source.type tum-rgbd),
+// with the depth section set to the preset's rendered camera.
+std::vector<HazardReport> replay_depth_walk(const std::filesystem::path& walk,
+                                            const std::string& preset, const Config& config);
+
 }  // namespace stepguard::testing

@@ -58,7 +58,8 @@ void print(const char* name, const Score& s) {
               Score::share(s.warning_hit, s.warning), Score::share(s.correct, s.frames));
 }
 
-Score score_walk(const std::string& preset, int width, int height, const Config& config) {
+Score score_walk(const std::string& preset, int width, int height, const Config& config,
+                 bool depth_camera = false) {
   const auto walk = generated_walk(preset, 640, 480);
   std::map<std::int64_t, DropOffState> labels;
   for (const Label& l : read_labels(walk)) {
@@ -68,7 +69,8 @@ Score score_walk(const std::string& preset, int width, int height, const Config&
   c.rectifier.width_px = width;
   c.rectifier.height_px = height;
   Score score;
-  for (const HazardReport& r : replay_walk(walk, c)) {
+  for (const HazardReport& r :
+       depth_camera ? replay_depth_walk(walk, preset, c) : replay_walk(walk, c)) {
     const auto it = labels.find(r.t_ns);
     EXPECT_NE(it, labels.end()) << "frame " << r.frame_index << " has no label";
     if (it != labels.end()) {
@@ -85,12 +87,14 @@ const std::vector<std::string>& scored_presets() {
   return presets;
 }
 
-TEST(Walks, DangerRecallAndFalseDangerAt320x240) {
-  std::printf("%-22s %6s %13s %7s %14s %7s %13s %7s %7s\n", "walk (320x240)", "frames",
-              "danger hit", "recall", "safe->danger", "rate", "warning hit", "share", "acc");
+// Every scored walk at 320x240, printed as a table, held to the paper's bounds: at least
+// 95 % of danger frames called danger, at most 2 % of safe frames.
+void expect_scored_walks_within_bounds(const char* title, bool depth_camera) {
+  std::printf("%-22s %6s %13s %7s %14s %7s %13s %7s %7s\n", title, "frames", "danger hit", "recall",
+              "safe->danger", "rate", "warning hit", "share", "acc");
   Score total;
   for (const std::string& preset : scored_presets()) {
-    const Score s = score_walk(preset, 320, 240, Config{});
+    const Score s = score_walk(preset, 320, 240, Config{}, depth_camera);
     print(preset.c_str(), s);
     total.add(s);
   }
@@ -99,6 +103,16 @@ TEST(Walks, DangerRecallAndFalseDangerAt320x240) {
   EXPECT_LE(total.safe_false_danger_rate(), 0.02);
   EXPECT_GT(total.danger, 100);
   EXPECT_GT(total.safe, 100);
+}
+
+TEST(Walks, DangerRecallAndFalseDangerAt320x240) {
+  expect_scored_walks_within_bounds("walk (320x240)", false);
+}
+
+// The walks as a depth camera saw them (the scene generator's Kinect model, TUM RGB-D
+// layout): every stage after matching is the stereo path's, so the same bounds hold.
+TEST(Walks, DepthCameraDangerRecallAndFalseDangerAt320x240) {
+  expect_scored_walks_within_bounds("depth walk (320x240)", true);
 }
 
 Cue cue_for(DropOffState state) {

@@ -40,6 +40,10 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(camera, fps), STEPGUARD_FIELD(camera, buffers),
       STEPGUARD_FIELD(camera, pair_tolerance_ms), STEPGUARD_FIELD(camera, frame_timeout_s),
       STEPGUARD_FIELD(camera, reopen_max_s),
+      STEPGUARD_FIELD(depth, width_px), STEPGUARD_FIELD(depth, height_px),
+      STEPGUARD_FIELD(depth, focal_px), STEPGUARD_FIELD(depth, cx_px),
+      STEPGUARD_FIELD(depth, cy_px), STEPGUARD_FIELD(depth, units_per_m),
+      STEPGUARD_FIELD(depth, rgb_tolerance_ms),
       STEPGUARD_FIELD(imu, enabled), STEPGUARD_FIELD(imu, device), STEPGUARD_FIELD(imu, rate_hz),
       STEPGUARD_FIELD(imu, trigger), STEPGUARD_FIELD(imu, timeout_s),
       STEPGUARD_FIELD(mount, camera_height_m), STEPGUARD_FIELD(mount, tilt_deg),
@@ -212,6 +216,7 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
       {"source", field_count<SourceParams>()},
       {"recording", field_count<RecordingParams>()},
       {"camera", field_count<CameraParams>()},
+      {"depth", field_count<DepthParams>()},
       {"imu", field_count<ImuParams>()},
       {"mount", field_count<Mount>()},
       {"rectifier", field_count<RectifierParams>()},
@@ -318,6 +323,8 @@ camera:
   pair_tolerance_ms: 16.5
   frame_timeout_s: 0.8
   reopen_max_s: 5
+depth: {width_px: 320, height_px: 240, focal_px: 262.5, cx_px: 159.5, cy_px: 119.5,
+        units_per_m: 1000, rgb_tolerance_ms: 10}
 imu: {enabled: true, device: bmi160, rate_hz: 400, trigger: bmi160-dev0, timeout_s: 0.2}
 mount:
   camera_height_m: 1.1
@@ -416,6 +423,8 @@ log: {level: debug}
                      .pixel_format = CameraPixelFormat::kMjpeg, .width_px = 752, .height_px = 360,
                      .fps = 20.0, .buffers = 6, .pair_tolerance_ms = 16.5, .frame_timeout_s = 0.8,
                      .reopen_max_s = 5.0};
+  expected.depth = {.width_px = 320, .height_px = 240, .focal_px = 262.5, .cx_px = 159.5, .cy_px = 119.5, .units_per_m = 1000.0,
+                    .rgb_tolerance_ms = 10.0};
   expected.imu = {.enabled = true, .device = "bmi160", .rate_hz = 400.0, .trigger = "bmi160-dev0",
                   .timeout_s = 0.2};
   expected.mount = {.camera_height_m = 1.1, .tilt_deg = 45.0, .roll_deg = -2.5};

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   std::optional<int> width;
   std::optional<int> height;
   bool ground_truth = false;
+  bool tum_rgbd = false;
   std::optional<std::uint64_t> seed;
   std::optional<int> frames;
 
@@ -48,6 +49,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(16, 8192));
   app.add_flag("--ground-truth", ground_truth,
                "Also write ground_truth/disparity/<t_ns>.png (16-bit, disparity * 256)");
+  app.add_flag("--tum-rgbd", tum_rgbd,
+               "Also write the walk as a depth camera's TUM RGB-D sequence (depth.txt, "
+               "16-bit PNG, 5000 per metre)");
   app.add_option("--seed", seed, "Texture and noise seed (same seed, same output)");
   app.add_option("--frames", frames, "Write at most N frames")->check(CLI::PositiveNumber);
 
@@ -83,6 +87,9 @@ int main(int argc, char** argv) {
     }
     if (ground_truth) {
       scene.output.ground_truth = true;
+    }
+    if (tum_rgbd) {
+      scene.output.tum_rgbd = true;
     }
     if (seed) {
       scene.seed = *seed;

@@ -139,6 +139,7 @@ struct OutputOptions {
   std::int64_t right_offset_ns = 0;    // added to cam1's timestamps (pairing tests)
   std::vector<int> omit_right_frames;  // frame indices written without a right image
   bool ground_truth = false;           // ground_truth/disparity/<t_ns>.png
+  bool tum_rgbd = false;               // also the TUM RGB-D layout: depth camera frames
   int max_frames = 0;                  // stop after this many frames (0: the whole walk)
 };
 

@@ -294,12 +294,14 @@ Scene read_scene(const Reader& r, const YAML::Node& root) {
     r.read(labels, "half_width_m", scene.bands.half_width_m, "labels");
   }
   if (const YAML::Node output = root["output"]) {
-    r.check_keys(output, {"right_offset_ns", "omit_right_frames", "ground_truth", "max_frames"},
+    r.check_keys(output,
+                 {"right_offset_ns", "omit_right_frames", "ground_truth", "max_frames", "tum_rgbd"},
                  "output");
     r.read(output, "right_offset_ns", scene.output.right_offset_ns, "output");
     r.read(output, "omit_right_frames", scene.output.omit_right_frames, "output");
     r.read(output, "ground_truth", scene.output.ground_truth, "output");
     r.read(output, "max_frames", scene.output.max_frames, "output");
+    r.read(output, "tum_rgbd", scene.output.tum_rgbd, "output");
   }
   return scene;
 }
@@ -459,6 +461,7 @@ std::string scene_to_yaml(const Scene& scene) {
   e << YAML::Key << "omit_right_frames" << YAML::Value << YAML::Flow << output.omit_right_frames;
   e << YAML::Key << "ground_truth" << YAML::Value << output.ground_truth;
   e << YAML::Key << "max_frames" << YAML::Value << output.max_frames;
+  e << YAML::Key << "tum_rgbd" << YAML::Value << output.tum_rgbd;
   e << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";

@@ -79,7 +79,40 @@ cv::Mat disparity_png(const cv::Mat& disparity) {
   return out;
 }
 
+// Seconds with nine decimals: TUM's format (its files carry six), exact in nanoseconds.
+std::string tum_seconds(std::int64_t t_ns) {
+  std::string frac = std::to_string(t_ns % 1'000'000'000);
+  return std::to_string(t_ns / 1'000'000'000) + "." + std::string(9 - frac.size(), '0') + frac;
+}
+
 }  // namespace
+
+cv::Mat tum_depth_image(const cv::Mat& disparity, double focal_px, double baseline_m,
+                        std::uint64_t seed) {
+  constexpr double kSensorFocalBaseline = 580.0 * 0.075;
+  constexpr double kStepPx = 1.0 / 8.0;
+  constexpr double kNoisePx = 1.0 / 16.0;
+  constexpr double kUnitsPerM = 5000.0;
+  cv::RNG rng(seed);
+  cv::Mat depth(disparity.size(), CV_16UC1, cv::Scalar(0));
+  for (int y = 0; y < disparity.rows; ++y) {
+    const float* d = disparity.ptr<float>(y);
+    auto* out = depth.ptr<std::uint16_t>(y);
+    for (int x = 0; x < disparity.cols; ++x) {
+      if (d[x] <= 0.0F) {
+        continue;
+      }
+      const double z = focal_px * baseline_m / static_cast<double>(d[x]);
+      const double measured =
+          std::round((kSensorFocalBaseline / z + rng.gaussian(kNoisePx)) / kStepPx) * kStepPx;
+      const double z_measured = measured > 0.0 ? kSensorFocalBaseline / measured : 0.0;
+      if (z_measured >= 0.5 && z_measured <= 5.0) {
+        out[x] = static_cast<std::uint16_t>(std::lround(z_measured * kUnitsPerM));
+      }
+    }
+  }
+  return depth;
+}
 
 std::string sensor_yaml(const Scene& scene, int camera) {
   const Rig& rig = scene.rig;
@@ -139,6 +172,17 @@ SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
   std::ofstream mounts = open_out(root / "ground_truth" / "mount.csv");
   mounts << "#timestamp [ns],camera_height_m,tilt_deg,roll_deg\n";
 
+  const bool tum = scene.output.tum_rgbd;
+  std::ofstream rgb_txt, depth_txt;
+  if (tum) {
+    make_dir(root / "rgb");
+    make_dir(root / "depth");
+    rgb_txt = open_out(root / "rgb.txt");
+    depth_txt = open_out(root / "depth.txt");
+    rgb_txt << "# color images\n# file: '" << scene.name << "'\n# timestamp filename\n";
+    depth_txt << "# depth maps\n# file: '" << scene.name << "'\n# timestamp filename\n";
+  }
+
   const std::vector<int>& omitted = scene.output.omit_right_frames;
   SequenceSummary summary;
   for (const FrameTruth& frame : truth) {
@@ -161,6 +205,15 @@ SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
     if (scene.output.ground_truth) {
       write_png(gt / (t0 + ".png"), disparity_png(pair.disparity));
     }
+    if (tum) {
+      const std::string t = tum_seconds(frame.t_ns);
+      write_png(root / "rgb" / (t + ".png"), pair.left);
+      write_png(root / "depth" / (t + ".png"),
+                tum_depth_image(pair.disparity, scene.rig.focal_px, scene.rig.baseline_m,
+                                scene.seed * 1'000'003U + static_cast<std::uint64_t>(frame.index)));
+      rgb_txt << t << " rgb/" << t << ".png\n";
+      depth_txt << t << " depth/" << t << ".png\n";
+    }
     mounts << t0 << ',' << fixed(scene.rig.camera_height_m + motion.height_m, 5) << ','
            << fixed(pose.tilt_deg, 4) << ',' << fixed(pose.roll_deg, 4) << '\n';
     labels << t0 << ',' << frame.index << ',' << to_string(frame.label) << ','
@@ -179,8 +232,8 @@ SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
         break;
     }
   }
-  for (std::ofstream* out : {&csv0, &csv1, &labels}) {
-    if (!out->flush()) {
+  for (std::ofstream* out : {&csv0, &csv1, &labels, &rgb_txt, &depth_txt}) {
+    if (out->is_open() && !out->flush()) {
       throw OutputError("cannot write the CSV files in " + out_dir);
     }
   }
