@@ -25,12 +25,12 @@ namespace stepguard {
 enum class LogLevel : std::uint8_t { kDebug, kInfo, kWarning, kError };
 
 // Where frames come from: a recording, live cameras through V4L2 or libcamera, or a depth
-// camera's TUM RGB-D sequence.
-enum class SourceType : std::uint8_t { kReplay, kV4l2, kLibcamera, kTumRgbd };
+// camera (a TUM RGB-D sequence, or an OpenNI2 sensor).
+enum class SourceType : std::uint8_t { kReplay, kV4l2, kLibcamera, kTumRgbd, kOpenni2 };
 
 // Whether frames of this source carry depth rather than a right view.
 inline bool is_depth_source(SourceType type) {
-  return type == SourceType::kTumRgbd;
+  return type == SourceType::kTumRgbd || type == SourceType::kOpenni2;
 }
 
 // Whether this source plays a recording (stereo or depth) rather than live cameras.

@@ -163,8 +163,8 @@ std::string block_size_rule(const ParamValue& value) {
   return "must be 0 (auto) or an odd number of at least 5, got " + std::to_string(size);
 }
 
-constexpr std::array<std::string_view, 4> kSourceTypeNames{"replay", "v4l2", "libcamera",
-                                                           "tum-rgbd"};
+constexpr std::array<std::string_view, 5> kSourceTypeNames{"replay", "v4l2", "libcamera",
+                                                           "tum-rgbd", "openni2"};
 constexpr std::array<std::string_view, 2> kCameraLayoutNames{"two-devices", "side-by-side"};
 constexpr std::array<std::string_view, 5> kPixelFormatNames{"grey", "yuyv", "mjpeg", "bgr24",
                                                             "rgb24"};
@@ -180,8 +180,8 @@ constexpr std::array kSections{
                 "Live stereo cameras (source.type: v4l2 or libcamera): devices, format, and "
                 "what counts as a lost camera."},
     SectionSpec{"depth",
-                "Depth cameras (source.type: tum-rgbd): the camera's intrinsics and the units "
-                "of its readings."},
+                "Depth cameras (source.type: tum-rgbd or openni2): intrinsics, units, the "
+                "OpenNI2 device. Losses follow camera.frame_timeout_s and reopen_max_s."},
     SectionSpec{"imu",
                 "The rig's IMU through Linux IIO (live sources): recorded beside the cameras, "
                 "its loss logged as a fault."},
@@ -213,7 +213,7 @@ constexpr std::array kParameters{
     enumeration<&Config::source, &SourceParams::type, kSourceTypeNames>(
         "source.type",
         "Kind of frame source: a stereo recording (replay), live cameras through V4L2 or "
-        "libcamera, or a depth camera's TUM RGB-D sequence (tum-rgbd)"),
+        "libcamera, or a depth camera: a TUM RGB-D sequence (tum-rgbd) or an OpenNI2 sensor"),
     path<&Config::source, &SourceParams::path>(
         "source.path",
         "Recording folder: EuRoC layout holding mav0/ (replay), TUM RGB-D layout holding "
@@ -262,10 +262,16 @@ constexpr std::array kParameters{
         "camera.reopen_max_s", "s", 0.1, 60.0,
         "Longest wait between attempts to reopen a lost camera (the wait doubles from 0.1 s)"),
 
+    text<&Config::depth, &DepthParams::device>("depth.device",
+                                               "OpenNI2 device URI; empty = the first found"),
     integer<&Config::depth, &DepthParams::width_px>(
-        "depth.width_px", "px", 16, 4096, "Depth frame width the intrinsics are given for"),
+        "depth.width_px", "px", 16, 4096,
+        "Depth frame width: the intrinsics' size, and the OpenNI2 mode asked"),
     integer<&Config::depth, &DepthParams::height_px>(
-        "depth.height_px", "px", 16, 4096, "Depth frame height the intrinsics are given for"),
+        "depth.height_px", "px", 16, 4096,
+        "Depth frame height: the intrinsics' size, and the OpenNI2 mode asked"),
+    real<&Config::depth, &DepthParams::fps>("depth.fps", "Hz", 1.0, 120.0,
+                                            "Frame rate asked of an OpenNI2 device"),
     real<&Config::depth, &DepthParams::focal_px>(
         "depth.focal_px", "px", 1.0, 20000.0,
         "Focal length of the depth camera at depth.width_px (TUM's default Kinect: 525)"),

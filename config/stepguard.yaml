@@ -7,7 +7,7 @@
 
 # Where the frames of `stepguard run` come from.
 source:
-  # Kind of frame source: a stereo recording (replay), live cameras through V4L2 or libcamera, or a depth camera's TUM RGB-D sequence (tum-rgbd) [one of: replay, v4l2, libcamera, tum-rgbd]
+  # Kind of frame source: a stereo recording (replay), live cameras through V4L2 or libcamera, or a depth camera: a TUM RGB-D sequence (tum-rgbd) or an OpenNI2 sensor [one of: replay, v4l2, libcamera, tum-rgbd, openni2]
   type: replay
   # Recording folder: EuRoC layout holding mav0/ (replay), TUM RGB-D layout holding depth.txt (tum-rgbd) [path]
   path: ""
@@ -50,12 +50,16 @@ camera:
   # Longest wait between attempts to reopen a lost camera (the wait doubles from 0.1 s) [s, 0.1 .. 60]
   reopen_max_s: 2.0
 
-# Depth cameras (source.type: tum-rgbd): the camera's intrinsics and the units of its readings.
+# Depth cameras (source.type: tum-rgbd or openni2): intrinsics, units, the OpenNI2 device. Losses follow camera.frame_timeout_s and reopen_max_s.
 depth:
-  # Depth frame width the intrinsics are given for [px, 16 .. 4096]
+  # OpenNI2 device URI; empty = the first found [text]
+  device: ""
+  # Depth frame width: the intrinsics' size, and the OpenNI2 mode asked [px, 16 .. 4096]
   width_px: 640
-  # Depth frame height the intrinsics are given for [px, 16 .. 4096]
+  # Depth frame height: the intrinsics' size, and the OpenNI2 mode asked [px, 16 .. 4096]
   height_px: 480
+  # Frame rate asked of an OpenNI2 device [Hz, 1 .. 120]
+  fps: 30.0
   # Focal length of the depth camera at depth.width_px (TUM's default Kinect: 525) [px, 1 .. 20000]
   focal_px: 525.0
   # Principal point x at depth.width_px [px, 0 .. 4096]

@@ -12,22 +12,28 @@ namespace stepguard {
 ConfiguredSource open_configured_source(const Config& config, Logger& logger,
                                         std::function<void(bool lost)> on_camera) {
   ConfiguredSource opened;
+  auto on_event = [&logger, on_camera = std::move(on_camera)](const CameraEvent& event) {
+    if (event.lost) {
+      logger.error("camera lost: " + event.reason, {{"FAULT", "camera"}, {"DEVICE", event.device}});
+    } else {
+      logger.info("camera back", {{"DEVICE", event.device}});
+    }
+    if (on_camera) {
+      on_camera(event.lost);
+    }
+  };
+  if (config.source.type == SourceType::kOpenni2) {
+    opened.depth_camera =
+        std::make_unique<Openni2DepthSource>(config.depth, config.camera, std::move(on_event));
+    opened.name = "openni2:" + opened.depth_camera->device_name();
+    opened.source = opened.depth_camera.get();
+    return opened;
+  }
   if (config.source.type == SourceType::kV4l2 || config.source.type == SourceType::kLibcamera) {
     const CameraParams& camera = config.camera;
     opened.name = camera.layout == CameraLayout::kSideBySide
                       ? camera.left_device
                       : camera.left_device + "," + camera.right_device;
-    auto on_event = [&logger, on_camera = std::move(on_camera)](const CameraEvent& event) {
-      if (event.lost) {
-        logger.error("camera lost: " + event.reason,
-                     {{"FAULT", "camera"}, {"DEVICE", event.device}});
-      } else {
-        logger.info("camera back", {{"DEVICE", event.device}});
-      }
-      if (on_camera) {
-        on_camera(event.lost);
-      }
-    };
     if (config.source.type == SourceType::kV4l2) {
       opened.cameras = std::make_unique<V4l2StereoSource>(camera, std::move(on_event));
       opened.source = opened.cameras.get();

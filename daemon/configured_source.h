@@ -7,6 +7,7 @@
 #include "config/config.h"
 #include "daemon/logger.h"
 #include "drivers/libcamera_stereo_source.h"
+#include "drivers/openni2_depth_source.h"
 #include "drivers/replay_source.h"
 #include "drivers/tum_rgbd_source.h"
 #include "drivers/v4l2_stereo_source.h"
@@ -15,20 +16,24 @@
 namespace stepguard {
 
 // The frame source a config names (source.type): a recording, live cameras through V4L2
-// or libcamera, or a depth camera's sequence, owned here, with a name for the log. Exactly
-// one of replay, depth_replay, cameras and libcamera is set; source is it.
+// or libcamera, or a depth camera (a sequence, or OpenNI2), owned here, with a name for the
+// log. Exactly one of the sources is set; source is it.
 struct ConfiguredSource {
   std::unique_ptr<ReplaySource> replay;
   std::unique_ptr<TumRgbdSource> depth_replay;
   std::unique_ptr<V4l2StereoSource> cameras;
   std::unique_ptr<LibcameraStereoSource> libcamera;
+  std::unique_ptr<Openni2DepthSource> depth_camera;
   FrameSource* source = nullptr;
   std::string name;  // the recording folder, or the camera devices
 
-  bool live() const { return cameras != nullptr || libcamera != nullptr; }
+  bool live() const { return cameras != nullptr || libcamera != nullptr || depth_camera; }
   // Live cameras streaming now (false while lost, as when missing at startup).
   bool streaming() const {
-    return cameras ? cameras->streaming() : libcamera ? libcamera->streaming() : true;
+    return cameras        ? cameras->streaming()
+           : libcamera    ? libcamera->streaming()
+           : depth_camera ? depth_camera->streaming()
+                          : true;
   }
   // A recording's counters; nullptr for live capture.
   const ReplayStats* replay_stats() const {
@@ -36,7 +41,10 @@ struct ConfiguredSource {
   }
   // Live capture's counters; nullptr for a recording.
   const CaptureStats* capture_stats() const {
-    return cameras ? &cameras->stats() : libcamera ? &libcamera->stats() : nullptr;
+    return cameras        ? &cameras->stats()
+           : libcamera    ? &libcamera->stats()
+           : depth_camera ? &depth_camera->stats()
+                          : nullptr;
   }
 };
 

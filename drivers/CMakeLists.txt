@@ -19,8 +19,10 @@ add_library(stepguard_drivers STATIC
   jpeg_file.cpp
   replay_source.cpp
   replay_clock.cpp
+  camera_health.cpp
   tum_index.cpp
   tum_rgbd_source.cpp
+  openni2_depth_source.cpp
   speech_synth.cpp
   v4l2_camera.cpp
   v4l2_stereo_source.cpp
@@ -28,3 +30,10 @@ add_library(stepguard_drivers STATIC
 target_link_libraries(stepguard_drivers PUBLIC stepguard_alerts stepguard_pipeline yaml-cpp PkgConfig::ALSA
                                                PkgConfig::ESPEAK_NG PkgConfig::GPIOD PkgConfig::LIBPNG
                                                PkgConfig::LIBJPEG PkgConfig::LIBCAMERA)
+
+# OpenNI2 depth cameras where libopenni2-dev is installed (scripts/deps installs it; the
+# armhf sysroot does not, and that build says so when source.type is openni2).
+if(OPENNI2_FOUND)
+  target_link_libraries(stepguard_drivers PUBLIC PkgConfig::OPENNI2)
+  target_compile_definitions(stepguard_drivers PUBLIC STEPGUARD_HAVE_OPENNI2=1)
+endif()

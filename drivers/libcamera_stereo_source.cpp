@@ -62,7 +62,7 @@ struct LibcameraStereoSource::View {
 
 LibcameraStereoSource::LibcameraStereoSource(const CameraParams& params, EventCallback on_event)
     : params_(params),
-      on_event_(std::move(on_event)),
+      health_(params.reopen_max_s, std::move(on_event), stats_),
       view_size_(params.width_px, params.height_px),
       device_size_(
           params.layout == CameraLayout::kSideBySide ? 2 * params.width_px : params.width_px,
@@ -187,14 +187,7 @@ void LibcameraStereoSource::open_cameras() {
     open_view(*views_.back(), params_.right_device, 1);
   }
   streaming_ = true;
-  backoff_s_ = 0.1;
-  if (lost_) {
-    lost_ = false;
-    ++stats_.reopens;
-    if (on_event_) {
-      on_event_(CameraEvent{false, views_.front()->id, "streaming again"});
-    }
-  }
+  health_.back(views_.front()->id);
 }
 
 void LibcameraStereoSource::close_cameras() {
@@ -231,13 +224,7 @@ void LibcameraStereoSource::close_cameras() {
 
 void LibcameraStereoSource::lose(std::string device, const std::string& reason) {
   // The person is told first; tearing down can wait.
-  if (!lost_) {
-    lost_ = true;
-    ++stats_.losses;
-    if (on_event_) {
-      on_event_(CameraEvent{true, std::move(device), reason});
-    }
-  }
+  health_.lost(std::move(device), reason);
   if (streaming_) {
     // libcamera 0.0.3 aborts the process (an assertion in PipelineHandler::stop()) when a
     // camera whose device has vanished is stopped before libcamera has marked it
@@ -249,14 +236,12 @@ void LibcameraStereoSource::lose(std::string device, const std::string& reason) 
                         [this] { return disconnected_ || cancelled_.load(); });
   }
   close_cameras();
-  next_attempt_mono_ns_ = monotonic_ns() + static_cast<std::int64_t>(backoff_s_ * 1e9);
-  backoff_s_ = std::min(2.0 * backoff_s_, params_.reopen_max_s);
 }
 
 bool LibcameraStereoSource::wait_for_reopen() {
   std::unique_lock lock(mutex_);
   while (!cancelled_.load()) {
-    const std::int64_t wait_ns = next_attempt_mono_ns_ - monotonic_ns();
+    const std::int64_t wait_ns = health_.next_attempt_mono_ns() - monotonic_ns();
     if (wait_ns <= 0) {
       return true;
     }

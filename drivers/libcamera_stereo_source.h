@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "drivers/camera_event.h"
+#include "drivers/camera_health.h"
 #include "drivers/camera_params.h"
 #include "drivers/grey_converter.h"
 #include "pipeline/frame_source.h"
@@ -71,22 +72,19 @@ class LibcameraStereoSource : public FrameSource {
   void deliver(StereoFrame& frame, libcamera::Request* left, libcamera::Request* right);
 
   CameraParams params_;
-  EventCallback on_event_;
+  CaptureStats stats_;  // before health_, which counts into it
+  CameraHealth health_;
   cv::Size view_size_;
   cv::Size device_size_;
   GreyConverter converter_;
   std::unique_ptr<libcamera::CameraManager> manager_;
   std::vector<std::unique_ptr<View>> views_;
   bool streaming_ = false;
-  bool lost_ = false;
-  double backoff_s_ = 0.1;
-  std::int64_t next_attempt_mono_ns_ = 0;
   std::uint64_t next_index_ = 0;
   std::mutex mutex_;  // guards the views' completed lists and disconnected_
   std::condition_variable completed_;
   bool disconnected_ = false;
   std::atomic<bool> cancelled_{false};
-  CaptureStats stats_;
 };
 
 }  // namespace stepguard

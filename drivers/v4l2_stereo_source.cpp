@@ -16,17 +16,9 @@
 
 namespace stepguard {
 
-namespace {
-
-std::int64_t seconds_to_ns(double s) {
-  return static_cast<std::int64_t>(s * 1e9);
-}
-
-}  // namespace
-
 V4l2StereoSource::V4l2StereoSource(const CameraParams& params, EventCallback on_event)
     : params_(params),
-      on_event_(std::move(on_event)),
+      health_(params.reopen_max_s, std::move(on_event), stats_),
       view_size_(params.width_px, params.height_px),
       device_size_(
           params.layout == CameraLayout::kSideBySide ? 2 * params.width_px : params.width_px,
@@ -71,14 +63,7 @@ void V4l2StereoSource::open_cameras() {
   held_right_ = Held{};
   held_left_.last_frame_mono_ns = now;
   held_right_.last_frame_mono_ns = now;
-  backoff_s_ = 0.1;
-  if (lost_) {
-    lost_ = false;
-    ++stats_.reopens;
-    if (on_event_) {
-      on_event_(CameraEvent{false, params_.left_device, "streaming again"});
-    }
-  }
+  health_.back(params_.left_device);
 }
 
 void V4l2StereoSource::close_cameras() {
@@ -91,20 +76,12 @@ void V4l2StereoSource::close_cameras() {
 
 void V4l2StereoSource::lose(std::string device, const std::string& reason) {
   close_cameras();
-  if (!lost_) {
-    lost_ = true;
-    ++stats_.losses;
-    if (on_event_) {
-      on_event_(CameraEvent{true, std::move(device), reason});
-    }
-  }
-  next_attempt_mono_ns_ = monotonic_ns() + seconds_to_ns(backoff_s_);
-  backoff_s_ = std::min(2.0 * backoff_s_, params_.reopen_max_s);
+  health_.lost(std::move(device), reason);
 }
 
 bool V4l2StereoSource::wait_for_reopen() {
   while (!cancelled_.load()) {
-    const std::int64_t wait_ns = next_attempt_mono_ns_ - monotonic_ns();
+    const std::int64_t wait_ns = health_.next_attempt_mono_ns() - monotonic_ns();
     if (wait_ns <= 0) {
       return true;
     }

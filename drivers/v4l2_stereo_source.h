@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "drivers/camera_event.h"
+#include "drivers/camera_health.h"
 #include "drivers/camera_params.h"
 #include "drivers/grey_converter.h"
 #include "drivers/v4l2_camera.h"
@@ -61,7 +62,8 @@ class V4l2StereoSource : public FrameSource {
   void deliver(StereoFrame& frame);
 
   CameraParams params_;
-  EventCallback on_event_;
+  CaptureStats stats_;  // before health_, which counts into it
+  CameraHealth health_;
   cv::Size view_size_;
   cv::Size device_size_;
   GreyConverter converter_;
@@ -69,14 +71,10 @@ class V4l2StereoSource : public FrameSource {
   std::unique_ptr<V4l2Camera> right_;  // none in the side-by-side layout
   Held held_left_;
   Held held_right_;
-  bool lost_ = false;  // a loss was reported and not yet its recovery
-  double backoff_s_ = 0.1;
-  std::int64_t next_attempt_mono_ns_ = 0;
   std::uint64_t next_index_ = 0;
   int wake_fd_ = -1;  // an eventfd cancel() writes to, so a blocked read() returns at once
   std::atomic<bool> cancelled_{false};
   std::atomic<double> fps_{0.0};
-  CaptureStats stats_;
 };
 
 }  // namespace stepguard

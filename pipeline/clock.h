@@ -13,4 +13,9 @@ inline std::int64_t monotonic_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+// A duration in seconds (a config value) as nanoseconds of that clock.
+inline std::int64_t seconds_to_ns(double s) {
+  return static_cast<std::int64_t>(s * 1e9);
+}
+
 }  // namespace stepguard

@@ -40,7 +40,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(camera, fps), STEPGUARD_FIELD(camera, buffers),
       STEPGUARD_FIELD(camera, pair_tolerance_ms), STEPGUARD_FIELD(camera, frame_timeout_s),
       STEPGUARD_FIELD(camera, reopen_max_s),
-      STEPGUARD_FIELD(depth, width_px), STEPGUARD_FIELD(depth, height_px),
+      STEPGUARD_FIELD(depth, device), STEPGUARD_FIELD(depth, width_px),
+      STEPGUARD_FIELD(depth, height_px), STEPGUARD_FIELD(depth, fps),
       STEPGUARD_FIELD(depth, focal_px), STEPGUARD_FIELD(depth, cx_px),
       STEPGUARD_FIELD(depth, cy_px), STEPGUARD_FIELD(depth, units_per_m),
       STEPGUARD_FIELD(depth, rgb_tolerance_ms),
@@ -323,8 +324,8 @@ camera:
   pair_tolerance_ms: 16.5
   frame_timeout_s: 0.8
   reopen_max_s: 5
-depth: {width_px: 320, height_px: 240, focal_px: 262.5, cx_px: 159.5, cy_px: 119.5,
-        units_per_m: 1000, rgb_tolerance_ms: 10}
+depth: {device: "Dummy", width_px: 320, height_px: 240, fps: 15, focal_px: 262.5,
+        cx_px: 159.5, cy_px: 119.5, units_per_m: 1000, rgb_tolerance_ms: 10}
 imu: {enabled: true, device: bmi160, rate_hz: 400, trigger: bmi160-dev0, timeout_s: 0.2}
 mount:
   camera_height_m: 1.1
@@ -423,7 +424,8 @@ log: {level: debug}
                      .pixel_format = CameraPixelFormat::kMjpeg, .width_px = 752, .height_px = 360,
                      .fps = 20.0, .buffers = 6, .pair_tolerance_ms = 16.5, .frame_timeout_s = 0.8,
                      .reopen_max_s = 5.0};
-  expected.depth = {.width_px = 320, .height_px = 240, .focal_px = 262.5, .cx_px = 159.5, .cy_px = 119.5, .units_per_m = 1000.0,
+  expected.depth = {.device = "Dummy", .width_px = 320, .height_px = 240, .fps = 15.0,
+                    .focal_px = 262.5, .cx_px = 159.5, .cy_px = 119.5, .units_per_m = 1000.0,
                     .rgb_tolerance_ms = 10.0};
   expected.imu = {.enabled = true, .device = "bmi160", .rate_hz = 400.0, .trigger = "bmi160-dev0",
                   .timeout_s = 0.2};

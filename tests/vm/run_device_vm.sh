@@ -107,6 +107,16 @@ D2: !!opencv-matrix {rows: 1, cols: 5, dt: d, data: [0., 0., 0., 0., 0.]}
 R: !!opencv-matrix {rows: 3, cols: 3, dt: d, data: [1., 0., 0., 0., 1., 0., 0., 0., 1.]}
 T: !!opencv-matrix {rows: 3, cols: 1, dt: d, data: [-0.12, 0., 0.]}
 YAML
+# `stepguard run` on OpenNI2's dummy depth camera: it sees a 2 m strip and a small disc on
+# no readings, so the service must tell its user it cannot see.
+cat > "$initramfs/openni2.yaml" <<'YAML'
+source: {type: openni2}
+depth: {device: Dummy, width_px: 320, height_px: 240, fps: 30, focal_px: 262.5,
+        cx_px: 159.5, cy_px: 119.5}
+rectifier: {width_px: 160, height_px: 120}
+audio: {enabled: false}
+haptics: {enabled: false}
+YAML
 cat > "$initramfs/init" <<INIT
 #!/bin/busybox sh
 /bin/busybox --install -s /bin
@@ -123,7 +133,14 @@ echo "init: GPIO chips: \$(ls /dev/gpiochip*)"
 echo "init: sound cards: \$(cat /proc/asound/cards | tr -s ' ' | head -1)"
 echo "init: cameras:" /host/dev/video*
 echo "init: media devices:" /host/dev/media*
-cp /vivid.yaml /vivid-calibration.yaml /host/dev/shm/
+cp /vivid.yaml /vivid-calibration.yaml /openni2.yaml /host/dev/shm/
+# OpenNI2 reads /etc/openni2/OpenNI.ini alone; over it, one naming a repository that holds
+# only its DummyDevice driver (with all of Debian's drivers it crashes without USB).
+mkdir -p /host/dev/shm/openni2/drivers
+cp /host/usr/lib/*/OpenNI2/Drivers/libDummyDevice.so.0 /host/dev/shm/openni2/drivers/
+printf '[Drivers]\nRepository=/dev/shm/openni2/drivers\n' > /host/dev/shm/openni2/OpenNI.ini
+mount -o bind /host/dev/shm/openni2/OpenNI.ini /host/etc/openni2/OpenNI.ini ||
+  echo "init: cannot point OpenNI2 at its dummy driver"
 chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ \\
   STEPGUARD_GPIO_CHIP=gpio-recorder STEPGUARD_ALSA_LOOPBACK=Loopback \\
   "$unit_tests" --gtest_color=no --gtest_filter='GpioChip*:AlsaLoopback*'
@@ -131,6 +148,15 @@ echo "init: tests exited \$?"
 chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_VIVID=vivid.0 \\
   "$unit_tests" --gtest_color=no --gtest_filter='V4l2Vivid*'
 echo "init: cameras exited \$?"
+chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_OPENNI2=Dummy \\
+  "$unit_tests" --gtest_color=no --gtest_filter='Openni2*'
+echo "init: openni2 exited \$?"
+chroot /host "$stepguard" run -c /dev/shm/openni2.yaml > /host/dev/shm/openni2-run.log 2>&1 &
+sleep 6
+kill -INT \$!
+wait \$!
+echo "init: openni2 run exited \$?"
+sed 's/^/openni2 run: /' /host/dev/shm/openni2-run.log
 # libcamera lists only devices udev has initialised (udev_enumerate_add_match_is_initialized),
 # and learns of removals from udev's monitor: run udevd for it, its database on a tmpfs.
 mount -t tmpfs run /host/run
@@ -173,7 +199,7 @@ timeout 900 qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 2 -nographic -no
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on \
   > "$work/console.log" 2>&1 || true
 tr -d '\r' < "$work/console.log" > "$work/console.txt"
- grep -E "^(\[|cue to|player|init:|centre motor|GREY|YUYV|lost|refused|run:|libcamera)" "$work/console.txt" |
+ grep -E "^(\[|cue to|player|init:|centre motor|GREY|YUYV|lost|refused|run:|openni2 run:|OpenNI2|libcamera)" "$work/console.txt" |
   grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
 status=0
 check() {  # check DESCRIPTION PATTERN: the console must hold a line matching PATTERN
@@ -186,6 +212,12 @@ check "GPIO and loopback tests" "^init: tests exited 0"
 check "four GPIO and loopback tests passed" "^\[  PASSED  \] 4 tests"
 check "V4L2 tests on vivid" "^init: cameras exited 0"
 check "three V4L2 tests passed" "^\[  PASSED  \] 3 tests"
+check "OpenNI2 tests on its dummy device" "^init: openni2 exited 0"
+check "OpenNI2 streamed the dummy's depth" "^OpenNI2 dummy: .* frames/s"
+check "OpenNI2 refused a mode by name" "^refused: Dummy: asked for depth 640x480"
+check "stepguard run on OpenNI2 exited cleanly on SIGINT" "^init: openni2 run exited 0"
+check "stepguard run read the OpenNI2 device" "^openni2 run: .*pipeline ready.*SOURCE=openni2:Dummy"
+check "a depth camera that sees nothing is a fault, not a safe floor" "^openni2 run: .*cue fault"
 check "libcamera tests on vimc" "^init: libcamera exited 0"
 check "two libcamera tests passed" "^\\[  PASSED  \\] 2 tests"
 check "haptic walk" "^init: walk exited 0"
