@@ -16,6 +16,7 @@
 #include "pipeline/area_reducer.h"
 #include "pipeline/block_kernels.h"
 #include "pipeline/block_matcher.h"
+#include "pipeline/depth_to_disparity.h"
 #include "pipeline/dropoff_classifier.h"
 #include "pipeline/ground_geometry.h"
 #include "pipeline/search_bands.h"
@@ -143,6 +144,40 @@ void BM_DropOffClassify(benchmark::State& state) {
   }
 }
 
+// A 640x480 depth camera frame (the floor of the default mount, 5000 per metre, one
+// pixel in ten without a reading) to the working resolution's disparity: the whole of a
+// depth camera's matching stage.
+void BM_DepthToDisparity(benchmark::State& state) {
+  const cv::Size working(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const double scale = static_cast<double>(working.height) / 480.0;
+  const RectifiedGeometry sensor{cv::Size(640, 480), 525.0, 525.0, 319.5, 239.5, 0.12};
+  const RectifiedGeometry g{working,
+                            525.0 * scale,
+                            525.0 * scale,
+                            (319.5 + 0.5) * scale - 0.5,
+                            (239.5 + 0.5) * scale - 0.5,
+                            0.12};
+  const DisparityPlane floor = floor_disparity_plane(Mount{}, sensor);
+  cv::Mat depth(480, 640, CV_16UC1);
+  cv::RNG random(5);
+  for (int y = 0; y < depth.rows; ++y) {
+    for (int x = 0; x < depth.cols; ++x) {
+      const double d = floor.at(x, y);
+      depth.at<std::uint16_t>(y, x) =
+          d > 0.5 && random.uniform(0, 10) != 0
+              ? static_cast<std::uint16_t>(std::min(65535.0, 5000.0 * 525.0 * 0.12 / d))
+              : 0;
+    }
+  }
+  DepthToDisparity convert(depth.size(), g, 1);
+  cv::Mat disparity;
+  for (auto _ : state) {
+    convert.convert(depth, 5000.0, disparity);
+    benchmark::DoNotOptimize(disparity.data);
+  }
+}
+
+BENCHMARK(BM_DepthToDisparity)->Args({320, 240})->Args({160, 120})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BlockMatcherFullRangeBest)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GuidedMatcherWithCoarseGuard)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenCvStereoBm)->Unit(benchmark::kMicrosecond);

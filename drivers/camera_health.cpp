@@ -19,6 +19,9 @@ void CameraHealth::lost(std::string device, const std::string& reason) {
       on_event_(CameraEvent{true, std::move(device), reason});
     }
   }
+}
+
+void CameraHealth::retry_later() {
   next_attempt_mono_ns_ = monotonic_ns() + seconds_to_ns(backoff_s_);
   backoff_s_ = std::min(2.0 * backoff_s_, reopen_max_s_);
 }

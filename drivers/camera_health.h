@@ -19,9 +19,11 @@ class CameraHealth {
 
   CameraHealth(double reopen_max_s, EventCallback on_event, CaptureStats& stats);
 
-  // The camera failed: told unless this loss was told already; the next attempt is due
-  // one backoff from now.
+  // The camera failed: told unless this loss was told already. Then, once the source has
+  // torn the camera down, retry_later().
   void lost(std::string device, const std::string& reason);
+  // The next attempt is due one backoff from now, and the backoff doubles.
+  void retry_later();
   // The camera streams (again): told if it had been lost; the backoff starts over.
   void back(const std::string& device);
 

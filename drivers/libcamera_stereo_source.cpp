@@ -236,6 +236,7 @@ void LibcameraStereoSource::lose(std::string device, const std::string& reason) 
                         [this] { return disconnected_ || cancelled_.load(); });
   }
   close_cameras();
+  health_.retry_later();
 }
 
 bool LibcameraStereoSource::wait_for_reopen() {

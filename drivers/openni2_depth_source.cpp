@@ -1,5 +1,6 @@
 #include "drivers/openni2_depth_source.h"
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -26,7 +27,9 @@ bool is_depth_format(openni::PixelFormat format) {
   return format == openni::PIXEL_FORMAT_DEPTH_1_MM || format == openni::PIXEL_FORMAT_DEPTH_100_UM;
 }
 
-std::string openni_error() { return openni::OpenNI::getExtendedError(); }
+std::string openni_error() {
+  return openni::OpenNI::getExtendedError();
+}
 
 // OpenNI2 is one context per process, started once and kept: its drivers' threads outlive
 // any single source.
@@ -45,7 +48,10 @@ struct Openni2DepthSource::Device {
   openni::VideoStream colour;
   bool has_colour = false;
   double units_per_m = 1000.0;
+  bool mirrored = false;  // the driver would not turn mirroring off
   int last_frame_index = -1;
+  std::int64_t clock_offset_ns = 0;  // device clock to CLOCK_MONOTONIC, from the first frame
+  bool clock_known = false;
   cv::Mat grey;  // the newest colour frame, in grey
 
   ~Device() {
@@ -95,10 +101,9 @@ void Openni2DepthSource::open_device() {
     throw DeviceError(device_name_ + ": no depth sensor: " + openni_error(), false);
   }
   const openni::VideoMode current = d->depth.getVideoMode();
-  const bool as_asked = current.getResolutionX() == depth_.width_px &&
-                        current.getResolutionY() == depth_.height_px &&
-                        current.getFps() == static_cast<int>(depth_.fps) &&
-                        is_depth_format(current.getPixelFormat());
+  const bool as_asked =
+      current.getResolutionX() == depth_.width_px && current.getResolutionY() == depth_.height_px &&
+      current.getFps() == static_cast<int>(depth_.fps) && is_depth_format(current.getPixelFormat());
   if (!as_asked) {
     const openni::Array<openni::VideoMode>& modes =
         d->depth.getSensorInfo().getSupportedVideoModes();
@@ -125,9 +130,9 @@ void Openni2DepthSource::open_device() {
                         false);
     }
   }
-  d->units_per_m =
-      d->depth.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM ? 10000.0
-                                                                                   : 1000.0;
+  d->units_per_m = d->depth.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM
+                       ? 10000.0
+                       : 1000.0;
   // The colour camera is the grey view only where the device maps depth onto it pixel
   // for pixel.
   if (d->device.hasSensor(openni::SENSOR_COLOR) &&
@@ -137,12 +142,19 @@ void Openni2DepthSource::open_device() {
     mode.setResolution(depth_.width_px, depth_.height_px);
     mode.setPixelFormat(openni::PIXEL_FORMAT_RGB888);
     d->has_colour = d->colour.setVideoMode(mode) == openni::STATUS_OK &&
-                    d->device.setImageRegistrationMode(
-                        openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) == openni::STATUS_OK &&
+                    d->device.setImageRegistrationMode(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) ==
+                        openni::STATUS_OK &&
                     d->colour.start() == openni::STATUS_OK;
     if (!d->has_colour) {
       d->colour.destroy();
     }
+  }
+  // OpenNI2 mirrors its streams unless told not to (a mirrored frame puts an edge on the
+  // user's left on the right motor). Where a driver keeps it on, frames are flipped back.
+  d->mirrored =
+      d->depth.setMirroringEnabled(false) != openni::STATUS_OK && d->depth.getMirroringEnabled();
+  if (d->has_colour) {
+    d->colour.setMirroringEnabled(false);
   }
   if (d->depth.start() != openni::STATUS_OK) {
     throw DeviceError(device_name_ + ": depth does not start: " + openni_error(), true);
@@ -188,11 +200,14 @@ bool Openni2DepthSource::read(StereoFrame& frame) {
     }
     if (depth.getWidth() != size_.width || depth.getHeight() != size_.height) {
       ++stats_.corrupt;  // a frame of another mode (cropping): not this stream's
+      if (now - last_frame_mono_ns_ > timeout_ns) {
+        lose("no usable depth frame for " + std::to_string(camera_.frame_timeout_s) + " s");
+      }
       continue;
     }
     if (device_->last_frame_index >= 0 && depth.getFrameIndex() > device_->last_frame_index + 1) {
-      stats_.driver_dropped += static_cast<std::uint64_t>(depth.getFrameIndex() -
-                                                          device_->last_frame_index - 1);
+      stats_.driver_dropped +=
+          static_cast<std::uint64_t>(depth.getFrameIndex() - device_->last_frame_index - 1);
     }
     device_->last_frame_index = depth.getFrameIndex();
     last_frame_mono_ns_ = now;
@@ -200,7 +215,11 @@ bool Openni2DepthSource::read(StereoFrame& frame) {
     const auto* rows = static_cast<const std::uint8_t*>(depth.getData());
     const cv::Mat in(size_, CV_16UC1, const_cast<std::uint8_t*>(rows),
                      static_cast<std::size_t>(depth.getStrideInBytes()));
-    in.copyTo(frame.depth);
+    if (device_->mirrored) {
+      cv::flip(in, frame.depth, 1);
+    } else {
+      in.copyTo(frame.depth);
+    }
     frame.depth_units_per_m = device_->units_per_m;
     if (device_->has_colour) {
       openni::VideoStream* colour[] = {&device_->colour};
@@ -211,6 +230,9 @@ bool Openni2DepthSource::read(StereoFrame& frame) {
         const cv::Mat rgb(size_, CV_8UC3, const_cast<void*>(image.getData()),
                           static_cast<std::size_t>(image.getStrideInBytes()));
         cv::cvtColor(rgb, device_->grey, cv::COLOR_RGB2GRAY);
+        if (device_->mirrored) {
+          cv::flip(device_->grey, device_->grey, 1);
+        }
       }
       frame.left.create(size_, CV_8UC1);
       device_->grey.copyTo(frame.left);
@@ -218,8 +240,19 @@ bool Openni2DepthSource::read(StereoFrame& frame) {
       frame.left.release();
     }
     frame.right.release();
+    // The device's clock (microseconds) keeps the frames' spacing free of arrival jitter,
+    // but starts again with every stream: it is anchored to CLOCK_MONOTONIC at the first
+    // frame after each open, so timestamps keep increasing across a reopen (the arbiter's
+    // timers run on them).
+    const auto device_ns = static_cast<std::int64_t>(depth.getTimestamp()) * 1000;
+    if (!device_->clock_known) {
+      device_->clock_offset_ns = now - device_ns;
+      device_->clock_known = true;
+    }
+    const std::int64_t t_ns = device_ns + device_->clock_offset_ns;
     frame.index = next_index_++;
-    frame.t_ns = static_cast<std::int64_t>(depth.getTimestamp()) * 1000;  // device clock, us
+    frame.t_ns = std::max(t_ns, last_t_ns_ + 1);
+    last_t_ns_ = frame.t_ns;
     frame.t_mono_ns = now;
     ++stats_.delivered;
     return true;
@@ -247,7 +280,9 @@ Openni2DepthSource::~Openni2DepthSource() = default;
 
 void Openni2DepthSource::open_device() {}
 
-bool Openni2DepthSource::read(StereoFrame&) { return false; }
+bool Openni2DepthSource::read(StereoFrame&) {
+  return false;
+}
 
 #endif
 
@@ -256,6 +291,7 @@ void Openni2DepthSource::lose(const std::string& reason) {
   streaming_.store(false);
   health_.lost(device_name_, reason);
   device_.reset();
+  health_.retry_later();
 }
 
 bool Openni2DepthSource::wait_for_reopen() {

@@ -17,10 +17,11 @@ namespace stepguard {
 
 // A live depth camera through OpenNI2 (Kinect-class structured light, Xtion, Orbbec) as a
 // FrameSource: depth.device (a URI; empty: the first device found) streams depth at
-// depth.width_px x height_px and depth.fps, in millimetres or 100 um steps, each frame
-// stamped with the device's timestamp (OpenNI2's own clock, not CLOCK_MONOTONIC: latency is
-// measured from the frame's arrival). Where the device registers depth to its colour
-// camera, the colour frame becomes the grey view; otherwise frames carry depth alone.
+// depth.width_px x height_px and depth.fps, in millimetres or 100 um steps, unmirrored,
+// each frame stamped with the device's clock anchored to CLOCK_MONOTONIC at the first frame
+// after each open (t_mono_ns is the frame's arrival, so latency is measured from there).
+// Where the device registers depth to its colour camera, the colour frame becomes the grey
+// view; otherwise frames carry depth alone.
 //
 // The fault contract is the stereo cameras': a device missing at startup, failing, or
 // silent for camera.frame_timeout_s is lost, told at once through the event callback and
@@ -31,8 +32,7 @@ class Openni2DepthSource : public FrameSource {
  public:
   using EventCallback = CameraHealth::EventCallback;
 
-  Openni2DepthSource(const DepthParams& depth, const CameraParams& camera,
-                     EventCallback on_event);
+  Openni2DepthSource(const DepthParams& depth, const CameraParams& camera, EventCallback on_event);
   ~Openni2DepthSource() override;
 
   bool read(StereoFrame& frame) override;
@@ -59,6 +59,7 @@ class Openni2DepthSource : public FrameSource {
   std::string device_name_;
   std::unique_ptr<Device> device_;
   std::int64_t last_frame_mono_ns_ = 0;
+  std::int64_t last_t_ns_ = 0;
   std::uint64_t next_index_ = 0;
   std::atomic<bool> streaming_{false};
   std::atomic<bool> cancelled_{false};

@@ -74,21 +74,22 @@ void TumRgbdSource::warn(const std::string& message) {
 
 bool TumRgbdSource::load(const TumRow& row, bool depth, cv::Mat& image, std::uint64_t frame) {
   const TumIndex& index = depth ? depth_ : rgb_;
+  cv::Mat& decoded = depth ? decoded_depth_ : decoded_grey_;
   std::string problem;
   std::string error;
   if (!read_file_bytes(row.path, file_buffer_, error)) {
     problem = error;
   } else if (!decode_grey_image(file_buffer_, depth ? GreyDepth::kAsStored : GreyDepth::k8Bit,
-                                decoded_, error)) {
+                                decoded, error)) {
     problem = "cannot decode the image" + (error.empty() ? "" : ": " + error);
-  } else if (depth && decoded_.type() != CV_16UC1) {
+  } else if (depth && decoded.type() != CV_16UC1) {
     problem = "depth map is 8-bit, a TUM RGB-D depth map is 16-bit";
-  } else if (decoded_.size() != size_) {
-    problem = "image is " + std::to_string(decoded_.cols) + "x" + std::to_string(decoded_.rows) +
+  } else if (decoded.size() != size_) {
+    problem = "image is " + std::to_string(decoded.cols) + "x" + std::to_string(decoded.rows) +
               ", the sequence's first is " + std::to_string(size_.width) + "x" +
               std::to_string(size_.height);
   } else {
-    decoded_.copyTo(image);
+    decoded.copyTo(image);
     return true;
   }
   const std::string where = row.path + " (" + index.txt_path + " line " + std::to_string(row.line) +

@@ -50,7 +50,8 @@ class TumRgbdSource : public FrameSource {
   std::vector<int> rgb_of_;  // rgb_ row of each depth_ row, or -1
   cv::Size size_;
   std::vector<std::uint8_t> file_buffer_;
-  cv::Mat decoded_;
+  cv::Mat decoded_depth_;  // one per kind, so that neither is reallocated frame by frame
+  cv::Mat decoded_grey_;
   std::size_t next_ = 0;
   std::int64_t loop_offset_ns_ = 0;
   ReplayClock clock_;

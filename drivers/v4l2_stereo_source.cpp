@@ -77,6 +77,7 @@ void V4l2StereoSource::close_cameras() {
 void V4l2StereoSource::lose(std::string device, const std::string& reason) {
   close_cameras();
   health_.lost(std::move(device), reason);
+  health_.retry_later();
 }
 
 bool V4l2StereoSource::wait_for_reopen() {

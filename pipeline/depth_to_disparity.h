@@ -53,9 +53,9 @@ class DepthToDisparity {
   std::int16_t invalid16_ = 0;
   std::int16_t min16_ = 0;
   double min_valid_share_ = 0.5;
-  std::vector<int> column_of_;           // working column of each depth column
   std::vector<int> row_of_;              // working row of each depth row
   std::vector<int> columns_in_;          // depth columns in each working column
+  std::vector<int> column_first_;        // the first of them (their columns are contiguous)
   std::vector<int> rows_in_;             // depth rows in each working row
   std::vector<std::uint32_t> sum_;       // one working row: summed readings
   std::vector<std::uint32_t> readings_;  // one working row: how many readings

@@ -56,6 +56,8 @@ void StereoStages::convert_depth(const StereoFrame& in, DisparityFrame& out) {
   if (!in.left.empty()) {
     // The grey view keeps the working resolution's image for the stages that look at it.
     rectifier_->reduce_left(in.left, rectified_left_);
+  } else {
+    rectified_left_.setTo(0);  // no image with this frame: none, rather than an old one
   }
   out.rectify_ns = monotonic_ns() - start;
   if (!depth_ || depth_->depth_size() != in.depth.size()) {

@@ -18,8 +18,8 @@
 namespace stepguard {
 namespace {
 
-#define SKIP_WITHOUT_OPENNI2()                                                     \
-  if (std::getenv("STEPGUARD_OPENNI2") == nullptr) {                              \
+#define SKIP_WITHOUT_OPENNI2()                                                                 \
+  if (std::getenv("STEPGUARD_OPENNI2") == nullptr) {                                           \
     GTEST_SKIP() << "no OpenNI2 device here (the test VM of tests/vm sets STEPGUARD_OPENNI2)"; \
   }
 
