@@ -107,6 +107,19 @@ D2: !!opencv-matrix {rows: 1, cols: 5, dt: d, data: [0., 0., 0., 0., 0.]}
 R: !!opencv-matrix {rows: 3, cols: 3, dt: d, data: [1., 0., 0., 0., 1., 0., 0., 0., 1.]}
 T: !!opencv-matrix {rows: 3, cols: 1, dt: d, data: [-0.12, 0., 0.]}
 YAML
+# `stepguard run` on vimc through libcamera, configured by files alone: one sensor, its
+# 624x240 frames read as two 312x240 views side by side.
+cat > "$initramfs/vimc.yaml" <<'YAML'
+source: {type: libcamera, calibration_file: /dev/shm/vimc-calibration.yaml}
+camera: {left_device: "0", layout: side-by-side, pixel_format: bgr24, width_px: 312,
+         height_px: 240, fps: 30}
+rectifier: {width_px: 312, height_px: 240}
+audio: {enabled: false}
+haptics: {enabled: false}
+YAML
+sed -e 's/image_width: 320/image_width: 312/' -e 's/image_height: 180/image_height: 240/' \
+  -e 's/160\., 0\., 300\., 90\./155.5, 0., 300., 119.5/g' \
+  "$initramfs/vivid-calibration.yaml" > "$initramfs/vimc-calibration.yaml"
 # `stepguard run` on OpenNI2's dummy depth camera: it sees a 2 m strip and a small disc on
 # no readings, so the service must tell its user it cannot see.
 cat > "$initramfs/openni2.yaml" <<'YAML'
@@ -133,7 +146,8 @@ echo "init: GPIO chips: \$(ls /dev/gpiochip*)"
 echo "init: sound cards: \$(cat /proc/asound/cards | tr -s ' ' | head -1)"
 echo "init: cameras:" /host/dev/video*
 echo "init: media devices:" /host/dev/media*
-cp /vivid.yaml /vivid-calibration.yaml /openni2.yaml /host/dev/shm/
+cp /vivid.yaml /vivid-calibration.yaml /vimc.yaml /vimc-calibration.yaml /openni2.yaml \\
+  /host/dev/shm/
 # OpenNI2 reads /etc/openni2/OpenNI.ini alone; over it, one naming a repository that holds
 # only its DummyDevice driver (with all of Debian's drivers it crashes without USB).
 mkdir -p /host/dev/shm/openni2/drivers
@@ -168,6 +182,13 @@ echo "init: udev initialised:" /host/run/udev/data/c* | cut -c1-200
 chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_VIMC=vimc.0 \\
   LIBCAMERA_LOG_LEVELS=*:WARN "$unit_tests" --gtest_color=no --gtest_filter='LibcameraVimc*'
 echo "init: libcamera exited \$?"
+chroot /host /usr/bin/env LIBCAMERA_LOG_LEVELS=*:ERROR "$stepguard" run -c /dev/shm/vimc.yaml \\
+  > /host/dev/shm/vimc-run.log 2>&1 &
+sleep 6
+kill -INT \$!
+wait \$!
+echo "init: libcamera run exited \$?"
+sed 's/^/libcamera run: /' /host/dev/shm/vimc-run.log
 # The cameras first (bound again by the V4l2Vivid test, their nodes handled by udevd).
 for i in \$(seq 50); do [ -e /host/dev/video0 ] && [ -e /host/dev/video1 ] && break; sleep 0.2; done
 echo "init: before the run:" /host/dev/video*
@@ -199,7 +220,7 @@ timeout 900 qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 2 -nographic -no
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on \
   > "$work/console.log" 2>&1 || true
 tr -d '\r' < "$work/console.log" > "$work/console.txt"
- grep -E "^(\[|cue to|player|init:|centre motor|GREY|YUYV|lost|refused|run:|openni2 run:|OpenNI2|libcamera)" "$work/console.txt" |
+ grep -E "^(\[|cue to|player|init:|centre motor|GREY|YUYV|lost|refused|run:|openni2 run:|libcamera run:|OpenNI2|libcamera)" "$work/console.txt" |
   grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
 status=0
 check() {  # check DESCRIPTION PATTERN: the console must hold a line matching PATTERN
@@ -219,6 +240,9 @@ check "stepguard run on OpenNI2 exited cleanly on SIGINT" "^init: openni2 run ex
 check "stepguard run read the OpenNI2 device" "^openni2 run: .*pipeline ready.*SOURCE=openni2:Dummy"
 check "a depth camera that sees nothing is a fault, not a safe floor" "^openni2 run: .*cue fault"
 check "libcamera tests on vimc" "^init: libcamera exited 0"
+check "stepguard run on libcamera exited cleanly on SIGINT" "^init: libcamera run exited 0"
+check "stepguard run read vimc through libcamera" "^libcamera run: .*pipeline ready.*SOURCE=libcamera:0 PAIRS=live WIDTH=312 HEIGHT=240"
+check "stepguard run counted libcamera's frames" "^libcamera run: .*cameras stopped \\(PAIRS=[1-9]"
 check "two libcamera tests passed" "^\\[  PASSED  \\] 2 tests"
 check "haptic walk" "^init: walk exited 0"
 check "stepguard run exited cleanly on SIGINT" "^init: run exited 0"
