@@ -133,6 +133,9 @@ YAML
 cat > "$initramfs/init" <<INIT
 #!/bin/busybox sh
 /bin/busybox --install -s /bin
+# wait_for PATTERN FILE: up to 60 s for a line of FILE to match (a loaded CI machine runs
+# this guest several times slower than a fixed sleep assumes).
+wait_for() { for i in \$(seq 300); do grep -q "\$1" "\$2" && return 0; sleep 0.2; done; return 1; }
 mount -t proc proc /proc && mount -t sysfs sys /sys && mount -t devtmpfs dev /dev
 for m in ${modules[*]##*/}; do insmod /modules/\$m.ko || echo "init: cannot load \$m"; done
 mount -t 9p -o trans=virtio,version=9p2000.L,ro host /host
@@ -166,7 +169,7 @@ chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_OPENNI
   "$unit_tests" --gtest_color=no --gtest_filter='Openni2*'
 echo "init: openni2 exited \$?"
 chroot /host "$stepguard" run -c /dev/shm/openni2.yaml > /host/dev/shm/openni2-run.log 2>&1 &
-sleep 6
+wait_for "cue fault" /host/dev/shm/openni2-run.log
 kill -INT \$!
 wait \$!
 echo "init: openni2 run exited \$?"
@@ -184,7 +187,8 @@ chroot /host /usr/bin/env TMPDIR=/dev/shm TEST_TMPDIR=/dev/shm/ STEPGUARD_VIMC=v
 echo "init: libcamera exited \$?"
 chroot /host /usr/bin/env LIBCAMERA_LOG_LEVELS=*:ERROR "$stepguard" run -c /dev/shm/vimc.yaml \\
   > /host/dev/shm/vimc-run.log 2>&1 &
-sleep 6
+wait_for "pipeline ready" /host/dev/shm/vimc-run.log
+sleep 3
 kill -INT \$!
 wait \$!
 echo "init: libcamera run exited \$?"
@@ -195,12 +199,13 @@ echo "init: before the run:" /host/dev/video*
 chroot /host "$stepguard" run -c /dev/shm/vivid.yaml > /host/dev/shm/run.log 2>&1 &
 # Unplug only once the cameras have delivered (a cue from their frames): a fixed sleep lost
 # the race on a loaded CI machine, where the service had not yet opened the devices.
-for i in \$(seq 300); do grep -q "cue danger" /host/dev/shm/run.log && break; sleep 0.2; done
+wait_for "cue danger" /host/dev/shm/run.log
 sleep 1
 echo vivid.0 > /sys/bus/platform/drivers/vivid/unbind
 sleep 1.5
 echo vivid.0 > /sys/bus/platform/drivers/vivid/bind
-sleep 5
+wait_for "camera back" /host/dev/shm/run.log
+sleep 3
 kill -INT \$!
 wait \$!
 echo "init: run exited \$?"
