@@ -32,8 +32,11 @@ target_link_libraries(stepguard_drivers PUBLIC stepguard_alerts stepguard_pipeli
                                                PkgConfig::LIBJPEG PkgConfig::LIBCAMERA)
 
 # OpenNI2 depth cameras where libopenni2-dev is installed (scripts/deps installs it; the
-# armhf sysroot does not, and that build says so when source.type is openni2).
-if(OPENNI2_FOUND)
+# armhf sysroot does not, and that build says so when source.type is openni2). Not in the
+# ThreadSanitizer build: libOpenNI2's own static initialisers unlock a mutex they never
+# locked, which TSan reports in every process that loads it (before main); its tests run
+# in the device VM on the release build.
+if(OPENNI2_FOUND AND NOT STEPGUARD_SANITIZE MATCHES "thread")
   target_link_libraries(stepguard_drivers PUBLIC PkgConfig::OPENNI2)
   target_compile_definitions(stepguard_drivers PUBLIC STEPGUARD_HAVE_OPENNI2=1)
 endif()
