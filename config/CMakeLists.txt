@@ -3,6 +3,7 @@ add_library(stepguard_config STATIC
   config_error.cpp
   config_loader.cpp
   config_render.cpp
+  imu_axes.cpp
   parameter_values.cpp
   parameters.cpp
 )

@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <type_traits>
 
+#include "config/imu_axes.h"
+
 namespace stepguard {
 
 namespace {
@@ -125,7 +127,8 @@ constexpr ParameterSpec path(std::string_view key, std::string_view description)
 }
 
 template <auto Section, auto Field>
-constexpr ParameterSpec text(std::string_view key, std::string_view description) {
+constexpr ParameterSpec text(std::string_view key, std::string_view description,
+                             std::string (*rule)(const ParamValue&) = nullptr) {
   static_assert(std::is_same_v<FieldType<Field>, std::string>, "a text binds a std::string");
   return {key,
           ParamType::kText,
@@ -134,7 +137,7 @@ constexpr ParameterSpec text(std::string_view key, std::string_view description)
           0.0,
           {},
           description,
-          nullptr,
+          rule,
           &get_plain<Section, Field>,
           &set_plain<Section, Field>};
 }
@@ -163,6 +166,12 @@ std::string block_size_rule(const ParamValue& value) {
   return "must be 0 (auto) or an odd number of at least 5, got " + std::to_string(size);
 }
 
+// imu.camera_axes: a right-handed turn of the IMU's axes (config/imu_axes.h).
+std::string camera_axes_rule(const ParamValue& value) {
+  std::string error;
+  return parse_camera_axes(std::get<std::string>(value), &error) ? std::string() : error;
+}
+
 constexpr std::array<std::string_view, 5> kSourceTypeNames{"replay", "v4l2", "libcamera",
                                                            "tum-rgbd", "openni2"};
 constexpr std::array<std::string_view, 2> kCameraLayoutNames{"two-devices", "side-by-side"};
@@ -183,8 +192,9 @@ constexpr std::array kSections{
                 "Depth cameras (source.type: tum-rgbd or openni2): intrinsics, units, the "
                 "OpenNI2 device. Losses follow camera.frame_timeout_s and reopen_max_s."},
     SectionSpec{"imu",
-                "The rig's IMU through Linux IIO (live sources): recorded beside the cameras, "
-                "its loss logged as a fault."},
+                "The rig's IMU through Linux IIO (live sources): its gyroscope carries the ground "
+                "tracker's tilt and roll between fits; recorded beside the cameras; its loss "
+                "logged as a fault."},
     SectionSpec{"mount",
                 "Where the stereo rig sits: height above the floor, downward tilt and roll (the "
                 "ground tracker's initial guess and fallback)."},
@@ -295,6 +305,10 @@ constexpr std::array kParameters{
         "imu.trigger", "IIO trigger for buffered capture; empty = the device's own"),
     real<&Config::imu, &ImuParams::timeout_s>("imu.timeout_s", "s", 0.01, 10.0,
                                               "No sample for this long: the IMU is lost"),
+    text<&Config::imu, &ImuParams::camera_axes>(
+        "imu.camera_axes",
+        "The left camera's x (right), y (down), z (forward) as signed IMU axes, e.g. -y,-z,x",
+        &camera_axes_rule),
 
     real<&Config::mount, &Mount::camera_height_m>(
         "mount.camera_height_m", "m", 0.2, 2.5,
@@ -401,6 +415,17 @@ constexpr std::array kParameters{
         "is rejected (0 = off)"),
     boolean<&Config::ground, &GroundTrackerParams::use_gait>(
         "ground.use_gait", "Predict tilt and roll with the gait model while walking"),
+    boolean<&Config::ground, &GroundTrackerParams::use_gyro>(
+        "ground.use_gyro", "Predict tilt and roll with the gyroscope where frames carry it"),
+    real<&Config::ground, &GroundTrackerParams::gyro_noise_dps>(
+        "ground.gyro_noise_dps", "deg/s", 0.01, 50.0,
+        "Error of the gyroscope's mean rate over one frame interval"),
+    real<&Config::ground, &GroundTrackerParams::gyro_bias_sigma_dps>(
+        "ground.gyro_bias_sigma_dps", "deg/s", 0.01, 50.0,
+        "How far off the gyroscope's bias can be at the start (learned from the fits)"),
+    real<&Config::ground, &GroundTrackerParams::gyro_bias_drift_dps>(
+        "ground.gyro_bias_drift_dps", "deg/s", 0.0, 10.0,
+        "How far the gyroscope's bias wanders in a second (random walk)"),
 
     real<&Config::ground_fit, &GroundFitParams::contamination>(
         "ground_fit.contamination", "share", 0.0, 0.95,

@@ -71,7 +71,7 @@ depth:
   # A replayed depth frame's grey view is the nearest rgb.txt frame this close [ms, 0 .. 1000]
   rgb_tolerance_ms: 20.0
 
-# The rig's IMU through Linux IIO (live sources): recorded beside the cameras, its loss logged as a fault.
+# The rig's IMU through Linux IIO (live sources): its gyroscope carries the ground tracker's tilt and roll between fits; recorded beside the cameras; its loss logged as a fault.
 imu:
   # Read the IMU (with live cameras) [true or false]
   enabled: false
@@ -83,6 +83,8 @@ imu:
   trigger: ""
   # No sample for this long: the IMU is lost [s, 0.01 .. 10]
   timeout_s: 0.5
+  # The left camera's x (right), y (down), z (forward) as signed IMU axes, e.g. -y,-z,x [text]
+  camera_axes: "x,y,z"
 
 # Where the stereo rig sits: height above the floor, downward tilt and roll (the ground tracker's initial guess and fallback).
 mount:
@@ -170,6 +172,14 @@ ground:
   max_residual_ratio: 2.5
   # Predict tilt and roll with the gait model while walking [true or false]
   use_gait: true
+  # Predict tilt and roll with the gyroscope where frames carry it [true or false]
+  use_gyro: true
+  # Error of the gyroscope's mean rate over one frame interval [deg/s, 0.01 .. 50]
+  gyro_noise_dps: 1.0
+  # How far off the gyroscope's bias can be at the start (learned from the fits) [deg/s, 0.01 .. 50]
+  gyro_bias_sigma_dps: 3.0
+  # How far the gyroscope's bias wanders in a second (random walk) [deg/s, 0 .. 10]
+  gyro_bias_drift_dps: 0.05
 
 # The per-frame ground fit: RANSAC on the floor region, limits of a plausible floor.
 ground_fit:

@@ -62,6 +62,22 @@ ConfiguredSource open_configured_source(const Config& config, Logger& logger,
   return opened;
 }
 
+std::unique_ptr<ImuStream> open_configured_imu(const Config& config, const ConfiguredSource& frames,
+                                               Logger& logger) {
+  if (!config.imu.enabled || !frames.live()) {
+    return nullptr;
+  }
+  const std::string device = config.imu.device;
+  return std::make_unique<ImuStream>(
+      config.imu, [&logger, device](bool lost, const std::string& why) {
+        if (lost) {
+          logger.error("IMU lost: " + why, {{"FAULT", "imu"}, {"DEVICE", device}});
+        } else {
+          logger.info("IMU back: " + why);
+        }
+      });
+}
+
 StereoCalibration depth_camera_calibration(const DepthParams& depth) {
   StereoCalibration c;
   c.left.K = cv::Matx33d(depth.focal_px, 0.0, depth.cx_px, 0.0, depth.focal_px, depth.cy_px, 0.0,

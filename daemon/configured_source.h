@@ -6,6 +6,7 @@
 
 #include "config/config.h"
 #include "daemon/logger.h"
+#include "drivers/imu_stream.h"
 #include "drivers/libcamera_stereo_source.h"
 #include "drivers/openni2_depth_source.h"
 #include "drivers/replay_source.h"
@@ -53,6 +54,12 @@ struct ConfiguredSource {
 // thread. Configuration errors (no recording, a format the camera refuses) throw.
 ConfiguredSource open_configured_source(const Config& config, Logger& logger,
                                         std::function<void(bool lost)> on_camera = {});
+
+// The rig's IMU when imu.enabled is set and the source is live (a recording brings its
+// own), else nullptr. Its losses and returns are logged (`IMU lost`, FAULT=imu; `IMU back`).
+// A device that refuses the configuration throws.
+std::unique_ptr<ImuStream> open_configured_imu(const Config& config, const ConfiguredSource& frames,
+                                               Logger& logger);
 
 // The calibration the configured source needs: source.calibration_file, else (recordings
 // only) the recording's sensor.yaml. Live cameras without a calibration file are an error.

@@ -8,6 +8,7 @@
 #include <memory>
 #include <thread>
 
+#include "config/imu_axes.h"
 #include "daemon/configured_source.h"
 #include "drivers/euroc_writer.h"
 #include "drivers/imu_stream.h"
@@ -38,15 +39,11 @@ RecordStats record_session(const Config& config, const RecordRequest& request, L
                                 });
   // A live rig's IMU goes beside its cameras (a replayed recording's own IMU stream is
   // copied at the end instead).
-  std::unique_ptr<ImuStream> imu;
-  if (config.imu.enabled && frames.live()) {
-    imu = std::make_unique<ImuStream>(config.imu, [&logger](bool lost, const std::string& why) {
-      if (lost) {
-        logger.error("IMU lost: " + why, {{"FAULT", "imu"}});
-      } else {
-        logger.info("IMU back: " + why);
-      }
-    });
+  std::unique_ptr<ImuStream> imu = open_configured_imu(config, frames, logger);
+  if (imu) {
+    writer.set_imu(parse_camera_axes(config.imu.camera_axes, nullptr).value(), config.imu.rate_hz);
+  } else if (frames.replay) {
+    writer.set_imu(frames.replay->camera_from_imu(), 0.0);
   }
   logger.info("recording", {{"SOURCE", frames.name},
                             {"OUT", request.out_dir},

@@ -7,11 +7,13 @@
 
 #include "alerts/audio_cue_player.h"
 #include "alerts/haptic_player.h"
+#include "config/imu_axes.h"
 #include "daemon/alert_stage.h"
 #include "daemon/configured_source.h"
 #include "drivers/alsa_playback.h"
 #include "drivers/calibration_io.h"
 #include "drivers/gpiod_motor_lines.h"
+#include "drivers/imu_frame_source.h"
 #include "drivers/replay_source.h"
 #include "drivers/speech_synth.h"
 
@@ -128,7 +130,14 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
       alerts_ready->set_source_lost(lost);
     }
   });
-  FrameSource& source = *frames.source;
+  // A live rig's IMU: its gyroscope rides on each frame to the ground tracker.
+  const std::unique_ptr<ImuStream> imu = open_configured_imu(config, frames, logger);
+  std::unique_ptr<ImuFrameSource> with_imu;
+  if (imu) {
+    with_imu = std::make_unique<ImuFrameSource>(
+        *frames.source, *imu, parse_camera_axes(config.imu.camera_axes, nullptr).value());
+  }
+  FrameSource& source = with_imu ? *with_imu : *frames.source;
   if (source.frame_size() != calibration.image_size) {
     throw std::invalid_argument(
         frames.name + ": images are " + std::to_string(source.frame_size().width) + "x" +
@@ -173,6 +182,9 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
       "pipeline ready",
       {{"SOURCE", frames.name},
        {"PAIRS", frames.replay_stats() ? std::to_string(frames.replay_stats()->pairs) : "live"},
+       {"IMU", imu                                             ? config.imu.device
+               : frames.replay && frames.replay->imu().present ? "recorded"
+                                                               : "none"},
        {"WIDTH", std::to_string(g.size.width)},
        {"HEIGHT", std::to_string(g.size.height)},
        {"FOCAL_PX", std::to_string(g.fx_px)},

@@ -13,6 +13,7 @@ add_library(stepguard_drivers STATIC
   grey_converter.cpp
   iio_imu.cpp
   iio_scan.cpp
+  imu_frame_source.cpp
   image_files.cpp
   imu_stream.cpp
   jpeg_decoder.cpp

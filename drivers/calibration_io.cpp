@@ -1,5 +1,6 @@
 #include "drivers/calibration_io.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -48,15 +49,16 @@ std::vector<double> numbers(const std::string& file, const YAML::Node& parent,
   return values;
 }
 
-CameraSensor read_sensor(const std::string& file) {
+// A sensor.yaml as a map: EuRoC's files begin with OpenCV's "%YAML:1.0" directive, which
+// is not YAML 1.2.
+YAML::Node load_sensor_yaml(const std::string& file, const std::string& what) {
   std::ifstream in(file);
   if (!in) {
-    throw RecordingError(file + ": cannot open the camera's sensor.yaml");
+    throw RecordingError(file + ": cannot open the " + what + "'s sensor.yaml");
   }
   std::stringstream text;
   text << in.rdbuf();
   std::string yaml = text.str();
-  // EuRoC's files begin with OpenCV's "%YAML:1.0" directive, which is not YAML 1.2.
   if (yaml.rfind("%YAML:", 0) == 0) {
     yaml.replace(0, yaml.find('\n'), "");
   }
@@ -68,8 +70,26 @@ CameraSensor read_sensor(const std::string& file) {
                          std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) {
-    fail(file, root, "sensor.yaml", "expected a map of camera settings");
+    fail(file, root, "sensor.yaml", "expected a map of " + what + " settings");
   }
+  return root;
+}
+
+cv::Matx44d read_t_bs(const std::string& file, const YAML::Node& root) {
+  const YAML::Node t_bs = root["T_BS"];
+  if (!t_bs.IsDefined() || !t_bs.IsMap()) {
+    fail(file, root, "T_BS", "missing (a 4x4 matrix with rows, cols and data)");
+  }
+  const auto data = numbers(file, t_bs, "data", 16);
+  cv::Matx44d m;
+  for (int i = 0; i < 16; ++i) {
+    m(i / 4, i % 4) = data[static_cast<std::size_t>(i)];
+  }
+  return m;
+}
+
+CameraSensor read_sensor(const std::string& file) {
+  const YAML::Node root = load_sensor_yaml(file, "camera");
   CameraSensor sensor;
   const YAML::Node model = root["camera_model"];
   if (model.IsDefined() && model.Scalar() != "pinhole") {
@@ -89,14 +109,7 @@ CameraSensor read_sensor(const std::string& file) {
   sensor.model.D = numbers(file, root, "distortion_coefficients", n == 5 ? 5 : 4);
   const auto resolution = numbers(file, root, "resolution", 2);
   sensor.resolution = cv::Size(static_cast<int>(resolution[0]), static_cast<int>(resolution[1]));
-  const YAML::Node t_bs = root["T_BS"];
-  if (!t_bs.IsDefined() || !t_bs.IsMap()) {
-    fail(file, root, "T_BS", "missing (a 4x4 matrix with rows, cols and data)");
-  }
-  const auto data = numbers(file, t_bs, "data", 16);
-  for (int i = 0; i < 16; ++i) {
-    sensor.T_BS(i / 4, i % 4) = data[static_cast<std::size_t>(i)];
-  }
+  sensor.T_BS = read_t_bs(file, root);
   return sensor;
 }
 
@@ -122,6 +135,25 @@ StereoCalibration read_euroc_calibration(const std::string& mav0_dir) {
     throw RecordingError(right_file + ": T_BS: the cameras have no baseline");
   }
   return calibration;
+}
+
+std::optional<cv::Matx33d> read_euroc_camera_from_imu(const std::string& mav0_dir) {
+  const std::string imu_file = mav0_dir + "/imu0/sensor.yaml";
+  if (!std::filesystem::exists(imu_file)) {
+    return std::nullopt;
+  }
+  const YAML::Node imu_root = load_sensor_yaml(imu_file, "IMU");
+  const cv::Matx33d body_from_imu = read_t_bs(imu_file, imu_root).get_minor<3, 3>(0, 0);
+  const cv::Matx33d should_be_identity = body_from_imu.t() * body_from_imu;
+  if (cv::norm(should_be_identity - cv::Matx33d::eye()) > 1e-3 ||
+      cv::determinant(body_from_imu) < 0.0) {
+    fail(imu_file, imu_root["T_BS"], "T_BS", "its rotation part is not a rotation");
+  }
+  const std::string camera_file = mav0_dir + "/cam0/sensor.yaml";
+  const cv::Matx33d body_from_camera =
+      read_t_bs(camera_file, load_sensor_yaml(camera_file, "camera")).get_minor<3, 3>(0, 0);
+  // w_body = R_BI w_imu and w_body = R_BC w_camera, so w_camera = R_BC^T R_BI w_imu.
+  return body_from_camera.t() * body_from_imu;
 }
 
 StereoCalibration read_calibration_file(const std::string& path) {

@@ -4,16 +4,9 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
+#include "pipeline/imu_sample.h"
 
 namespace stepguard {
-
-// One inertial sample in the sensor frame, as EuRoC's imu0/data.csv stores it.
-struct ImuSample {
-  std::int64_t t_ns = 0;
-  cv::Vec3d gyro_rad_s;  // w_RS_S: angular rate
-  cv::Vec3d accel_m_s2;  // a_RS_S: specific force
-};
 
 // The IMU stream of a recording, or none when the recording has no imu0/.
 struct EurocImu {

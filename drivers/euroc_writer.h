@@ -14,9 +14,9 @@ namespace stepguard {
 
 // Writes a stereo session in the EuRoC/ASL layout that ReplaySource reads:
 // mav0/cam0|cam1/data.csv + data/<t_ns>.png, their sensor.yaml (pinhole, radial-
-// tangential, T_BS with cam0 as the body frame), mav0/imu0/data.csv when IMU samples
-// come, and calibration.yaml (OpenCV's stereo model, every distortion term kept) at the
-// top, which `stepguard replay --calibration` also reads. Rows are flushed as they are
+// tangential, T_BS with cam0 as the body frame), mav0/imu0/data.csv and its sensor.yaml
+// when IMU samples come, and calibration.yaml (OpenCV's stereo model, every distortion term kept)
+// at the top, which `stepguard replay --calibration` also reads. Rows are flushed as they are
 // written, so a session cut short (power lost, SD card pulled) keeps every whole frame.
 // Errors (cannot create, disk full) throw RecordingError naming the file.
 class EurocWriter {
@@ -28,6 +28,9 @@ class EurocWriter {
 
   // Both 8-bit grey views of one instant, at the calibration's size.
   void write_pair(std::int64_t t_ns, const cv::Mat& left, const cv::Mat& right);
+  // How the IMU sits on the rig (w_camera = R w_imu) and its rate (0: not known), for the
+  // imu0/sensor.yaml written with the first sample; identity until set.
+  void set_imu(const cv::Matx33d& camera_from_imu, double rate_hz);
   void write_imu(const ImuSample& sample);
   // Flushes and closes every file; the destructor does it too, quietly.
   void close();
@@ -42,6 +45,8 @@ class EurocWriter {
   std::FILE* cam0_csv_ = nullptr;
   std::FILE* cam1_csv_ = nullptr;
   std::FILE* imu_csv_ = nullptr;
+  cv::Matx33d camera_from_imu_ = cv::Matx33d::eye();
+  double imu_rate_hz_ = 0.0;
   std::uint64_t pairs_ = 0;
   std::int64_t last_t_ns_ = -1;
 };

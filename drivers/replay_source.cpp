@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "drivers/calibration_io.h"
 #include "drivers/image_files.h"
 #include "drivers/recording_error.h"
 #include "pipeline/clock.h"
@@ -72,6 +73,15 @@ ReplaySource::ReplaySource(const std::string& recording_dir, const RecordingPara
   }
   size_ = header.size();
   first_t_ns_ = first.t_ns;
+  if (!imu_.samples.empty()) {
+    if (const auto camera_from_imu = read_euroc_camera_from_imu(recording_dir + "/mav0")) {
+      gyro_ = GyroIntegrator(*camera_from_imu);
+    } else {
+      this->warn(recording_dir +
+                 "/mav0/imu0/sensor.yaml: missing; the IMU's axes are taken "
+                 "to be the left camera's");
+    }
+  }
 }
 
 void ReplaySource::cancel() {
@@ -146,6 +156,8 @@ bool ReplaySource::read(StereoFrame& frame) {
       loop_offset_ns_ += ReplayClock::loop_length_ns(
           first_t_ns_, left_.rows[pairs_.back().left].t_ns, pairs_.size());
       next_ = 0;
+      next_imu_ = 0;
+      gyro_.reset();
     }
     const std::uint64_t index = next_;
     const StereoPairing::Pair pair = pairs_[next_++];
@@ -160,6 +172,14 @@ bool ReplaySource::read(StereoFrame& frame) {
       ++stats_.skipped_frames;
       continue;
     }
+    // The gyroscope up to this pair, skipped pairs' intervals included.
+    const std::vector<ImuSample>& samples = imu_.samples;
+    for (; next_imu_ < samples.size() && samples[next_imu_].t_ns <= left.t_ns; ++next_imu_) {
+      ImuSample sample = samples[next_imu_];
+      sample.t_ns += loop_offset_ns_;
+      gyro_.add(sample);
+    }
+    frame.gyro = gyro_.take();
     frame.index = index;
     frame.t_ns = t_ns;
     // A camera stamps the exposure; a replay stamps the moment the pair is due.

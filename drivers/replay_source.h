@@ -11,6 +11,7 @@
 #include "drivers/recording_params.h"
 #include "drivers/replay_clock.h"
 #include "pipeline/frame_source.h"
+#include "pipeline/gyro_integrator.h"
 #include "pipeline/stereo_pairing.h"
 
 namespace stepguard {
@@ -36,7 +37,9 @@ struct ReplayStats {
 // Left and right images are paired by timestamp; a pair whose image is missing, unreadable
 // or of the wrong size either stops the replay with a RecordingError naming the file, the
 // data.csv row and the frame, or (BadFramePolicy::kSkip) is skipped, counted and reported
-// through the warning callback.
+// through the warning callback. A recording with mav0/imu0 delivers each pair with the
+// gyroscope's rotation since the previous one (StereoFrame::gyro), in the left camera's
+// axes by the T_BS of imu0/sensor.yaml and cam0/sensor.yaml.
 class ReplaySource : public FrameSource {
  public:
   using WarningCallback = std::function<void(std::string_view message)>;
@@ -51,6 +54,8 @@ class ReplaySource : public FrameSource {
   const ReplayStats& stats() const { return stats_; }
   // The recording's IMU stream (mav0/imu0), when it has one: for the ground tracker.
   const EurocImu& imu() const { return imu_; }
+  // How that IMU sits on the rig (w_camera = R w_imu): imu0/sensor.yaml's, else identity.
+  const cv::Matx33d& camera_from_imu() const { return gyro_.camera_from_imu(); }
   // Sensor timestamps of the pairs, in delivery order.
   std::vector<std::int64_t> pair_timestamps() const;
 
@@ -64,6 +69,8 @@ class ReplaySource : public FrameSource {
   EurocImageIndex left_;
   EurocImageIndex right_;
   EurocImu imu_;
+  GyroIntegrator gyro_;
+  std::size_t next_imu_ = 0;  // the first IMU sample not yet integrated
   std::vector<StereoPairing::Pair> pairs_;
   cv::Size size_;
   std::vector<unsigned char> file_buffer_;

@@ -19,6 +19,7 @@ add_library(stepguard_pipeline STATIC
   ground_plane_fitter.cpp
   gait_model.cpp
   ground_tracker.cpp
+  gyro_integrator.cpp
   hazard_report.cpp
   mount_calibration.cpp
   latency_recorder.cpp

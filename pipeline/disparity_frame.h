@@ -4,6 +4,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "pipeline/gyro_interval.h"
+
 namespace stepguard {
 
 // The matching stage's output for one pair: disparity at the working resolution, in 1/16
@@ -18,6 +20,7 @@ struct DisparityFrame {
   double searched_share = 1.0;  // share of the whole disparity range the matcher searched
   cv::Mat disparity16;
   cv::Rect valid_roi;  // where disparity could be measured (the matcher's window margin)
+  GyroInterval gyro;   // the frame's, passed on to ground tracking
 };
 
 }  // namespace stepguard

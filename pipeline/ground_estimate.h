@@ -28,7 +28,10 @@ struct GroundEstimate {
   GroundFitRefusal refusal = GroundFitRefusal::kNone;  // why no floor was found
   double inlier_share = 0.0;
   GaitState gait = GaitState::kUnknown;
-  double lost_s = 0.0;  // total time spent lost since the start
+  double lost_s = 0.0;         // total time spent lost since the start
+  bool gyro = false;           // tilt and roll were carried from the last frame by the gyroscope
+  double tilt_bias_dps = 0.0;  // the gyroscope's bias on each axis, as estimated so far
+  double roll_bias_dps = 0.0;
 };
 
 }  // namespace stepguard

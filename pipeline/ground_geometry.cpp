@@ -38,6 +38,17 @@ cv::Vec3d floor_down(const Mount& mount) {
   return {std::sin(roll) * std::cos(tilt), std::cos(roll) * std::cos(tilt), std::sin(tilt)};
 }
 
+AttitudeRates attitude_rates(const Mount& mount, const cv::Vec3d& omega_rad_s) {
+  const cv::Vec3d d = floor_down(mount);
+  const cv::Vec3d d_dot = -omega_rad_s.cross(d);
+  const double horizontal_sq = d[0] * d[0] + d[1] * d[1];  // cos^2(tilt)
+  if (horizontal_sq < 1e-12) {
+    return {};
+  }
+  return {degrees(d_dot[2] / std::sqrt(horizontal_sq)),
+          degrees((d[1] * d_dot[0] - d[0] * d_dot[1]) / horizontal_sq)};
+}
+
 GroundPoint ground_point(double u_px, double v_px, double depth_m,
                          const RectifiedGeometry& geometry, const Mount& mount) {
   const cv::Vec3d down = floor_down(mount);

@@ -36,6 +36,17 @@ double depth_from_disparity(double disparity_px, double focal_px, double baselin
 // optical axis): (sin(roll) cos(tilt), cos(roll) cos(tilt), sin(tilt)).
 cv::Vec3d floor_down(const Mount& mount);
 
+// How fast a camera turning at omega (rad/s, in its own axes, as a gyroscope measures)
+// changes its mount's tilt and roll, in deg/s. The floor's down direction is fixed in the
+// world, so in the turning camera's axes it moves as d' = -omega x d; differentiating
+// tilt = asin(d_z) and roll = atan2(d_x, d_y) gives the rates. Looking straight down
+// (cos(tilt) = 0) roll is undefined and both rates are 0.
+struct AttitudeRates {
+  double tilt_dps = 0.0;
+  double roll_dps = 0.0;
+};
+AttitudeRates attitude_rates(const Mount& mount, const cv::Vec3d& omega_rad_s);
+
 // Undoes the camera's pose for pixel (u, v) at depth Z along the optical axis: the inverse
 // of the seed paper's eqs. 2-6 (a rotation by the tilt, then projection P), with the roll
 // about the optical axis added. With zero roll, a point at camera coordinates (X, Y, Z)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pipeline/ground_geometry.h"
+
 namespace stepguard {
 
 namespace {
@@ -33,10 +35,17 @@ GroundTracker::GroundTracker(const GroundTrackerParams& params, const GaitParams
     : params_(params), configured_(configured), gait_(gait) {
   estimate_.mount = configured;
   estimate_.state = params.enabled ? GroundState::kLost : GroundState::kFixed;
+  const double bias_var = params.gyro_bias_sigma_dps * params.gyro_bias_sigma_dps;
+  bias_var_[0] = bias_var_[1] = bias_var;
   reset(0);
 }
 
 void GroundTracker::reset(std::int64_t t_ns) {
+  // The gyroscope's bias outlives a lost ground: it belongs to the sensor, not the pose.
+  const bool gyro = gyro_mode_;
+  if (gyro) {
+    leave_gyro_mode();
+  }
   const auto set = [](Axis& axis, double value, double sigma, double rate_sigma) {
     axis.x = Eigen::Vector2d(value, 0.0);
     axis.p = Eigen::Vector2d(sigma * sigma, rate_sigma * rate_sigma).asDiagonal();
@@ -45,6 +54,44 @@ void GroundTracker::reset(std::int64_t t_ns) {
   set(tilt_, configured_.tilt_deg, kInitialAngleSigmaDeg, kInitialAngleRateSigma);
   set(roll_, configured_.roll_deg, kInitialAngleSigmaDeg, kInitialAngleRateSigma);
   t_ns_ = t_ns;
+  if (gyro) {
+    enter_gyro_mode();
+  }
+}
+
+void GroundTracker::enter_gyro_mode() {
+  if (gyro_mode_) {
+    return;
+  }
+  Axis* axes[2] = {&tilt_, &roll_};
+  for (int i = 0; i < 2; ++i) {
+    axes[i]->x(1) = bias_dps_[i];
+    axes[i]->p(0, 1) = axes[i]->p(1, 0) = 0.0;
+    axes[i]->p(1, 1) = bias_var_[i];
+  }
+  gyro_mode_ = true;
+}
+
+void GroundTracker::leave_gyro_mode() {
+  if (!gyro_mode_) {
+    return;
+  }
+  Axis* axes[2] = {&tilt_, &roll_};
+  for (int i = 0; i < 2; ++i) {
+    bias_dps_[i] = axes[i]->x(1);
+    bias_var_[i] = axes[i]->p(1, 1);
+    // The rate goes on from what the gyroscope last measured, as uncertain as a fresh one.
+    axes[i]->x(1) = gyro_rate_dps_[i];
+    axes[i]->p(0, 1) = axes[i]->p(1, 0) = 0.0;
+    axes[i]->p(1, 1) = kInitialAngleRateSigma * kInitialAngleRateSigma;
+  }
+  gyro_mode_ = false;
+}
+
+bool GroundTracker::gyro_usable(const GyroInterval& gyro, double dt_s) const {
+  // An interval covering less than half the time since the last frame (the IMU stalled,
+  // or frames were dropped with their samples) says too little about it.
+  return params_.use_gyro && gyro.samples >= 2 && dt_s > 0.0 && gyro.span_s() >= 0.5 * dt_s;
 }
 
 void GroundTracker::predict_axis(Axis& axis, double dt_s, double accel) const {
@@ -60,6 +107,19 @@ void GroundTracker::predict_axis(Axis& axis, double dt_s, double accel) const {
   noise << q * dt_s * dt_s * dt_s / 3.0, q * dt_s * dt_s / 2.0, q * dt_s * dt_s / 2.0, q * dt_s;
   axis.x = f * axis.x;
   axis.p = f * axis.p * f.transpose() + noise;
+}
+
+void GroundTracker::predict_with_gyro(Axis& axis, double rate_dps, double dt_s) const {
+  // angle += (measured rate - bias) dt; the bias is a random walk. The angle's uncertainty
+  // grows with the rate's error over the interval, not with walking's acceleration.
+  Eigen::Matrix2d f;
+  f << 1.0, -dt_s, 0.0, 1.0;
+  axis.x(0) += (rate_dps - axis.x(1)) * dt_s;
+  const double rate_error = params_.gyro_noise_dps * dt_s;
+  const double drift = params_.gyro_bias_drift_dps;
+  axis.p = f * axis.p * f.transpose();
+  axis.p(0, 0) += rate_error * rate_error;
+  axis.p(1, 1) += drift * drift * dt_s;
 }
 
 bool GroundTracker::gate(const Axis& axis, double measured, double noise, double sigmas) {
@@ -84,13 +144,23 @@ Mount GroundTracker::mount_of(const Axis& height, const Axis& tilt, const Axis& 
   return mount;
 }
 
-Mount GroundTracker::predict(std::int64_t t_ns) const {
+Mount GroundTracker::predict(std::int64_t t_ns, const GyroInterval& gyro) const {
   if (!params_.enabled || !started_ || estimate_.state == GroundState::kLost) {
     return configured_;
   }
   const double dt = std::max<double>(0.0, static_cast<double>(t_ns - t_ns_) * 1e-9);
   Axis height = height_, tilt = tilt_, roll = roll_;
   predict_axis(height, dt, params_.height_accel_mps2);
+  if (gyro_usable(gyro, dt)) {
+    const AttitudeRates rates =
+        attitude_rates(mount_of(height_, tilt_, roll_), gyro.mean_rate_rad_s());
+    // In gyro mode the second state is the bias; otherwise no bias is known beyond the kept one.
+    const double bias[2] = {gyro_mode_ ? tilt.x(1) : bias_dps_[0],
+                            gyro_mode_ ? roll.x(1) : bias_dps_[1]};
+    tilt.x(0) += (rates.tilt_dps - bias[0]) * dt;
+    roll.x(0) += (rates.roll_dps - bias[1]) * dt;
+    return mount_of(height, tilt, roll);
+  }
   predict_axis(tilt, dt, params_.angle_accel_dps2);
   predict_axis(roll, dt, params_.angle_accel_dps2);
   if (params_.use_gait) {
@@ -102,7 +172,8 @@ Mount GroundTracker::predict(std::int64_t t_ns) const {
   return mount_of(height, tilt, roll);
 }
 
-const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& fit) {
+const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& fit,
+                                            const GyroInterval& gyro) {
   GroundEstimate& e = estimate_;
   e.fit_found = fit.found;
   e.fit_rejected = false;
@@ -123,11 +194,25 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
   // Where the axes were: a frame without a usable fit holds them (see below).
   const double held[3] = {height_.x(0), tilt_.x(0), roll_.x(0)};
   predict_axis(height_, dt, params_.height_accel_mps2);
-  predict_axis(tilt_, dt, params_.angle_accel_dps2);
-  predict_axis(roll_, dt, params_.angle_accel_dps2);
+  const bool gyro_used = gyro_usable(gyro, dt);
+  if (gyro_used) {
+    // The rates at the pose the interval started from (they change little within it).
+    const AttitudeRates rates =
+        attitude_rates(mount_of(height_, tilt_, roll_), gyro.mean_rate_rad_s());
+    enter_gyro_mode();
+    predict_with_gyro(tilt_, rates.tilt_dps, dt);
+    predict_with_gyro(roll_, rates.roll_dps, dt);
+    gyro_rate_dps_[0] = rates.tilt_dps - tilt_.x(1);
+    gyro_rate_dps_[1] = rates.roll_dps - roll_.x(1);
+  } else {
+    leave_gyro_mode();
+    predict_axis(tilt_, dt, params_.angle_accel_dps2);
+    predict_axis(roll_, dt, params_.angle_accel_dps2);
+  }
   t_ns_ = t_ns;
-  // While walking, the gait model predicts the rotations better than constant rates.
-  if (params_.use_gait && e.state != GroundState::kLost) {
+  // While walking, the gait model predicts the rotations better than constant rates (the
+  // gyroscope, when there is one, better still).
+  if (!gyro_used && params_.use_gait && e.state != GroundState::kLost) {
     if (const auto attitude = gait_.predict(t_ns)) {
       tilt_.x(0) = attitude->pitch_deg;
       roll_.x(0) = attitude->roll_deg;
@@ -165,10 +250,11 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
   if (!fused) {
     // No evidence this frame: hold the last estimate rather than extrapolate rates that a
     // few noisy fits next to an edge can make large (the uncertainty still grows). While
-    // walking, the gait model's tilt and roll stand instead.
+    // walking, the gait model's tilt and roll stand instead, and the gyroscope's rather
+    // than either where it measured the interval.
     const bool gait = params_.use_gait && gait_.predict(t_ns).has_value();
     height_.x(0) = held[0];
-    if (!gait) {
+    if (!gait && !gyro_used) {
       tilt_.x(0) = held[1];
       roll_.x(0) = held[2];
     }
@@ -190,6 +276,9 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
     e.state = GroundState::kPredicted;
   }
   e.gait = gait_.state();
+  e.gyro = gyro_used;
+  e.tilt_bias_dps = gyro_mode_ ? tilt_.x(1) : bias_dps_[0];
+  e.roll_bias_dps = gyro_mode_ ? roll_.x(1) : bias_dps_[1];
   e.mount = e.state == GroundState::kLost ? configured_ : mount_of(height_, tilt_, roll_);
   return e;
 }

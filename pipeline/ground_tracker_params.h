@@ -18,6 +18,12 @@ struct GroundTrackerParams {
   // curb, tilted to pass between them): rejected. 0 turns the test off.
   double max_residual_ratio = 2.5;
   bool use_gait = true;  // predict tilt and roll with the gait model while walking
+  // With a gyroscope's samples on the frames (GyroInterval), tilt and roll are predicted by
+  // integrating it instead, and its bias on each axis is estimated from the fits.
+  bool use_gyro = true;
+  double gyro_noise_dps = 1.0;        // error of one interval's mean rate (noise, scale, sync)
+  double gyro_bias_sigma_dps = 3.0;   // how far off an uncalibrated gyroscope's bias can be
+  double gyro_bias_drift_dps = 0.05;  // how far the bias wanders in a second (random walk)
 };
 
 }  // namespace stepguard

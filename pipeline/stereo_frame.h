@@ -4,6 +4,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "pipeline/gyro_interval.h"
+
 namespace stepguard {
 
 // One synchronised stereo pair as a source delivers it: 8-bit greyscale at the recorded
@@ -18,6 +20,7 @@ struct StereoFrame {
   cv::Mat right;
   cv::Mat depth;                   // depth cameras: CV_16U, 0 = no reading; empty for stereo
   double depth_units_per_m = 0.0;  // readings per metre (TUM RGB-D 5000, OpenNI2 1000)
+  GyroInterval gyro;               // the IMU's rotation since the previous frame, if any
 };
 
 }  // namespace stepguard

@@ -26,6 +26,7 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   out.index = in.index;
   out.t_ns = in.t_ns;
   out.t_mono_ns = in.t_mono_ns;
+  out.gyro = in.gyro;
   if (!in.depth.empty()) {
     convert_depth(in, out);
     out.match_ns = monotonic_ns() - start;
@@ -77,8 +78,8 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
     // Dynamic ground plane recalibration: fit where the motion model expects the floor,
     // fuse, and classify against the result (robotic-sensing section 3.2).
     const GroundFit& fit =
-        fitter_->fit(in.disparity16, in.valid_roi, min_d16, tracker_->predict(in.t_ns));
-    out.ground = tracker_->update(in.t_ns, fit);
+        fitter_->fit(in.disparity16, in.valid_roi, min_d16, tracker_->predict(in.t_ns, in.gyro));
+    out.ground = tracker_->update(in.t_ns, fit, in.gyro);
     if (!classifier_->set_mount(out.ground.mount)) {
       out.ground.mount = classifier_->mount();  // a pose whose bands would vanish: keep the last
     }

@@ -4,7 +4,7 @@ include(GoogleTest)
 # Unit tests: one binary, every tests/unit/*_test.cpp, each test registered with CTest.
 # Tests find ../shared/data and generated data through these definitions.
 file(GLOB STEPGUARD_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
-add_executable(stepguard_unit_tests ${STEPGUARD_UNIT_TEST_SOURCES})
+add_executable(stepguard_unit_tests ${STEPGUARD_UNIT_TEST_SOURCES} support/mount_truth.cpp)
 target_link_libraries(stepguard_unit_tests PRIVATE stepguard_daemon stepguard_scenegen GTest::gtest_main)
 target_compile_definitions(stepguard_unit_tests PRIVATE
   STEPGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -31,6 +31,7 @@ add_executable(stepguard_integration_tests
   integration/haptic_walk_test.cpp
   integration/walk_fixture.cpp
   integration/walk_test.cpp
+  support/mount_truth.cpp
 )
 target_link_libraries(stepguard_integration_tests PRIVATE stepguard_daemon stepguard_scenegen
                                                           GTest::gtest_main)

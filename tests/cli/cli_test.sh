@@ -200,10 +200,16 @@ rm -rf "$work/with-imu" "$work/recorded-imu" && cp -r "$walk" "$work/with-imu"
 mkdir -p "$work/with-imu/mav0/imu0"
 printf '#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n1600000000010000000,0.1,0.2,0.3,0.0,9.81,0.5\n1600000002000000000,0.1,0.2,0.3,0.0,9.81,0.5\n1600000090000000000,0.1,0.2,0.3,0.0,9.81,0.5\n' \
   > "$work/with-imu/mav0/imu0/data.csv"
+# The IMU sits turned on the rig (x forward, y left, z up: camera axes -y,-z,x).
+printf 'sensor_type: imu\nT_BS:\n  cols: 4\n  rows: 4\n  data: [0, -1, 0, 0, 0, 0, -1, 0, 1, 0, 0, 0, 0, 0, 0, 1]\n' \
+  > "$work/with-imu/mav0/imu0/sensor.yaml"
 "$stepguard" record "$work/recorded-imu" --set source.path="$work/with-imu" \
   --set source.realtime=false 2> /dev/null
 check "record copies the IMU rows of the recorded time" \
   test "$(grep -vc '^#' "$work/recorded-imu/mav0/imu0/data.csv")" -eq 2
+check "record keeps how the IMU sits (imu0/sensor.yaml's T_BS)" \
+  grep -q 'data: \[0, -1, 0, 0, 0, 0, -1, 0, 1, 0, 0, 0, 0, 0, 0, 1\]' \
+  "$work/recorded-imu/mav0/imu0/sensor.yaml"
 # Paced like a camera and cut short by SIGINT: every queued pair is written, every row has
 # its images, and the cut recording replays.
 rm -rf "$work/cut"

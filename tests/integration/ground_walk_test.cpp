@@ -8,35 +8,18 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "alerts/arbiter.h"
+#include "tests/support/mount_truth.h"
+#include "tools/scenegen/presets.h"
 #include "walk_fixture.h"
 
 namespace stepguard::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-// ground_truth/mount.csv: the rig's true pose over the floor, per frame.
-std::map<std::int64_t, Mount> read_mounts(const fs::path& walk) {
-  std::ifstream in(walk / "ground_truth" / "mount.csv");
-  EXPECT_TRUE(in) << walk << ": no ground_truth/mount.csv";
-  std::map<std::int64_t, Mount> mounts;
-  std::string row;
-  while (std::getline(in, row)) {
-    if (row.empty() || row[0] == '#') {
-      continue;
-    }
-    std::istringstream cells(row);
-    std::int64_t t = 0;
-    Mount m;
-    char comma = 0;
-    cells >> t >> comma >> m.camera_height_m >> comma >> m.tilt_deg >> comma >> m.roll_deg;
-    mounts[t] = m;
-  }
-  return mounts;
-}
 
 struct Rates {
   int danger = 0, danger_hit = 0, safe = 0, safe_false_danger = 0;
@@ -75,7 +58,7 @@ TEST(GroundWalks, AFloorSwingingFiveDegreesStaysSafeWhenTracked) {
   const Rates tracked = rates(walk, tracked_reports);
 
   // How far the tracked pose is from the rig's true one, after the first second.
-  const std::map<std::int64_t, Mount> truth = read_mounts(walk);
+  const std::map<std::int64_t, Mount> truth = read_true_mounts(walk);
   double tilt_sq = 0.0, tilt_max = 0.0, roll_max = 0.0, height_max = 0.0;
   int n = 0, tracked_frames = 0;
   for (const HazardReport& r : tracked_reports) {
@@ -116,6 +99,73 @@ TEST(GroundWalks, DropOffsAreFoundThroughTheMotion) {
     EXPECT_GE(tracked.recall(), 0.95) << preset;
     EXPECT_LE(tracked.false_danger(), 0.02) << preset;
   }
+}
+
+// Tilt error of the tracked pose against the truth, over the frames a predicate picks.
+struct PoseError {
+  double rms_deg = 0.0, max_deg = 0.0;
+  int frames = 0;
+};
+template <typename Pick>
+PoseError tilt_error(const fs::path& walk, const std::vector<HazardReport>& reports, Pick pick) {
+  const std::map<std::int64_t, Mount> truth = read_true_mounts(walk);
+  PoseError e;
+  double sum_sq = 0.0;
+  for (const HazardReport& r : reports) {
+    if (!pick(r)) {
+      continue;
+    }
+    const double error = r.ground.mount.tilt_deg - truth.at(r.t_ns).tilt_deg;
+    sum_sq += error * error, ++e.frames;
+    e.max_deg = std::max(e.max_deg, std::abs(error));
+  }
+  e.rms_deg = e.frames ? std::sqrt(sum_sq / e.frames) : 0.0;
+  return e;
+}
+
+// A bare stretch of floor (no texture at all, a polished tile) 1.2 m long: while the
+// fit's region lies on it no floor is found and the pose is predicted for about half a
+// second at a time. The walk's IMU carries it; without it the gait model does, which
+// misses the bump that falls there.
+TEST(GroundWalks, TheGyroscopeCarriesThePoseOverABareFloor) {
+  scenegen::Scene scene = scenegen::preset("flat-floor-walking");
+  scenegen::set_resolution(scene, 320, 240);
+  scene.render.low_texture.push_back({scenegen::RegionSpace::kWorld, -3.0, 3.0, 4.0, 5.2, 0.0});
+  const fs::path walk = generated_scene(scene, "flat-floor-walking-bare-patch-320x240");
+  Config no_gyro;
+  no_gyro.ground.use_gyro = false;
+  const std::vector<HazardReport> with = replay_walk(walk, Config{});
+  const std::vector<HazardReport> without = replay_walk(walk, no_gyro);
+  ASSERT_EQ(with.size(), without.size());
+  // The frames predicted in both runs, and after the first second every frame.
+  std::set<std::uint64_t> predicted;
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    if (with[i].ground.state == GroundState::kPredicted &&
+        without[i].ground.state == GroundState::kPredicted) {
+      predicted.insert(with[i].frame_index);
+    }
+  }
+  const auto in_gap = [&](const HazardReport& r) { return predicted.count(r.frame_index) > 0; };
+  const auto settled = [](const HazardReport& r) { return r.frame_index >= 20; };
+  const PoseError gap_gyro = tilt_error(walk, with, in_gap);
+  const PoseError gap_gait = tilt_error(walk, without, in_gap);
+  const PoseError all_gyro = tilt_error(walk, with, settled);
+  const PoseError all_gait = tilt_error(walk, without, settled);
+  const Rates rates_gyro = rates(walk, with), rates_gait = rates(walk, without);
+  std::printf(
+      "bare floor, %d frames predicted: tilt error RMS %.2f deg (max %.2f) with the gyroscope, "
+      "%.2f (max %.2f) with the gait model; whole walk RMS %.2f (max %.2f) against %.2f (max "
+      "%.2f); false danger %.3f against %.3f\n",
+      gap_gyro.frames, gap_gyro.rms_deg, gap_gyro.max_deg, gap_gait.rms_deg, gap_gait.max_deg,
+      all_gyro.rms_deg, all_gyro.max_deg, all_gait.rms_deg, all_gait.max_deg,
+      rates_gyro.false_danger(), rates_gait.false_danger());
+  EXPECT_GE(gap_gyro.frames, 8) << "the bare floor no longer hides the ground";
+  EXPECT_TRUE(
+      std::any_of(with.begin(), with.end(), [](const HazardReport& r) { return r.ground.gyro; }));
+  EXPECT_LT(gap_gyro.rms_deg, 0.5);
+  EXPECT_LT(gap_gyro.rms_deg, gap_gait.rms_deg);
+  EXPECT_LE(all_gyro.max_deg, all_gait.max_deg);
+  EXPECT_LE(rates_gyro.false_danger(), 0.02);
 }
 
 // The cue changes the arbiter makes over a walk's reports, with their times from the start.

@@ -19,15 +19,24 @@ namespace stepguard::testing {
 namespace fs = std::filesystem;
 
 fs::path generated_walk(const std::string& preset, int width, int height) {
-  const fs::path dir = fs::path(STEPGUARD_GENERATED_DIR) /
-                       (preset + "-" + std::to_string(width) + "x" + std::to_string(height));
-  // depth.txt is written last but for labels.csv's flush: a walk of an older layout, without
-  // the depth camera's sequence, is rendered again.
-  if (fs::exists(dir / "labels.csv") && fs::exists(dir / "depth.txt")) {
-    return dir;
-  }
   scenegen::Scene scene = scenegen::preset(preset);
   scenegen::set_resolution(scene, width, height);
+  return generated_scene(scene,
+                         preset + "-" + std::to_string(width) + "x" + std::to_string(height));
+}
+
+fs::path generated_scene(const scenegen::Scene& walk, const std::string& name) {
+  const fs::path dir = fs::path(STEPGUARD_GENERATED_DIR) / name;
+  scenegen::Scene scene = walk;
+  // A walk of an older layout, without the depth camera's sequence or the IMU its scene
+  // now has, is rendered again.
+  const auto complete = [&] {
+    return fs::exists(dir / "labels.csv") && fs::exists(dir / "depth.txt") &&
+           (scene.imu.rate_hz == 0.0 || fs::exists(dir / "mav0" / "imu0" / "data.csv"));
+  };
+  if (complete()) {
+    return dir;
+  }
   scene.output.tum_rgbd = true;  // the same walk as a depth camera saw it
   // Rendered under a name of this process's own and renamed when complete, so a killed run
   // leaves no half-written walk and two test processes never write into one folder.
@@ -35,7 +44,7 @@ fs::path generated_walk(const std::string& preset, int width, int height) {
   fs::remove_all(partial);
   scenegen::write_sequence(scene, partial.string());
   std::error_code error;
-  if (fs::exists(dir) && !(fs::exists(dir / "labels.csv") && fs::exists(dir / "depth.txt"))) {
+  if (fs::exists(dir) && !complete()) {
     fs::remove_all(dir, error);  // what an interrupted run of an older layout left
   }
   fs::rename(partial, dir, error);

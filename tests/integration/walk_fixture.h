@@ -10,6 +10,7 @@
 #include "drivers/labels_csv.h"
 #include "pipeline/hazard_report.h"
 #include "pipeline/report_sink.h"
+#include "tools/scenegen/scene.h"
 
 namespace stepguard::testing {
 
@@ -18,6 +19,9 @@ using Label = FrameLabel;
 // Renders a scene generator preset into a folder under the build tree once per test run
 // (and keeps it for the next run: a preset and its size name it).
 std::filesystem::path generated_walk(const std::string& preset, int width, int height);
+
+// The same for a scene of the test's own, stored under name (which must change with it).
+std::filesystem::path generated_scene(const scenegen::Scene& scene, const std::string& name);
 
 // Reads labels.csv of a generated walk.
 std::vector<Label> read_labels(const std::filesystem::path& walk);

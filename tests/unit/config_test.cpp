@@ -47,6 +47,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(depth, rgb_tolerance_ms),
       STEPGUARD_FIELD(imu, enabled), STEPGUARD_FIELD(imu, device), STEPGUARD_FIELD(imu, rate_hz),
       STEPGUARD_FIELD(imu, trigger), STEPGUARD_FIELD(imu, timeout_s),
+      STEPGUARD_FIELD(imu, camera_axes),
       STEPGUARD_FIELD(mount, camera_height_m), STEPGUARD_FIELD(mount, tilt_deg),
       STEPGUARD_FIELD(mount, roll_deg),
       STEPGUARD_FIELD(rectifier, width_px), STEPGUARD_FIELD(rectifier, height_px),
@@ -67,7 +68,9 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(ground, angle_accel_dps2), STEPGUARD_FIELD(ground, rate_decay_s),
       STEPGUARD_FIELD(ground, gate_sigma),
       STEPGUARD_FIELD(ground, lost_after_s), STEPGUARD_FIELD(ground, max_residual_ratio),
-      STEPGUARD_FIELD(ground, use_gait),
+      STEPGUARD_FIELD(ground, use_gait), STEPGUARD_FIELD(ground, use_gyro),
+      STEPGUARD_FIELD(ground, gyro_noise_dps), STEPGUARD_FIELD(ground, gyro_bias_sigma_dps),
+      STEPGUARD_FIELD(ground, gyro_bias_drift_dps),
       STEPGUARD_FIELD(ground_fit, contamination), STEPGUARD_FIELD(ground_fit, confidence),
       STEPGUARD_FIELD(ground_fit, inlier_tolerance_m), STEPGUARD_FIELD(ground_fit, min_inlier_share),
       STEPGUARD_FIELD(ground_fit, min_points), STEPGUARD_FIELD(ground_fit, max_points),
@@ -196,7 +199,8 @@ ParamValue other_value(const ParameterSpec& spec) {
     case ParamType::kPath:
       return std::string("/some/where");
     case ParamType::kText:
-      return std::string("some words");
+      // A text with a rule (imu.camera_axes) takes a value the rule accepts.
+      return std::string(spec.rule != nullptr ? "-y,-z,x" : "some words");
   }
   return fallback;
 }
@@ -326,7 +330,8 @@ camera:
   reopen_max_s: 5
 depth: {device: "Dummy", width_px: 320, height_px: 240, fps: 15, focal_px: 262.5,
         cx_px: 159.5, cy_px: 119.5, units_per_m: 1000, rgb_tolerance_ms: 10}
-imu: {enabled: true, device: bmi160, rate_hz: 400, trigger: bmi160-dev0, timeout_s: 0.2}
+imu: {enabled: true, device: bmi160, rate_hz: 400, trigger: bmi160-dev0, timeout_s: 0.2,
+      camera_axes: "-y,-z,x"}
 mount:
   camera_height_m: 1.1
   tilt_deg: 45
@@ -366,6 +371,10 @@ ground:
   lost_after_s: 2.0
   max_residual_ratio: 4.0
   use_gait: false
+  use_gyro: false
+  gyro_noise_dps: 2.0
+  gyro_bias_sigma_dps: 5.0
+  gyro_bias_drift_dps: 0.1
 ground_fit:
   contamination: 0.6
   confidence: 0.995
@@ -428,7 +437,7 @@ log: {level: debug}
                     .focal_px = 262.5, .cx_px = 159.5, .cy_px = 119.5, .units_per_m = 1000.0,
                     .rgb_tolerance_ms = 10.0};
   expected.imu = {.enabled = true, .device = "bmi160", .rate_hz = 400.0, .trigger = "bmi160-dev0",
-                  .timeout_s = 0.2};
+                  .timeout_s = 0.2, .camera_axes = "-y,-z,x"};
   expected.mount = {.camera_height_m = 1.1, .tilt_deg = 45.0, .roll_deg = -2.5};
   expected.rectifier = {.width_px = 640, .height_px = 480};
   expected.matcher = {.block_size_px = 9, .min_depth_m = 0.4, .max_depth_m = 8.5,
@@ -443,7 +452,9 @@ log: {level: debug}
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
   expected.ground = {.enabled = false, .height_noise_m = 0.008, .angle_noise_deg = 0.7,
                      .height_accel_mps2 = 2.0, .angle_accel_dps2 = 200.0, .rate_decay_s = 0.5, .gate_sigma = 5.0,
-                     .lost_after_s = 2.0, .max_residual_ratio = 4.0, .use_gait = false};
+                     .lost_after_s = 2.0, .max_residual_ratio = 4.0, .use_gait = false,
+                     .use_gyro = false, .gyro_noise_dps = 2.0, .gyro_bias_sigma_dps = 5.0,
+                     .gyro_bias_drift_dps = 0.1};
   expected.ground_fit = {.contamination = 0.6, .confidence = 0.995, .inlier_tolerance_m = 0.03,
                          .min_inlier_share = 0.4, .min_points = 80, .max_points = 2000,
                          .region_distance_m = 1.4, .max_height_change_m = 0.02,
@@ -576,6 +587,16 @@ TEST(ConfigErrors, BlockSizeMustBeZeroOrOddFromFive) {
             "least 5, got 8");
   EXPECT_EQ(issues_of("matcher:\n  block_size_px: 3\n").size(), 1u);
   EXPECT_EQ(parse_config("matcher:\n  block_size_px: 5\n", "site.yaml").matcher.block_size_px, 5);
+}
+
+TEST(ConfigErrors, ImuAxesMustBeATurnOfTheAxes) {
+  EXPECT_EQ(only_issue("imu:\n  camera_axes: \"x,x,z\"\n"),
+            "site.yaml:2:16: imu.camera_axes: 'x,x,z': the IMU's x axis is named twice");
+  EXPECT_EQ(only_issue("imu:\n  camera_axes: \"y,x,z\"\n"),
+            "site.yaml:2:16: imu.camera_axes: 'y,x,z': a mirror image, not a turn of the axes "
+            "(flip one sign)");
+  EXPECT_EQ(parse_config("imu:\n  camera_axes: \"y,-x,z\"\n", "site.yaml").imu.camera_axes,
+            "y,-x,z");
 }
 
 TEST(ConfigErrors, CrossRulesNameTheLaterKey) {

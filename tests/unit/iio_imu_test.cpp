@@ -14,10 +14,13 @@
 #include <thread>
 #include <vector>
 
+#include "config/imu_axes.h"
 #include "drivers/device_error.h"
 #include "drivers/iio_imu.h"
 #include "drivers/iio_scan.h"
+#include "drivers/imu_frame_source.h"
 #include "drivers/imu_stream.h"
+#include "pipeline/clock.h"
 
 namespace stepguard {
 namespace {
@@ -246,6 +249,55 @@ TEST_F(IioTree, AStreamReportsALossOnceAndReopensTheDevice) {
   EXPECT_TRUE(events[0]);
   EXPECT_FALSE(events[1]);
   EXPECT_GE(stream.losses(), 1U);
+  EXPECT_EQ(stream.dropped(), 0U);
+}
+
+// Stands in for live cameras (tested against real devices in the VM): a frame every
+// 30 ms, stamped with CLOCK_MONOTONIC as a V4L2 driver stamps its buffers.
+class ClockedFrames : public FrameSource {
+ public:
+  bool read(StereoFrame& frame) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    frame.index = index_++;
+    frame.t_ns = monotonic_ns();
+    return true;
+  }
+  cv::Size frame_size() const override { return {64, 48}; }
+
+ private:
+  std::uint64_t index_ = 0;
+};
+
+TEST_F(IioTree, LiveFramesCarryTheGyroscopeUpToTheirCaptureTime) {
+  ImuParams params;
+  params.device = "bmi160";
+  params.rate_hz = 200;
+  ImuStream stream(params, {}, roots());
+  ClockedFrames cameras;
+  // The IMU's x is the camera's z: w_camera = (-w_y, -w_z, w_x) of the IMU's.
+  ImuFrameSource source(cameras, stream, parse_camera_axes("-y,-z,x", nullptr).value());
+  const double count = 0.001064724;  // rad/s per count
+  const cv::Vec3d expected(20 * count, 25 * count, -10 * count);
+  StereoFrame frame;
+  std::int64_t previous_end = -1;
+  int with_gyro = 0;
+  for (int i = 0; i < 12; ++i) {
+    ASSERT_TRUE(source.read(frame));
+    if (frame.gyro.samples < 2) {
+      continue;  // the IMU's thread is still starting
+    }
+    ++with_gyro;
+    EXPECT_LE(frame.gyro.end_ns, frame.t_ns) << "a sample after the frame's capture";
+    if (previous_end >= 0) {
+      EXPECT_EQ(frame.gyro.begin_ns, previous_end) << "frame " << i << " left a hole";
+    }
+    previous_end = frame.gyro.end_ns;
+    const cv::Vec3d rate = frame.gyro.mean_rate_rad_s();
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(rate[k], expected[k], 1e-9) << "frame " << i << " axis " << k;
+    }
+  }
+  EXPECT_GE(with_gyro, 8);
   EXPECT_EQ(stream.dropped(), 0U);
 }
 

@@ -246,7 +246,7 @@ check "stepguard run read the OpenNI2 device" "^openni2 run: .*pipeline ready.*S
 check "a depth camera that sees nothing is a fault, not a safe floor" "^openni2 run: .*cue fault"
 check "libcamera tests on vimc" "^init: libcamera exited 0"
 check "stepguard run on libcamera exited cleanly on SIGINT" "^init: libcamera run exited 0"
-check "stepguard run read vimc through libcamera" "^libcamera run: .*pipeline ready.*SOURCE=libcamera:0 PAIRS=live WIDTH=312 HEIGHT=240"
+check "stepguard run read vimc through libcamera" "^libcamera run: .*pipeline ready.*SOURCE=libcamera:0 PAIRS=live .*WIDTH=312 HEIGHT=240"
 check "stepguard run counted libcamera's frames" "^libcamera run: .*cameras stopped \\(PAIRS=[1-9]"
 check "two libcamera tests passed" "^\\[  PASSED  \\] 2 tests"
 check "haptic walk" "^init: walk exited 0"

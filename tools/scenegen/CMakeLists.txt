@@ -1,5 +1,6 @@
 # tools/scenegen: renders synthetic stereo walks in the EuRoC layout, with labels.
 add_library(stepguard_scenegen STATIC
+  imu.cpp
   labels.cpp
   motion.cpp
   presets.cpp

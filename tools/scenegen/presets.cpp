@@ -42,7 +42,7 @@ Scene stairs_walk(const std::string& name, const std::string& description) {
 
 // The "-walking" variants: a body-worn rig's motion (robotic-sensing section 2): tilt +-5
 // degrees at the step frequency, roll +-2 degrees at the stride's (0.9 Hz), 1.5 cm of bob,
-// and a 2 degree jolt every 1.7 s.
+// and a 2 degree jolt every 1.7 s; with a 200 Hz IMU measuring it.
 constexpr std::string_view kWalkingSuffix = "-walking";
 
 void add_walking_motion(Scene& scene) {
@@ -57,6 +57,7 @@ void add_walking_motion(Scene& scene) {
   scene.motion.bump_every_s = 1.7;
   scene.motion.bump_pitch_deg = 2.0;
   scene.motion.bump_s = 0.2;
+  scene.imu.rate_hz = 200.0;  // a body-worn rig's gyroscope, for the ground tracker
 }
 
 }  // namespace

@@ -50,12 +50,14 @@ class Renderer {
   const Terrain& terrain() const { return terrain_; }
   const Scene& scene() const { return scene_; }
 
- private:
-  // The camera's axes in the world for a pose: image x, image y (down) and optical axis.
+  // The camera's axes in the world for a pose: image x, image y (down) and optical axis
+  // (the columns of the camera-to-world rotation; the IMU model differentiates them).
   struct Axes {
     Vec3 x, y, z;
   };
   static Axes axes_of(const CameraPose& pose);
+
+ private:
   Vec3 ray_dir(const Axes& axes, double u, double v) const;
   double radiance(const Hit& hit, double u_frac, double v_frac) const;
   void render_rows(const CameraPose& pose, int row_begin, int row_end, cv::Mat& left,

@@ -92,6 +92,15 @@ void validate(const Scene& scene) {
           "rig.tilt_deg must be within -89..89");
   require(finite(rig.rate_hz) && rig.rate_hz > 0.0 && rig.rate_hz <= 1000.0,
           "rig.rate_hz must be within 0..1000");
+  const ImuModel& imu = scene.imu;
+  require(finite(imu.rate_hz) && imu.rate_hz >= 0.0 && imu.rate_hz <= 4000.0,
+          "imu.rate_hz must be within 0..4000 (0: no IMU)");
+  require(finite(imu.gyro_noise_dps) && imu.gyro_noise_dps >= 0.0 && finite(imu.accel_noise_m_s2) &&
+              imu.accel_noise_m_s2 >= 0.0,
+          "imu.gyro_noise_dps and imu.accel_noise_m_s2 must not be negative");
+  for (const double bias : imu.gyro_bias_dps) {
+    require(finite(bias) && std::abs(bias) <= 100.0, "imu.gyro_bias_dps must be within +-100");
+  }
 
   require(scene.edges.size() <= Terrain::kMaxEdges,
           "the terrain has more than " + std::to_string(Terrain::kMaxEdges) + " edges");

@@ -126,6 +126,18 @@ struct Motion {
   std::vector<MotionSample> trace;  // trace_csv's rows, loaded with the scene
 };
 
+// The rig's IMU, written as EuRoC's mav0/imu0 (data.csv and sensor.yaml): its gyroscope
+// measures how the motion turns the camera, with a constant bias and white noise; its
+// accelerometer the specific force (gravity and the bob's acceleration). It sits as a
+// body frame does, x forward, y left, z up: the camera's axes are "-y,-z,x" of it
+// (imu.camera_axes).
+struct ImuModel {
+  double rate_hz = 0.0;                        // 0: no IMU written
+  double gyro_bias_dps[3] = {0.8, -0.6, 0.4};  // per IMU axis, as an uncalibrated MEMS part
+  double gyro_noise_dps = 0.3;                 // per sample
+  double accel_noise_m_s2 = 0.05;              // per sample
+};
+
 // The paper's distance bands, on the horizontal floor distance from the camera's foot
 // point to the nearest descending edge ahead.
 struct LabelBands {
@@ -152,6 +164,7 @@ struct Scene {
   std::vector<Edge> edges;
   Walk walk;
   Motion motion;
+  ImuModel imu;
   RenderOptions render;
   LabelBands bands;
   OutputOptions output;

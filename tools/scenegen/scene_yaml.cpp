@@ -187,8 +187,8 @@ std::vector<Region> read_regions(const Reader& r, const YAML::Node& list, bool w
 
 Scene read_scene(const Reader& r, const YAML::Node& root) {
   r.check_keys(root,
-               {"preset", "name", "description", "seed", "rig", "edges", "walk", "motion", "render",
-                "labels", "output"},
+               {"preset", "name", "description", "seed", "rig", "edges", "walk", "motion", "imu",
+                "render", "labels", "output"},
                "the scene");
   Scene scene;
   if (const YAML::Node base = root["preset"]) {
@@ -286,6 +286,24 @@ Scene read_scene(const Reader& r, const YAML::Node& root) {
       scene.render.overexposed =
           read_regions(r, render["overexposed"], false, "render.overexposed");
     }
+  }
+  if (const YAML::Node imu = root["imu"]) {
+    r.check_keys(imu, {"rate_hz", "gyro_bias_dps", "gyro_noise_dps", "accel_noise_m_s2"}, "imu");
+    r.read(imu, "rate_hz", scene.imu.rate_hz, "imu");
+    if (const YAML::Node bias = imu["gyro_bias_dps"]) {
+      if (!bias.IsSequence() || bias.size() != 3) {
+        r.fail(bias, "imu.gyro_bias_dps: expected [x, y, z]");
+      }
+      for (std::size_t i = 0; i < 3; ++i) {
+        try {
+          scene.imu.gyro_bias_dps[i] = bias[i].as<double>();
+        } catch (const YAML::Exception&) {
+          r.fail(bias[i], "imu.gyro_bias_dps: expected three numbers");
+        }
+      }
+    }
+    r.read(imu, "gyro_noise_dps", scene.imu.gyro_noise_dps, "imu");
+    r.read(imu, "accel_noise_m_s2", scene.imu.accel_noise_m_s2, "imu");
   }
   if (const YAML::Node labels = root["labels"]) {
     r.check_keys(labels, {"danger_m", "warning_m", "half_width_m"}, "labels");
@@ -435,6 +453,16 @@ std::string scene_to_yaml(const Scene& scene) {
   e << YAML::Key << "bump_pitch_deg" << YAML::Value << number(motion.bump_pitch_deg);
   e << YAML::Key << "bump_s" << YAML::Value << number(motion.bump_s);
   e << YAML::Key << "trace_csv" << YAML::Value << motion.trace_csv;
+  e << YAML::EndMap;
+
+  const ImuModel& imu = scene.imu;
+  e << YAML::Key << "imu" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "rate_hz" << YAML::Value << number(imu.rate_hz);
+  e << YAML::Key << "gyro_bias_dps" << YAML::Value << YAML::Flow << YAML::BeginSeq
+    << number(imu.gyro_bias_dps[0]) << number(imu.gyro_bias_dps[1]) << number(imu.gyro_bias_dps[2])
+    << YAML::EndSeq;
+  e << YAML::Key << "gyro_noise_dps" << YAML::Value << number(imu.gyro_noise_dps);
+  e << YAML::Key << "accel_noise_m_s2" << YAML::Value << number(imu.accel_noise_m_s2);
   e << YAML::EndMap;
 
   const RenderOptions& render = scene.render;

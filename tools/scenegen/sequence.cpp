@@ -11,6 +11,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "tools/scenegen/imu.h"
 #include "tools/scenegen/labels.h"
 #include "tools/scenegen/motion.h"
 #include "tools/scenegen/render.h"
@@ -231,6 +232,9 @@ SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
         ++summary.danger;
         break;
     }
+  }
+  if (scene.imu.rate_hz > 0.0 && !truth.empty()) {
+    write_imu(scene, truth.front().t_ns, truth.back().t_ns, (root / "mav0").string());
   }
   for (std::ofstream* out : {&csv0, &csv1, &labels, &rgb_txt, &depth_txt}) {
     if (out->is_open() && !out->flush()) {
