@@ -42,7 +42,7 @@ RecordStats record_session(const Config& config, const RecordRequest& request, L
   std::unique_ptr<ImuStream> imu = open_configured_imu(config, frames, logger);
   if (imu) {
     writer.set_imu(parse_camera_axes(config.imu.camera_axes, nullptr).value(), config.imu.rate_hz);
-  } else if (frames.replay) {
+  } else if (frames.replay && frames.replay->imu_axes_known()) {
     writer.set_imu(frames.replay->camera_from_imu(), 0.0);
   }
   logger.info("recording", {{"SOURCE", frames.name},

@@ -149,9 +149,13 @@ std::optional<cv::Matx33d> read_euroc_camera_from_imu(const std::string& mav0_di
       cv::determinant(body_from_imu) < 0.0) {
     fail(imu_file, imu_root["T_BS"], "T_BS", "its rotation part is not a rotation");
   }
+  // A recording calibrated by a file of its own may lack cam0's sensor.yaml: its body
+  // frame is then taken to be cam0's, as stepguard record writes it.
   const std::string camera_file = mav0_dir + "/cam0/sensor.yaml";
   const cv::Matx33d body_from_camera =
-      read_t_bs(camera_file, load_sensor_yaml(camera_file, "camera")).get_minor<3, 3>(0, 0);
+      std::filesystem::exists(camera_file)
+          ? read_t_bs(camera_file, load_sensor_yaml(camera_file, "camera")).get_minor<3, 3>(0, 0)
+          : cv::Matx33d::eye();
   // w_body = R_BI w_imu and w_body = R_BC w_camera, so w_camera = R_BC^T R_BI w_imu.
   return body_from_camera.t() * body_from_imu;
 }

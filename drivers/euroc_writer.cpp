@@ -149,12 +149,15 @@ void EurocWriter::write_pair(std::int64_t t_ns, const cv::Mat& left, const cv::M
 void EurocWriter::set_imu(const cv::Matx33d& camera_from_imu, double rate_hz) {
   camera_from_imu_ = camera_from_imu;
   imu_rate_hz_ = rate_hz;
+  imu_known_ = true;
 }
 
 void EurocWriter::write_imu(const ImuSample& s) {
   const std::string path = dir_ + "/mav0/imu0/data.csv";
   if (imu_csv_ == nullptr) {
     make_dir(dir_ + "/mav0/imu0");
+  }
+  if (imu_csv_ == nullptr && imu_known_) {
     // With cam0 as the body frame, the IMU's T_BS turns its axes into the camera's.
     std::ostringstream yaml;
     yaml << "# General sensor definitions.\nsensor_type: imu\ncomment: stepguard record imu0\n\n"
@@ -170,6 +173,8 @@ void EurocWriter::write_imu(const ImuSample& s) {
       yaml << "rate_hz: " << imu_rate_hz_ << "\n";
     }
     write_text(dir_ + "/mav0/imu0/sensor.yaml", yaml.str());
+  }
+  if (imu_csv_ == nullptr) {
     imu_csv_ = open_csv(path,
                         "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],"
                         "w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],"

@@ -29,7 +29,8 @@ class EurocWriter {
   // Both 8-bit grey views of one instant, at the calibration's size.
   void write_pair(std::int64_t t_ns, const cv::Mat& left, const cv::Mat& right);
   // How the IMU sits on the rig (w_camera = R w_imu) and its rate (0: not known), for the
-  // imu0/sensor.yaml written with the first sample; identity until set.
+  // imu0/sensor.yaml written with the first sample; without it no sensor.yaml is written
+  // (an extrinsic nobody knew is not made up).
   void set_imu(const cv::Matx33d& camera_from_imu, double rate_hz);
   void write_imu(const ImuSample& sample);
   // Flushes and closes every file; the destructor does it too, quietly.
@@ -46,6 +47,7 @@ class EurocWriter {
   std::FILE* cam1_csv_ = nullptr;
   std::FILE* imu_csv_ = nullptr;
   cv::Matx33d camera_from_imu_ = cv::Matx33d::eye();
+  bool imu_known_ = false;
   double imu_rate_hz_ = 0.0;
   std::uint64_t pairs_ = 0;
   std::int64_t last_t_ns_ = -1;

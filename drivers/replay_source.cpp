@@ -76,6 +76,7 @@ ReplaySource::ReplaySource(const std::string& recording_dir, const RecordingPara
   if (!imu_.samples.empty()) {
     if (const auto camera_from_imu = read_euroc_camera_from_imu(recording_dir + "/mav0")) {
       gyro_ = GyroIntegrator(*camera_from_imu);
+      imu_axes_known_ = true;
     } else {
       this->warn(recording_dir +
                  "/mav0/imu0/sensor.yaml: missing; the IMU's axes are taken "

@@ -56,6 +56,8 @@ class ReplaySource : public FrameSource {
   const EurocImu& imu() const { return imu_; }
   // How that IMU sits on the rig (w_camera = R w_imu): imu0/sensor.yaml's, else identity.
   const cv::Matx33d& camera_from_imu() const { return gyro_.camera_from_imu(); }
+  // Whether the recording says how its IMU sits (an imu0/sensor.yaml).
+  bool imu_axes_known() const { return imu_axes_known_; }
   // Sensor timestamps of the pairs, in delivery order.
   std::vector<std::int64_t> pair_timestamps() const;
 
@@ -71,6 +73,7 @@ class ReplaySource : public FrameSource {
   EurocImu imu_;
   GyroIntegrator gyro_;
   std::size_t next_imu_ = 0;  // the first IMU sample not yet integrated
+  bool imu_axes_known_ = false;
   std::vector<StereoPairing::Pair> pairs_;
   cv::Size size_;
   std::vector<unsigned char> file_buffer_;

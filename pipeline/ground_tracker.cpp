@@ -9,6 +9,11 @@ namespace stepguard {
 
 namespace {
 
+// In gyro mode, this many fits in a row refused for their angles alone reopen the angles'
+// uncertainty by kReopenSigmaDeg (see update()).
+constexpr int kRefusalsToReopen = 3;
+constexpr double kReopenSigmaDeg = 3.0;
+
 // The uncertainty of a fresh (or reset) estimate: the configured mount is a guess good to
 // some centimetres and degrees, and its rates are unknown.
 constexpr double kInitialHeightSigmaM = 0.05, kInitialHeightRateSigma = 0.3;
@@ -31,8 +36,11 @@ std::string_view to_string(GroundState state) {
 }
 
 GroundTracker::GroundTracker(const GroundTrackerParams& params, const GaitParams& gait,
-                             const Mount& configured)
-    : params_(params), configured_(configured), gait_(gait) {
+                             const Mount& configured, const cv::Matx33d& rectified_from_camera)
+    : params_(params),
+      configured_(configured),
+      gait_(gait),
+      rectified_from_camera_(rectified_from_camera) {
   estimate_.mount = configured;
   estimate_.state = params.enabled ? GroundState::kLost : GroundState::kFixed;
   const double bias_var = params.gyro_bias_sigma_dps * params.gyro_bias_sigma_dps;
@@ -44,7 +52,7 @@ void GroundTracker::reset(std::int64_t t_ns) {
   // The gyroscope's bias outlives a lost ground: it belongs to the sensor, not the pose.
   const bool gyro = gyro_mode_;
   if (gyro) {
-    leave_gyro_mode();
+    leave_gyro_mode(t_ns);
   }
   const auto set = [](Axis& axis, double value, double sigma, double rate_sigma) {
     axis.x = Eigen::Vector2d(value, 0.0);
@@ -55,16 +63,21 @@ void GroundTracker::reset(std::int64_t t_ns) {
   set(roll_, configured_.roll_deg, kInitialAngleSigmaDeg, kInitialAngleRateSigma);
   t_ns_ = t_ns;
   if (gyro) {
-    enter_gyro_mode();
+    enter_gyro_mode(t_ns);
   }
 }
 
-void GroundTracker::enter_gyro_mode() {
+void GroundTracker::enter_gyro_mode(std::int64_t t_ns) {
   if (gyro_mode_) {
     return;
   }
+  // The bias went on wandering while the gyroscope was not used.
+  const double away_s = std::max(0.0, static_cast<double>(t_ns - left_gyro_ns_) * 1e-9);
+  const double drift = params_.gyro_bias_drift_dps;
   Axis* axes[2] = {&tilt_, &roll_};
   for (int i = 0; i < 2; ++i) {
+    bias_var_[i] = std::min(bias_var_[i] + drift * drift * away_s,
+                            params_.gyro_bias_sigma_dps * params_.gyro_bias_sigma_dps);
     axes[i]->x(1) = bias_dps_[i];
     axes[i]->p(0, 1) = axes[i]->p(1, 0) = 0.0;
     axes[i]->p(1, 1) = bias_var_[i];
@@ -72,10 +85,11 @@ void GroundTracker::enter_gyro_mode() {
   gyro_mode_ = true;
 }
 
-void GroundTracker::leave_gyro_mode() {
+void GroundTracker::leave_gyro_mode(std::int64_t t_ns) {
   if (!gyro_mode_) {
     return;
   }
+  left_gyro_ns_ = t_ns;
   Axis* axes[2] = {&tilt_, &roll_};
   for (int i = 0; i < 2; ++i) {
     bias_dps_[i] = axes[i]->x(1);
@@ -88,10 +102,18 @@ void GroundTracker::leave_gyro_mode() {
   gyro_mode_ = false;
 }
 
-bool GroundTracker::gyro_usable(const GyroInterval& gyro, double dt_s) const {
-  // An interval covering less than half the time since the last frame (the IMU stalled,
-  // or frames were dropped with their samples) says too little about it.
-  return params_.use_gyro && gyro.samples >= 2 && dt_s > 0.0 && gyro.span_s() >= 0.5 * dt_s;
+std::optional<cv::Vec3d> GroundTracker::gyro_rate(const GyroInterval& gyro, double dt_s) const {
+  if (!params_.use_gyro || gyro.epoch == 0 || gyro.epoch != gyro_epoch_ ||
+      gyro.end_ns <= gyro_end_ns_ || dt_s <= 0.0) {
+    return std::nullopt;
+  }
+  // Covering less than half the time since the last frame (the IMU stalled) says too
+  // little about it.
+  const double span_s = static_cast<double>(gyro.end_ns - gyro_end_ns_) * 1e-9;
+  if (span_s < 0.5 * dt_s) {
+    return std::nullopt;
+  }
+  return rectified_from_camera_ * ((gyro.integral_rad - gyro_integral_rad_) * (1.0 / span_s));
 }
 
 void GroundTracker::predict_axis(Axis& axis, double dt_s, double accel) const {
@@ -115,10 +137,15 @@ void GroundTracker::predict_with_gyro(Axis& axis, double rate_dps, double dt_s) 
   Eigen::Matrix2d f;
   f << 1.0, -dt_s, 0.0, 1.0;
   axis.x(0) += (rate_dps - axis.x(1)) * dt_s;
-  const double rate_error = params_.gyro_noise_dps * dt_s;
+  // Only the rate's error: the gyroscope cannot see the floor's own slope change under the
+  // camera (onto a ramp), which update() meets by reopening the angles after refusals. A
+  // standing allowance for it let the biased fits at the edge of a bare patch of floor
+  // pull the tilt 1.5 deg off before the gap (0.20 deg RMS over the gap without it, 1.67
+  // with 8 deg/s, 0.82 with 2 deg/s).
+  const double rate_error_sq = params_.gyro_noise_dps * params_.gyro_noise_dps * dt_s * dt_s;
   const double drift = params_.gyro_bias_drift_dps;
   axis.p = f * axis.p * f.transpose();
-  axis.p(0, 0) += rate_error * rate_error;
+  axis.p(0, 0) += rate_error_sq;
   axis.p(1, 1) += drift * drift * dt_s;
 }
 
@@ -151,15 +178,19 @@ Mount GroundTracker::predict(std::int64_t t_ns, const GyroInterval& gyro) const 
   const double dt = std::max<double>(0.0, static_cast<double>(t_ns - t_ns_) * 1e-9);
   Axis height = height_, tilt = tilt_, roll = roll_;
   predict_axis(height, dt, params_.height_accel_mps2);
-  if (gyro_usable(gyro, dt)) {
-    const AttitudeRates rates =
-        attitude_rates(mount_of(height_, tilt_, roll_), gyro.mean_rate_rad_s());
+  if (const std::optional<cv::Vec3d> rate = gyro_rate(gyro, dt)) {
+    const AttitudeRates rates = attitude_rates(mount_of(height_, tilt_, roll_), *rate);
     // In gyro mode the second state is the bias; otherwise no bias is known beyond the kept one.
     const double bias[2] = {gyro_mode_ ? tilt.x(1) : bias_dps_[0],
                             gyro_mode_ ? roll.x(1) : bias_dps_[1]};
     tilt.x(0) += (rates.tilt_dps - bias[0]) * dt;
     roll.x(0) += (rates.roll_dps - bias[1]) * dt;
     return mount_of(height, tilt, roll);
+  }
+  if (gyro_mode_) {
+    // As update() will: the rates go on from the gyroscope's last (leave_gyro_mode).
+    tilt.x(1) = gyro_rate_dps_[0];
+    roll.x(1) = gyro_rate_dps_[1];
   }
   predict_axis(tilt, dt, params_.angle_accel_dps2);
   predict_axis(roll, dt, params_.angle_accel_dps2);
@@ -194,18 +225,21 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
   // Where the axes were: a frame without a usable fit holds them (see below).
   const double held[3] = {height_.x(0), tilt_.x(0), roll_.x(0)};
   predict_axis(height_, dt, params_.height_accel_mps2);
-  const bool gyro_used = gyro_usable(gyro, dt);
+  const std::optional<cv::Vec3d> rate = gyro_rate(gyro, dt);
+  if (gyro.epoch != 0) {
+    gyro_epoch_ = gyro.epoch, gyro_end_ns_ = gyro.end_ns, gyro_integral_rad_ = gyro.integral_rad;
+  }
+  const bool gyro_used = rate.has_value();
   if (gyro_used) {
     // The rates at the pose the interval started from (they change little within it).
-    const AttitudeRates rates =
-        attitude_rates(mount_of(height_, tilt_, roll_), gyro.mean_rate_rad_s());
-    enter_gyro_mode();
+    const AttitudeRates rates = attitude_rates(mount_of(height_, tilt_, roll_), *rate);
+    enter_gyro_mode(t_ns);
     predict_with_gyro(tilt_, rates.tilt_dps, dt);
     predict_with_gyro(roll_, rates.roll_dps, dt);
     gyro_rate_dps_[0] = rates.tilt_dps - tilt_.x(1);
     gyro_rate_dps_[1] = rates.roll_dps - roll_.x(1);
   } else {
-    leave_gyro_mode();
+    leave_gyro_mode(t_ns);
     predict_axis(tilt_, dt, params_.angle_accel_dps2);
     predict_axis(roll_, dt, params_.angle_accel_dps2);
   }
@@ -228,9 +262,25 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
   if (fit.found && !straddle) {
     const Mount& m = fit.mount;
     const double s = params_.gate_sigma;
-    if (gate(height_, m.camera_height_m, params_.height_noise_m, s) &&
-        gate(tilt_, m.tilt_deg, params_.angle_noise_deg, s) &&
-        gate(roll_, m.roll_deg, params_.angle_noise_deg, s)) {
+    const auto height_ok = [&] {
+      return gate(height_, m.camera_height_m, params_.height_noise_m, s);
+    };
+    const auto angles_ok = [&] {
+      return gate(tilt_, m.tilt_deg, params_.angle_noise_deg, s) &&
+             gate(roll_, m.roll_deg, params_.angle_noise_deg, s);
+    };
+    bool accept = height_ok() && angles_ok();
+    if (!accept && gyro_mode_ && height_ok() && ++angle_refusals_ >= kRefusalsToReopen) {
+      // Fits that keep disagreeing with the gyroscope's angles at a sound height are the
+      // floor's own slope changing (onto a ramp), which no gyroscope sees: reopen the
+      // angles to them rather than hold a wrong tilt until the ground is lost.
+      for (Axis* axis : {&tilt_, &roll_}) {
+        axis->p(0, 0) += kReopenSigmaDeg * kReopenSigmaDeg;
+      }
+      accept = angles_ok();
+    }
+    if (accept) {
+      angle_refusals_ = 0;
       correct(height_, m.camera_height_m, params_.height_noise_m);
       correct(tilt_, m.tilt_deg, params_.angle_noise_deg);
       correct(roll_, m.roll_deg, params_.angle_noise_deg);

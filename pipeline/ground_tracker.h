@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -29,7 +30,10 @@ namespace stepguard {
 // are independent, and 2x2 filters cost a Cortex-A8 nothing. Allocates nothing per frame.
 class GroundTracker {
  public:
-  GroundTracker(const GroundTrackerParams& params, const GaitParams& gait, const Mount& configured);
+  // rectified_from_camera turns the gyroscope's rates from the camera's axes into those the
+  // fits are in (RectifiedGeometry::rectified_from_camera).
+  GroundTracker(const GroundTrackerParams& params, const GaitParams& gait, const Mount& configured,
+                const cv::Matx33d& rectified_from_camera = cv::Matx33d::eye());
 
   // The pose the motion model (and the gyroscope, when gyro holds samples) expects at t_ns,
   // for choosing the fit's region.
@@ -53,11 +57,14 @@ class GroundTracker {
   void reset(std::int64_t t_ns);
   void predict_axis(Axis& axis, double dt_s, double accel) const;
   void predict_with_gyro(Axis& axis, double rate_dps, double dt_s) const;
-  bool gyro_usable(const GyroInterval& gyro, double dt_s) const;
+  // The mean angular rate (rectified axes) since the frame the filter last took, by
+  // difference of the running integrals, so that frames a realtime pipeline dropped lose
+  // nothing; nothing when the gyroscope cannot say (no samples, a restart, too short).
+  std::optional<cv::Vec3d> gyro_rate(const GyroInterval& gyro, double dt_s) const;
   // Switches the tilt and roll axes' second state between rate and gyroscope bias, keeping
   // the bias and its variance for the next time the gyroscope drives them.
-  void enter_gyro_mode();
-  void leave_gyro_mode();
+  void enter_gyro_mode(std::int64_t t_ns);
+  void leave_gyro_mode(std::int64_t t_ns);
   static bool gate(const Axis& axis, double measured, double noise, double sigmas);
   static void correct(Axis& axis, double measured, double noise);
   Mount mount_of(const Axis& height, const Axis& tilt, const Axis& roll) const;
@@ -71,10 +78,16 @@ class GroundTracker {
   bool started_ = false;
   double typical_rms_m_ = 0.0;  // running mean of fused fits' RMS residual: the rig's noise
   int fused_fits_ = 0;
+  int angle_refusals_ = 0;                // fits in a row refused for their tilt or roll alone
   bool gyro_mode_ = false;                // tilt_ and roll_ hold a bias as their second state
   double bias_dps_[2] = {0.0, 0.0};       // tilt, roll: the bias while not in gyro mode
   double bias_var_[2] = {0.0, 0.0};       // and its variance
   double gyro_rate_dps_[2] = {0.0, 0.0};  // the last interval's bias-corrected rates
+  std::int64_t left_gyro_ns_ = 0;         // when gyro mode was left (the bias drifts on)
+  cv::Matx33d rectified_from_camera_;
+  std::uint64_t gyro_epoch_ = 0;  // the gyroscope's reading at the last frame taken
+  std::int64_t gyro_end_ns_ = 0;
+  cv::Vec3d gyro_integral_rad_;
   GroundEstimate estimate_;
 };
 

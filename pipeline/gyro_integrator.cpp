@@ -12,10 +12,15 @@ void GyroIntegrator::add(const ImuSample& sample) {
   }
   if (!have_last_ || sample.t_ns - last_t_ns_ > max_gap_ns_) {
     // The first sample, or the first after a stall: the interval starts here.
-    open_ = GyroInterval{sample.t_ns, sample.t_ns, 1, cv::Vec3d()};
+    ++epoch_;
+    integral_rad_ = cv::Vec3d();
+    open_ = GyroInterval{sample.t_ns, sample.t_ns, 1, cv::Vec3d(), epoch_, integral_rad_};
   } else {
     const double dt_s = static_cast<double>(sample.t_ns - last_t_ns_) * 1e-9;
-    open_.rotation_rad += 0.5 * dt_s * (last_rate_ + rate);
+    const cv::Vec3d step = 0.5 * dt_s * (last_rate_ + rate);
+    open_.rotation_rad += step;
+    integral_rad_ += step;
+    open_.integral_rad = integral_rad_;
     open_.end_ns = sample.t_ns;
     ++open_.samples;
   }
@@ -26,7 +31,8 @@ void GyroIntegrator::add(const ImuSample& sample) {
 
 GyroInterval GyroIntegrator::take() {
   const GyroInterval taken = open_;
-  open_ = have_last_ ? GyroInterval{last_t_ns_, last_t_ns_, 1, cv::Vec3d()} : GyroInterval{};
+  open_ = have_last_ ? GyroInterval{last_t_ns_, last_t_ns_, 1, cv::Vec3d(), epoch_, integral_rad_}
+                     : GyroInterval{};
   return taken;
 }
 

@@ -13,7 +13,8 @@ namespace stepguard {
 // the camera's axes by the IMU's mounting rotation, then the trapezoidal rule between
 // consecutive samples. Each interval starts at the sample the previous one ended on, so
 // nothing between frames is lost or counted twice. A gap longer than max_gap_ns between
-// samples (an IMU that stalled) is not bridged: the interval restarts after it. Pure and
+// samples (an IMU that stalled) is not bridged: the interval, and the running integral
+// with a new epoch, restart after it. Pure and
 // allocation-free; the sources that attach IMU data to frames own one each.
 class GyroIntegrator {
  public:
@@ -40,7 +41,9 @@ class GyroIntegrator {
   std::int64_t max_gap_ns_;
   bool have_last_ = false;
   std::int64_t last_t_ns_ = 0;
-  cv::Vec3d last_rate_;  // camera axes
+  std::uint64_t epoch_ = 0;  // counts the restarts
+  cv::Vec3d integral_rad_;   // since the epoch began
+  cv::Vec3d last_rate_;      // camera axes
   GyroInterval open_;
 };
 

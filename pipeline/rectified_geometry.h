@@ -14,6 +14,9 @@ struct RectifiedGeometry {
   double cx_px = 0.0;
   double cy_px = 0.0;
   double baseline_m = 0.0;
+  // The turn from the left camera's own axes to the rectified left's (stereoRectify's R1):
+  // an IMU's rates, given in the camera's axes, are turned by it before ground tracking.
+  cv::Matx33d rectified_from_camera = cv::Matx33d::eye();
 };
 
 }  // namespace stepguard

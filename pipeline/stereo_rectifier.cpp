@@ -42,6 +42,7 @@ StereoRectifier::StereoRectifier(const StereoCalibration& calibration,
     : input_size_(calibration.image_size),
       reducer_(calibration.image_size, working_size(calibration, params)) {
   cv::Matx33d K = calibration.left.K;
+  cv::Matx33d rectified_from_camera = cv::Matx33d::eye();
   double baseline_m = std::abs(calibration.T[0]);
   remap_ = !already_rectified(calibration);
   if (remap_) {
@@ -54,6 +55,7 @@ StereoRectifier::StereoRectifier(const StereoCalibration& calibration,
     cv::initUndistortRectifyMap(calibration.right.K, calibration.right.D, R2, P2, input_size_,
                                 CV_16SC2, map_right_x_, map_right_y_);
     K = cv::Matx33d(P1(cv::Rect(0, 0, 3, 3)));
+    rectified_from_camera = cv::Matx33d(R1);
     // P2(0,3) = -fx * baseline for a horizontal rig.
     baseline_m = std::abs(P2.at<double>(0, 3) / P2.at<double>(0, 0));
   }
@@ -84,6 +86,7 @@ StereoRectifier::StereoRectifier(const StereoCalibration& calibration,
   geometry_.cx_px = (K(0, 2) + 0.5) * sx - 0.5;
   geometry_.cy_px = (K(1, 2) + 0.5) * sy - 0.5;
   geometry_.baseline_m = baseline_m;
+  geometry_.rectified_from_camera = rectified_from_camera;
 }
 
 void StereoRectifier::rectify(const cv::Mat& left, const cv::Mat& right, cv::Mat& left_out,

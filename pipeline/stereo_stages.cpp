@@ -12,7 +12,8 @@ StereoStages::StereoStages(const StereoCalibration& calibration, const Rectifier
       matcher_(std::make_unique<StereoMatcher>(matcher, rectifier_->geometry())),
       classifier_(std::make_unique<DropOffClassifier>(dropoff, rectifier_->geometry(), mount)),
       fitter_(std::make_unique<GroundPlaneFitter>(ground_fit, rectifier_->geometry(), mount)),
-      tracker_(std::make_unique<GroundTracker>(ground, gait, mount)),
+      tracker_(std::make_unique<GroundTracker>(ground, gait, mount,
+                                               rectifier_->geometry().rectified_from_camera)),
       track_ground_(ground.enabled),
       band_params_{mount.camera_height_m, matcher.band_drop_m, matcher.band_rise_m},
       prior_(mount) {

@@ -54,6 +54,9 @@ TEST(GyroIntegrator, FramesTileTheStreamAndIntegrateARampExactly) {
     EXPECT_NEAR(interval.rotation_rad[0], -(integral(t1) - integral(t0)), 1e-12) << frame;
     EXPECT_NEAR(interval.rotation_rad[1], 0.0, 1e-15);
     EXPECT_NEAR(interval.mean_rate_rad_s()[0], -(integral(t1) - integral(t0)) / (t1 - t0), 1e-9);
+    // The running integral since the first sample (t = 0), for consumers that skip frames.
+    EXPECT_EQ(interval.epoch, 1U);
+    EXPECT_NEAR(interval.integral_rad[0], -integral(t1), 1e-12) << frame;
     total += interval.rotation_rad[0];
     previous_end = interval.end_ns;
   }
@@ -77,6 +80,8 @@ TEST(GyroIntegrator, AStallIsNotBridgedAndNoSamplesGiveNoInterval) {
   const GyroInterval after = gyro.take();
   EXPECT_EQ(after.begin_ns, 320'000'000LL);
   EXPECT_NEAR(after.rotation_rad[0], 0.010, 1e-12);
+  EXPECT_EQ(after.epoch, nothing_new.epoch + 1) << "a stall must start a new running integral";
+  EXPECT_NEAR(after.integral_rad[0], 0.010, 1e-12);
 }
 
 TEST(CameraAxes, AreReadAsSignedImuAxesAndMirrorsAreRefused) {
