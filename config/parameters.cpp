@@ -560,6 +560,9 @@ constexpr std::array kParameters{
     integer<&Config::runtime, &RuntimeParams::opencv_threads>(
         "runtime.opencv_threads", "threads", 1, 16,
         "Threads OpenCV may use inside one stage (the board has one core)"),
+    real<&Config::runtime, &RuntimeParams::stall_s>(
+        "runtime.stall_s", "s", 0.1, 60.0,
+        "A stage busy with one frame this long is stalled: systemd's watchdog pings stop"),
 
     enumeration<&Config::log, &LogParams::level, kLogLevelNames>("log.level",
                                                                  "Lowest severity logged"),

@@ -306,6 +306,8 @@ runtime:
   queue_capacity: 2
   # Threads OpenCV may use inside one stage (the board has one core) [threads, 1 .. 16]
   opencv_threads: 1
+  # A stage busy with one frame this long is stalled: systemd's watchdog pings stop [s, 0.1 .. 60]
+  stall_s: 2.0
 
 # Logging.
 log:

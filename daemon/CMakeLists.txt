@@ -17,6 +17,7 @@ add_library(stepguard_daemon STATIC
   train.cpp
   logger.cpp
   service.cpp
+  service_notifier.cpp
 )
 target_link_libraries(stepguard_daemon PUBLIC stepguard_config stepguard_drivers stepguard_alerts
                                               stepguard_pipeline CLI11::CLI11 PkgConfig::SYSTEMD)

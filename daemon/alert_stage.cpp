@@ -46,6 +46,7 @@ void AlertStage::on_idle(std::int64_t now_mono_ns) {
 void AlertStage::on_report(const HazardReport& report) {
   const std::int64_t now = monotonic_ns();
   last_report_mono_ns_ = now;
+  reports_.fetch_add(1, std::memory_order_relaxed);
   if (first_t_ns_ < 0) {
     first_t_ns_ = report.t_ns;
   }
@@ -125,6 +126,7 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
     output->on_cue(event, now_mono_ns);
   }
   ++cue_changes_;
+  cue_.store(event.cue, std::memory_order_relaxed);
   const double t_s = first_t_ns_ < 0 ? 0.0 : static_cast<double>(event.t_ns - first_t_ns_) / 1e9;
   const double latency_ms = static_cast<double>(event.latency_ns) / 1e6;
   char distance[32] = "";

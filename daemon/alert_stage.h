@@ -34,6 +34,9 @@ class AlertStage : public ReportSink {
 
   const Arbiter& arbiter() const { return arbiter_; }
   std::uint64_t cue_changes() const { return cue_changes_; }
+  // Reports handled, and the cue the user is given now: for the service's status (any thread).
+  std::uint64_t reports() const { return reports_.load(std::memory_order_relaxed); }
+  Cue cue() const { return cue_.load(std::memory_order_relaxed); }
   // Time the ground was lost, as of the last report.
   double ground_lost_s() const { return ground_lost_s_; }
 
@@ -50,6 +53,8 @@ class AlertStage : public ReportSink {
   std::int64_t last_report_mono_ns_;  // when the last report (or the stage) came
   std::uint64_t cue_changes_ = 0;
   std::atomic<bool> source_lost_{false};
+  std::atomic<std::uint64_t> reports_{0};
+  std::atomic<Cue> cue_{Cue::kNone};
   bool ground_lost_ = false;
   bool ground_seen_ = false;  // a first report has told the ground's state
   double ground_lost_s_ = 0.0;

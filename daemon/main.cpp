@@ -443,7 +443,12 @@ int main_with_exceptions(int argc, char** argv) {
   outputs.json = json;
   outputs.audio = run->parsed() || replay_audio;
   outputs.haptics = run->parsed() || replay_haptics;
-  run_service(config, outputs, logger);
+  // The service reloads its files and command-line overrides on SIGHUP (systemctl reload).
+  ConfigReload reload;
+  if (run->parsed()) {
+    reload = [&common] { return load(common, true); };
+  }
+  run_service(config, outputs, logger, reload);
   return 0;
 }
 

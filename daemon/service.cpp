@@ -1,8 +1,10 @@
 #include "daemon/service.h"
 
 #include <csignal>
+#include <cstdio>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "alerts/audio_cue_player.h"
@@ -10,12 +12,14 @@
 #include "config/imu_axes.h"
 #include "daemon/alert_stage.h"
 #include "daemon/configured_source.h"
+#include "daemon/service_notifier.h"
 #include "drivers/alsa_playback.h"
 #include "drivers/calibration_io.h"
 #include "drivers/gpiod_motor_lines.h"
 #include "drivers/imu_frame_source.h"
 #include "drivers/replay_source.h"
 #include "drivers/speech_synth.h"
+#include "pipeline/clock.h"
 
 namespace stepguard {
 
@@ -119,7 +123,26 @@ void apply_process_settings(const Config& config) {
   cv::setNumThreads(config.runtime.opencv_threads);
 }
 
-PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger) {
+namespace {
+
+// How one pipeline run ended: its figures, and the config to run next after a reload.
+struct RunEnd {
+  PipelineStats stats;
+  std::optional<Config> reload;
+};
+
+// The service's status line: what `systemctl status` shows a field tester.
+std::string status_line(const AlertStage& alerts, double fps, bool live, bool streaming) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%.1f frames/s, cue %s%s, %llu frames", fps,
+                std::string(to_string(alerts.cue())).c_str(),
+                live && !streaming ? ", cameras lost" : "",
+                static_cast<unsigned long long>(alerts.reports()));
+  return text;
+}
+
+RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
+                ServiceNotifier& notifier, const ConfigReload& reload) {
   apply_process_settings(config);
   const StereoCalibration calibration = configured_calibration(config);
   // The alert stage is made after the source (it needs the outputs, which start only with
@@ -206,13 +229,67 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
   const timespec poll{0, 50'000'000};
+  RunEnd end;
+  bool ready = false;
+  bool stall_told = false;
+  const auto stall_limit_ns = static_cast<std::int64_t>(config.runtime.stall_s * 1e9);
+  std::int64_t status_ns = monotonic_ns();
+  std::uint64_t status_reports = 0;
   while (!pipeline.finished()) {
     const int signal = sigtimedwait(&set, nullptr, &poll);
     if (signal == SIGINT || signal == SIGTERM) {
       logger.info("stopping on signal", {{"SIGNAL", std::to_string(signal)}});
+      notifier.stopping();
       pipeline.stop();
       break;
+    }
+    if (signal == SIGHUP) {
+      // A file that does not load is refused and the running config kept: the user goes on
+      // being warned, and the log says what is wrong with the file, where.
+      if (!reload) {
+        logger.warning("SIGHUP: no configuration file to reload");
+      } else {
+        notifier.reloading();
+        try {
+          end.reload = reload();
+          logger.info("reloading the configuration");
+          pipeline.stop();
+          break;
+        } catch (const std::exception& e) {
+          logger.error(
+              std::string("reload refused, the running configuration is kept: ") + e.what(),
+              {{"FAULT", "config"}});
+          notifier.ready();
+        }
+      }
+    }
+    const std::int64_t now = monotonic_ns();
+    if (!ready && alerts.reports() > 0) {
+      ready = true;
+      notifier.ready();  // the first frame pair is through every stage
+      logger.info("ready", {{"SOURCE", frames.name}});
+    }
+    // The watchdog is fed only while no stage is stuck on one frame; systemd restarts a
+    // service whose pings stop (WatchdogSec=).
+    if (const std::optional<StageStall> stall = pipeline.stalled(now, stall_limit_ns)) {
+      if (!stall_told) {
+        stall_told = true;
+        logger.error("stage " + std::string(to_string(stall->stage)) + " stalled for " +
+                         std::to_string(stall->busy_s) + " s: watchdog pings stopped",
+                     {{"FAULT", "stall"}, {"STAGE", std::string(to_string(stall->stage))}});
+      }
+    } else {
+      stall_told = false;
+      notifier.watchdog(now);
+    }
+    if (now - status_ns >= 1'000'000'000) {
+      const std::uint64_t reports = alerts.reports();
+      const double fps = static_cast<double>(reports - status_reports) * 1e9 /
+                         static_cast<double>(now - status_ns);
+      notifier.status(status_line(alerts, fps, frames.live(), frames.streaming()));
+      status_ns = now, status_reports = reports;
     }
   }
   pipeline.wait();
@@ -257,7 +334,23 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
        {"SKIPPED", std::to_string(skipped)},
        {"CUE_CHANGES", std::to_string(alerts.cue_changes())},
        {"GROUND_LOST_S", std::to_string(alerts.ground_lost_s())}});
-  return stats;
+  end.stats = stats;
+  return end;
+}
+
+}  // namespace
+
+PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger,
+                          const ConfigReload& reload) {
+  ServiceNotifier notifier;
+  Config running = config;
+  for (;;) {
+    RunEnd end = run_once(running, outputs, logger, notifier, reload);
+    if (!end.reload) {
+      return end.stats;
+    }
+    running = *end.reload;
+  }
 }
 
 }  // namespace stepguard

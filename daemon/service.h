@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdio>
+#include <functional>
 #include <string>
 
 #include "config/config.h"
@@ -17,12 +18,22 @@ struct RunOutputs {
   bool haptics = false;          // drive the motors on haptics.chip (when haptics.enabled)
 };
 
+// Loads the configuration again for a reload (SIGHUP); throws ConfigError naming the file,
+// line, column and key of what is wrong.
+using ConfigReload = std::function<Config()>;
+
 // Builds the source, the stages and the alert sink from config, runs until the source ends
-// or SIGINT/SIGTERM arrives, and joins every thread. Returns the run's figures. Errors of
-// the recording or the configuration come out as exceptions naming what failed.
-// The caller must have blocked SIGINT and SIGTERM (block_stop_signals) before any thread
-// exists, so they are taken here and never interrupt a stage.
-PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger);
+// or SIGINT/SIGTERM arrives, and joins every thread. Returns the last run's figures. Errors
+// of the recording or the configuration come out as exceptions naming what failed.
+// Under systemd (ServiceNotifier) it says READY=1 once the first frame pair is through,
+// keeps STATUS= current, and feeds the watchdog while no stage is stalled
+// (runtime.stall_s). SIGHUP reloads: a config that loads replaces the running one (the
+// stages, the source and the outputs are built again from it); one that does not is
+// logged and refused, and the old one keeps running.
+// The caller must have blocked SIGINT, SIGTERM and SIGHUP (block_stop_signals) before any
+// thread exists, so they are taken here and never interrupt a stage.
+PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logger& logger,
+                          const ConfigReload& reload = {});
 
 // Process-wide settings a config makes (OpenCV's thread count).
 void apply_process_settings(const Config& config);

@@ -8,6 +8,7 @@ namespace stepguard {
 struct RuntimeParams {
   int queue_capacity = 2;  // frames waiting between two stages (the pool holds two more)
   int opencv_threads = 1;  // threads OpenCV may use inside a stage: 1 on a one-core board
+  double stall_s = 2.0;    // a stage busy with one frame this long is stalled (watchdog)
 };
 
 }  // namespace stepguard

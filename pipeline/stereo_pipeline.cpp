@@ -6,6 +6,20 @@
 
 namespace stepguard {
 
+std::string_view to_string(PipelineStage stage) {
+  switch (stage) {
+    case PipelineStage::kCapture:
+      return "capture";
+    case PipelineStage::kMatch:
+      return "match";
+    case PipelineStage::kPerceive:
+      return "perceive";
+    case PipelineStage::kAlert:
+      return "alert";
+  }
+  return "?";
+}
+
 StereoPipeline::StereoPipeline(FrameSource& source, ReportSink& sink, const PipelineParams& params)
     : source_(source),
       sink_(sink),
@@ -101,18 +115,23 @@ void StereoPipeline::capture_loop() {
       // the free ring (it is single-producer), and no frame will need it any more.
       break;
     }
+    StageHeartbeat& heartbeat = heartbeats_[static_cast<int>(PipelineStage::kCapture)];
+    heartbeat.begin(monotonic_ns());
     ++frames_captured_;
     // From the moment the frame was due (paced) or started (fast) to the moment it is ready.
     capture_latency_.record(monotonic_ns() - frame.t_mono_ns);
     if (slot) {
       captured_.publish(slot);
     }
+    heartbeat.end();
   }
   captured_.close();
 }
 
 void StereoPipeline::match_loop() {
+  StageHeartbeat& heartbeat = heartbeats_[static_cast<int>(PipelineStage::kMatch)];
   while (StereoFrame* frame = captured_.receive()) {
+    heartbeat.begin(monotonic_ns());
     DisparityFrame* out = matched_.acquire();
     if (out) {
       stages_.match(*frame, *out);
@@ -122,12 +141,15 @@ void StereoPipeline::match_loop() {
     if (out) {
       matched_.publish(out);
     }
+    heartbeat.end();
   }
   matched_.close();
 }
 
 void StereoPipeline::perceive_loop() {
+  StageHeartbeat& heartbeat = heartbeats_[static_cast<int>(PipelineStage::kPerceive)];
   while (DisparityFrame* frame = matched_.receive()) {
+    heartbeat.begin(monotonic_ns());
     HazardReport* report = reported_.acquire();
     if (report) {
       stages_.perceive(*frame, *report);
@@ -137,11 +159,13 @@ void StereoPipeline::perceive_loop() {
     if (report) {
       reported_.publish(report);
     }
+    heartbeat.end();
   }
   reported_.close();
 }
 
 void StereoPipeline::alert_loop() {
+  StageHeartbeat& heartbeat = heartbeats_[static_cast<int>(PipelineStage::kAlert)];
   for (;;) {
     bool idle = false;
     HazardReport* report = reported_.receive(std::chrono::milliseconds(100), &idle);
@@ -149,14 +173,30 @@ void StereoPipeline::alert_loop() {
       if (!idle) {
         break;
       }
-      sink_.on_idle(monotonic_ns());
+      const std::int64_t now = monotonic_ns();
+      heartbeat.begin(now);
+      sink_.on_idle(now);
+      heartbeat.end();
       continue;
     }
+    heartbeat.begin(monotonic_ns());
     sink_.on_report(*report);
+    heartbeat.end();
     end_to_end_latency_.record(monotonic_ns() - report->t_mono_ns);
     ++frames_reported_;
     reported_.release(report);
   }
+}
+
+std::optional<StageStall> StereoPipeline::stalled(std::int64_t now_ns,
+                                                  std::int64_t limit_ns) const {
+  for (int i = 0; i < 4; ++i) {
+    const std::int64_t busy = heartbeats_[i].busy_ns(now_ns);
+    if (busy > limit_ns) {
+      return StageStall{static_cast<PipelineStage>(i), static_cast<double>(busy) * 1e-9};
+    }
+  }
+  return std::nullopt;
 }
 
 PipelineStats StereoPipeline::stats() const {

@@ -5,6 +5,8 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string_view>
 #include <thread>
 
 #include "pipeline/disparity_frame.h"
@@ -19,6 +21,7 @@
 #include "pipeline/rectifier_params.h"
 #include "pipeline/report_sink.h"
 #include "pipeline/runtime_params.h"
+#include "pipeline/stage_heartbeat.h"
 #include "pipeline/stereo_calibration.h"
 #include "pipeline/stereo_frame.h"
 #include "pipeline/stereo_matcher.h"
@@ -55,6 +58,16 @@ struct PipelineStats {
   double wall_s = 0.0;
 };
 
+// The pipeline's four stage threads, in data-flow order.
+enum class PipelineStage : std::uint8_t { kCapture, kMatch, kPerceive, kAlert };
+std::string_view to_string(PipelineStage stage);
+
+// A stage busy with one item for longer than the service allows (StereoPipeline::stalled).
+struct StageStall {
+  PipelineStage stage = PipelineStage::kCapture;
+  double busy_s = 0.0;
+};
+
 // The stage runtime: capture -> match -> perceive -> alert, each on its own thread, joined
 // by FrameQueues. It borrows the source and the sink and owns the algorithms.
 //
@@ -79,6 +92,12 @@ class StereoPipeline {
 
   PipelineStats stats() const;
 
+  // The first stage that has been busy with one item for longer than limit_ns at now_ns
+  // (monotonic), if any: stuck in a computation or a device call, not waiting for input.
+  // The capture stage counts from a pair's arrival to its hand-over, since waiting for the
+  // camera is the source's to watch (its losses are faults, not stalls). Any thread.
+  std::optional<StageStall> stalled(std::int64_t now_ns, std::int64_t limit_ns) const;
+
   const RectifiedGeometry& geometry() const { return stages_.geometry(); }
   const StereoMatcher& matcher() const { return stages_.matcher(); }
   const DropOffClassifier& classifier() const { return stages_.classifier(); }
@@ -99,6 +118,7 @@ class StereoPipeline {
   FrameQueue<HazardReport> reported_;
 
   std::thread threads_[4];
+  StageHeartbeat heartbeats_[4];  // indexed by PipelineStage
   std::atomic<bool> stop_{false};
   std::atomic<int> finished_threads_{0};
   std::mutex error_mutex_;

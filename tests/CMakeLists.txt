@@ -30,13 +30,16 @@ add_executable(stepguard_integration_tests
   integration/matcher_agreement_test.cpp
   integration/haptic_walk_test.cpp
   integration/walk_fixture.cpp
+  integration/service_notify_test.cpp
   integration/walk_test.cpp
   support/mount_truth.cpp
 )
 target_link_libraries(stepguard_integration_tests PRIVATE stepguard_daemon stepguard_scenegen
                                                           GTest::gtest_main)
 target_compile_definitions(stepguard_integration_tests PRIVATE
-  STEPGUARD_GENERATED_DIR="${PROJECT_SOURCE_DIR}/build/generated")
+  STEPGUARD_GENERATED_DIR="${PROJECT_SOURCE_DIR}/build/generated"
+  STEPGUARD_BINARY="$<TARGET_FILE:stepguard>")
+add_dependencies(stepguard_integration_tests stepguard)
 gtest_discover_tests(stepguard_integration_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 900 LABELS integration)
 

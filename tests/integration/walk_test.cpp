@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include <thread>
 
@@ -228,6 +231,49 @@ TEST(Walks, APipelineThatStopsDeliveringIsAFaultAndRecovers) {
   const auto fault = lines.find("FAULT");
   ASSERT_NE(fault, std::string::npos) << "a silent pipeline was not told to the user";
   EXPECT_NE(lines.find("clear", fault), std::string::npos) << "no recovery after the stall";
+}
+
+// A sink that blocks on one report for 1.5 s, as an alert stage stuck in a device call.
+class BlockingSink : public ReportSink {
+ public:
+  explicit BlockingSink(int block_at) : block_at_(block_at) {}
+  void on_report(const HazardReport&) override {
+    if (++reports_ == block_at_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    }
+  }
+
+ private:
+  int block_at_;
+  int reports_ = 0;
+};
+
+TEST(Walks, AStageStuckOnOneFrameIsNamedButWaitingForFramesIsNot) {
+  // The source goes silent for 1.5 s after 10 frames (waiting for a camera: alive), and
+  // the sink blocks for 1.5 s on the 20th report (stuck: the watchdog must stop).
+  const auto walk = generated_walk("flat-floor", 640, 480);
+  Config config;
+  config.source.path = walk.string();
+  BlockingSink sink(20);
+  StallingSource source(walk, 10, 20);
+  StereoPipeline pipeline(source, sink, pipeline_params(config, calibration_for(config.source)));
+  pipeline.start();
+  constexpr std::int64_t kLimitNs = 500'000'000;
+  std::map<PipelineStage, double> longest;
+  while (!pipeline.finished()) {
+    if (const std::optional<StageStall> stall = pipeline.stalled(monotonic_ns(), kLimitNs)) {
+      longest[stall->stage] = std::max(longest[stall->stage], stall->busy_s);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  pipeline.wait();
+  for (const auto& [stage, busy_s] : longest) {
+    std::printf("stalled: %s, busy %.2f s\n", std::string(to_string(stage)).c_str(), busy_s);
+  }
+  ASSERT_EQ(longest.size(), 1U) << "only the stuck stage may be called stalled";
+  EXPECT_EQ(longest.begin()->first, PipelineStage::kAlert);
+  EXPECT_GT(longest.begin()->second, 1.0);
+  EXPECT_LT(longest.begin()->second, 2.0);
 }
 
 }  // namespace

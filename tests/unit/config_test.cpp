@@ -103,6 +103,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(haptics, far_period_s),
       STEPGUARD_FIELD(runtime, queue_capacity),
       STEPGUARD_FIELD(runtime, opencv_threads),
+      STEPGUARD_FIELD(runtime, stall_s),
       STEPGUARD_FIELD(log, level),
   };
   return probes;
@@ -419,7 +420,7 @@ haptics:
   pulse_s: 0.05
   near_period_s: 0.2
   far_period_s: 1.0
-runtime: {queue_capacity: 4, opencv_threads: 2}
+runtime: {queue_capacity: 4, opencv_threads: 2, stall_s: 5.0}
 log: {level: debug}
 )",
                                      "site.yaml");
@@ -473,7 +474,7 @@ log: {level: debug}
   expected.haptics = {.enabled = false, .chip = "/dev/gpiochip2", .left_line = 17,
                       .centre_line = 18, .right_line = 27, .active_low = true, .pulse_s = 0.05,
                       .near_period_s = 0.2, .far_period_s = 1.0};
-  expected.runtime = {.queue_capacity = 4, .opencv_threads = 2};
+  expected.runtime = {.queue_capacity = 4, .opencv_threads = 2, .stall_s = 5.0};
   expected.log = {.level = LogLevel::kDebug};
   // clang-format on
   expect_config_eq(config, expected);
