@@ -2,8 +2,6 @@
 
 #include <systemd/sd-daemon.h>
 
-#include <ctime>
-
 namespace stepguard {
 
 ServiceNotifier::ServiceNotifier() {

@@ -156,25 +156,23 @@ void EurocWriter::write_imu(const ImuSample& s) {
   const std::string path = dir_ + "/mav0/imu0/data.csv";
   if (imu_csv_ == nullptr) {
     make_dir(dir_ + "/mav0/imu0");
-  }
-  if (imu_csv_ == nullptr && imu_known_) {
-    // With cam0 as the body frame, the IMU's T_BS turns its axes into the camera's.
-    std::ostringstream yaml;
-    yaml << "# General sensor definitions.\nsensor_type: imu\ncomment: stepguard record imu0\n\n"
-         << "# Sensor extrinsics wrt. the body-frame (the body frame is cam0's).\nT_BS:\n"
-         << "  cols: 4\n  rows: 4\n  data: [";
-    for (int i = 0; i < 16; ++i) {
-      const int r = i / 4, c = i % 4;
-      const double v = r < 3 && c < 3 ? camera_from_imu_(r, c) : (r == c ? 1.0 : 0.0);
-      yaml << (i == 0 ? "" : ", ") << v;
+    if (imu_known_) {
+      // With cam0 as the body frame, the IMU's T_BS turns its axes into the camera's.
+      std::ostringstream yaml;
+      yaml << "# General sensor definitions.\nsensor_type: imu\ncomment: stepguard record imu0\n\n"
+           << "# Sensor extrinsics wrt. the body-frame (the body frame is cam0's).\nT_BS:\n"
+           << "  cols: 4\n  rows: 4\n  data: [";
+      for (int i = 0; i < 16; ++i) {
+        const int r = i / 4, c = i % 4;
+        const double v = r < 3 && c < 3 ? camera_from_imu_(r, c) : (r == c ? 1.0 : 0.0);
+        yaml << (i == 0 ? "" : ", ") << v;
+      }
+      yaml << "]\n";
+      if (imu_rate_hz_ > 0.0) {
+        yaml << "rate_hz: " << imu_rate_hz_ << "\n";
+      }
+      write_text(dir_ + "/mav0/imu0/sensor.yaml", yaml.str());
     }
-    yaml << "]\n";
-    if (imu_rate_hz_ > 0.0) {
-      yaml << "rate_hz: " << imu_rate_hz_ << "\n";
-    }
-    write_text(dir_ + "/mav0/imu0/sensor.yaml", yaml.str());
-  }
-  if (imu_csv_ == nullptr) {
     imu_csv_ = open_csv(path,
                         "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],"
                         "w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],"

@@ -6,10 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "alerts/arbiter.h"
 #include "tests/support/mount_truth.h"
