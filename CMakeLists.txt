@@ -8,6 +8,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(STEPGUARD_WERROR "Treat warnings as errors" ON)
 option(STEPGUARD_BUILD_TESTS "Build the tests" ON)
+# The scene generator and the kernels' benchmark: development tools the tests use and the
+# package does not ship (off there, which also drops Google Benchmark from its build).
+option(STEPGUARD_BUILD_TOOLS "Build the scene generator and the benchmarks" ON)
+if(STEPGUARD_BUILD_TESTS AND NOT STEPGUARD_BUILD_TOOLS)
+  message(FATAL_ERROR "STEPGUARD_BUILD_TESTS needs STEPGUARD_BUILD_TOOLS (the tests render scenes)")
+endif()
 set(STEPGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
 
 # Warnings as errors on every target of the project (not on third-party headers,
@@ -44,6 +50,9 @@ find_path(READERWRITERQUEUE_INCLUDE_DIR readerwriterqueue/readerwriterqueue.h RE
 # Headers are included by their path from the repository root:
 # #include "pipeline/dropoff_classifier.h".
 include_directories(${PROJECT_SOURCE_DIR})
+# One version for `stepguard --version`, the manual pages and the package
+# (packaging/debian/changelog must name the same: scripts/package checks it).
+add_compile_definitions(STEPGUARD_VERSION="${PROJECT_VERSION}")
 
 # Under ThreadSanitizer, OpenCV's (uninstrumented) TBB pool is switched off in every
 # executable; see tests/support/serial_opencv.cpp.
@@ -58,8 +67,17 @@ add_subdirectory(drivers)
 add_subdirectory(alerts)
 add_subdirectory(config)
 add_subdirectory(daemon)
-add_subdirectory(tools/scenegen)
-add_subdirectory(bench)
+if(STEPGUARD_BUILD_TOOLS)
+  add_subdirectory(tools/scenegen)
+  add_subdirectory(bench)
+endif()
+
+# What the package installs (packaging/debian: dh_auto_install runs this into debian/tmp).
+include(GNUInstallDirs)
+install(TARGETS stepguard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES config/stepguard.yaml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/stepguard)
+install(FILES docs/stepguard.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES docs/stepguard.yaml.5 DESTINATION ${CMAKE_INSTALL_MANDIR}/man5)
 
 if(STEPGUARD_BUILD_TESTS)
   enable_testing()

@@ -44,7 +44,8 @@ class HapticPlayer : public CueOutput {
 
   // From a cue change to the motors' first edge for it. Read after stop().
   LatencySummary latency() const { return latency_.summarise(); }
-  // Whether the thread got SCHED_FIFO (needs CAP_SYS_NICE, which the unit file grants).
+  // Whether the thread got SCHED_FIFO (CAP_SYS_NICE, or an RLIMIT_RTPRIO of 20: the unit
+  // sets LimitRTPRIO=20 and grants no capability).
   bool realtime() const { return realtime_; }
 
  private:

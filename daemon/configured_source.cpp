@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "config/config_error.h"
 #include "daemon/service.h"
 #include "drivers/calibration_io.h"
 #include "pipeline/depth_to_disparity.h"
@@ -60,6 +61,23 @@ ConfiguredSource open_configured_source(const Config& config, Logger& logger,
       std::make_unique<ReplaySource>(config.source.path, config.recording, options, warn);
   opened.source = opened.replay.get();
   return opened;
+}
+
+void check_source_config(const Config& config, const std::string& file) {
+  const SourceType type = config.source.type;
+  if ((type == SourceType::kReplay || type == SourceType::kTumRgbd) && config.source.path.empty()) {
+    throw ConfigError({{file, 0, 0, "source.path",
+                        std::string("empty, and source.type ") +
+                            (type == SourceType::kReplay ? "replay" : "tum-rgbd") +
+                            " reads a recording folder: set source.path, or source.type v4l2, "
+                            "libcamera or openni2 for live cameras (stepguard.yaml(5))"}});
+  }
+  if ((type == SourceType::kV4l2 || type == SourceType::kLibcamera) &&
+      config.source.calibration_file.empty()) {
+    throw ConfigError({{file, 0, 0, "source.calibration_file",
+                        "empty, and live cameras need a stereo calibration (stepguard "
+                        "calibrate writes one)"}});
+  }
 }
 
 std::unique_ptr<ImuStream> open_configured_imu(const Config& config, const ConfiguredSource& frames,

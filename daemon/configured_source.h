@@ -49,6 +49,12 @@ struct ConfiguredSource {
   }
 };
 
+// What the configured source needs beyond each key's own range, which the service must
+// refuse before it starts (a configuration error, not a device fault): a recording's
+// source.path, live cameras' source.calibration_file. Throws ConfigError naming `file` and
+// the key; the shipped file (a replay of no recording) is refused this way.
+void check_source_config(const Config& config, const std::string& file);
+
 // Opens the configured source. Camera losses and returns are logged (`camera lost`,
 // FAULT=camera DEVICE=; `camera back`) and handed to on_camera(lost), from the capture
 // thread. Configuration errors (no recording, a format the camera refuses) throw.

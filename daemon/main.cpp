@@ -14,6 +14,7 @@
 #include "config/config_render.h"
 #include "daemon/bench.h"
 #include "daemon/calibrate.h"
+#include "daemon/configured_source.h"
 #include "daemon/eval.h"
 #include "daemon/logger.h"
 #include "daemon/record.h"
@@ -68,7 +69,7 @@ Config load(const CommonOptions& common, bool use_default_file) {
 int main_with_exceptions(int argc, char** argv) {
   CLI::App app{"stepguard: warns of descending stairs, curbs and drop-offs from a stereo camera"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "stepguard 0.1.0");
+  app.set_version_flag("--version", "stepguard " STEPGUARD_VERSION);
 
   CommonOptions common;
   // run
@@ -127,13 +128,15 @@ int main_with_exceptions(int argc, char** argv) {
 
   // check-config
   std::string check_file;
-  bool print_defaults = false, print_reference = false;
+  bool print_defaults = false, print_reference = false, print_man = false;
   CLI::App* check = app.add_subcommand("check-config", "validate a configuration file and exit");
   check->add_option("file", check_file, "configuration file");
   check->add_flag("--print-defaults", print_defaults,
                   "print the default configuration (the shipped stepguard.yaml)");
   check->add_flag("--print-reference", print_reference,
                   "print the parameter reference (docs/configuration.md)");
+  check->add_flag("--print-man", print_man,
+                  "print the stepguard.yaml(5) manual page in roff (docs/stepguard.yaml.5)");
 
   // bench
   std::string bench_recording;
@@ -295,9 +298,11 @@ int main_with_exceptions(int argc, char** argv) {
   }
 
   if (check->parsed()) {
-    if (print_defaults || print_reference) {
-      std::fputs((print_defaults ? render_default_yaml() : render_reference_markdown()).c_str(),
-                 stdout);
+    if (print_defaults || print_reference || print_man) {
+      const std::string text = print_defaults    ? render_default_yaml()
+                               : print_reference ? render_reference_markdown()
+                                                 : render_manual_page();
+      std::fputs(text.c_str(), stdout);
       return 0;
     }
     if (check_file.empty()) {
@@ -446,7 +451,15 @@ int main_with_exceptions(int argc, char** argv) {
   // The service reloads its files and command-line overrides on SIGHUP (systemctl reload).
   ConfigReload reload;
   if (run->parsed()) {
-    reload = [&common] { return load(common, true); };
+    // The file a source problem is told against: the last one layered (its keys win).
+    const std::string file = common.config_files.empty() ? std::string(kDefaultConfig)
+                                                         : common.config_files.back();
+    check_source_config(config, file);
+    reload = [&common, file] {
+      Config reloaded = load(common, true);
+      check_source_config(reloaded, file);
+      return reloaded;
+    };
   }
   run_service(config, outputs, logger, reload);
   return 0;

@@ -284,6 +284,38 @@ TEST(ConfigDefaults, ReferenceDocIsRendered) {
             render_reference_markdown());
 }
 
+TEST(ConfigDefaults, ManualPageIsRendered) {
+  EXPECT_EQ(read_text(std::string(STEPGUARD_SOURCE_DIR) + "/docs/stepguard.yaml.5"),
+            render_manual_page())
+      << "regenerate docs/stepguard.yaml.5 with `stepguard check-config --print-man`";
+}
+
+TEST(ConfigDefaults, ManualPageEscapesRoff) {
+  const std::string page = render_manual_page();
+  // Every key is an entry, its name with roff's minus for '-' never a hyphen.
+  for (const ParameterSpec& spec : parameters()) {
+    std::string key;
+    for (const char c : spec.key)
+      key += c == '-' ? std::string("\\-") : std::string(1, c);
+    EXPECT_NE(page.find(".TP\n.B " + key + "\n"), std::string::npos) << spec.key;
+  }
+  // No text line starts with a control character, and no hyphen is left unescaped.
+  std::size_t begin = 0;
+  while (begin < page.size()) {
+    const std::size_t end = page.find('\n', begin);
+    const std::string line = page.substr(begin, end - begin);
+    begin = end == std::string::npos ? page.size() : end + 1;
+    if (line.empty() || line[0] == '.')
+      continue;
+    EXPECT_NE(line[0], '\'') << line;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (line[i] == '-') {
+        EXPECT_TRUE(i > 0 && line[i - 1] == '\\') << "bare hyphen in: " << line;
+      }
+    }
+  }
+}
+
 TEST(ConfigDefaults, EmptyFileGivesDefaults) {
   expect_config_eq(parse_config("", "empty.yaml"), Config{});
   expect_config_eq(parse_config("# nothing here\n", "empty.yaml"), Config{});
