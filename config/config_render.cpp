@@ -140,7 +140,8 @@ std::string render_manual_page() {
       ".\\\" Rendered by render_manual_page() (config/config_render.cpp) from the\n"
       ".\\\" declarations in config/parameters.cpp; a unit test keeps this file equal to it.\n"
       ".\\\" Regenerate with: stepguard check-config --print-man > docs/stepguard.yaml.5\n"
-      ".TH STEPGUARD.YAML 5 \"\" \"stepguard " STEPGUARD_VERSION "\" \"File Formats\"\n"
+      ".TH STEPGUARD.YAML 5 \"\" \"stepguard " STEPGUARD_VERSION
+      "\" \"File Formats\"\n"
       ".SH NAME\n"
       "stepguard.yaml \\- configuration of the stepguard drop\\-off warning service\n"
       ".SH SYNOPSIS\n"

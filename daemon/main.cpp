@@ -452,8 +452,8 @@ int main_with_exceptions(int argc, char** argv) {
   ConfigReload reload;
   if (run->parsed()) {
     // The file a source problem is told against: the last one layered (its keys win).
-    const std::string file = common.config_files.empty() ? std::string(kDefaultConfig)
-                                                         : common.config_files.back();
+    const std::string file =
+        common.config_files.empty() ? std::string(kDefaultConfig) : common.config_files.back();
     check_source_config(config, file);
     reload = [&common, file] {
       Config reloaded = load(common, true);

@@ -26,6 +26,22 @@ check "shipped config is valid" "$stepguard" check-config "$source_dir/config/st
 check "shipped config is the declared defaults" \
   bash -c "diff <('$stepguard' check-config --print-defaults) '$source_dir/config/stepguard.yaml'"
 
+check "--version is the project's" bash -c "'$stepguard' --version | grep -qx 'stepguard [0-9.]*'"
+check "the manual page is the rendered one" \
+  bash -c "diff <('$stepguard' check-config --print-man) '$source_dir/docs/stepguard.yaml.5'"
+
+# The shipped file replays no recording: the service refuses it as a configuration error
+# (exit 2: systemd does not restart it), by key; live cameras need a calibration.
+"$stepguard" run -c "$source_dir/config/stepguard.yaml" 2> "$work/unconfigured.err"
+check "run on the shipped file exits 2" test $? -eq 2
+check "run on the shipped file names source.path" \
+  grep -q "config/stepguard.yaml: source.path: empty, and source.type replay" "$work/unconfigured.err"
+"$stepguard" run -c "$source_dir/config/stepguard.yaml" --set source.type=v4l2 \
+  2> "$work/uncalibrated.err"
+check "live cameras without a calibration exit 2" test $? -eq 2
+check "and name source.calibration_file" \
+  grep -q "source.calibration_file: empty, and live cameras" "$work/uncalibrated.err"
+
 printf 'mount:\n  tilt_deg: 120\n  hieght_m: 1\n' > "$work/bad.yaml"
 "$stepguard" check-config "$work/bad.yaml" 2> "$work/bad.err"
 check "bad config exits 2" test $? -eq 2
