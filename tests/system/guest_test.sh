@@ -151,7 +151,37 @@ check "and a cue other than the fault follows" \
   wait_until 30 has_event "$t_back" '"CUE":"(safe|warning|danger|unknown|none)"'
 check "recovered in the same process" bash -c "[ \"\$(systemctl show -P MainPID stepguard)\" = $pid ]"
 
-# --- The watchdog: a process that stops pinging is restarted ---------------------------------
+# --- The watchdog: a stage stuck on one frame stops the pings, and systemd restarts it -------
+# One thread frozen mid-frame (tests/system/freeze_thread.c), the others running on: the
+# service itself must see the stall and let the watchdog fire. A freeze that lands while
+# the stage waits for a frame is, rightly, no stall: then it is tried again.
+restarts=$(prop NRestarts)
+stalled=no
+for attempt in 1 2 3 4 5; do
+  match=$(grep -lx sg-match /proc/"$pid"/task/*/comm | head -1 | cut -d/ -f5)
+  t0=$(mark)
+  "$share/freeze_thread" "$match" 40 > /tmp/freeze.log 2>&1 &
+  freezer=$!
+  if wait_until 6 has_event "$t0" '"STAGE":"match"'; then
+    stalled=yes
+    break
+  fi
+  kill "$freezer" 2> /dev/null
+  wait "$freezer" 2> /dev/null
+done
+figure "freeze attempts until one landed mid-frame: $attempt"
+check "a stage stuck on one frame is told (FAULT=stall STAGE=match)" test $stalled = yes
+check "the watchdog restarts the service whose stage stalled" wait_until 60 bash -c \
+  "p=\$(systemctl show -P MainPID stepguard); [ \"\$p\" != 0 ] && [ \"\$p\" != $pid ] && systemctl -q is-active stepguard"
+figure "stage frozen to a new active process: $(since "$t0") s"
+check "systemd logged the watchdog timeout for the stall" \
+  bash -c "journalctl -u stepguard --since @$t0 -o cat --no-pager | grep -q 'Watchdog timeout'"
+check "NRestarts counted it" test "$(prop NRestarts)" -gt "$restarts"
+wait "$freezer" 2> /dev/null
+pid=$(prop MainPID)
+wait_until 60 has_event "$t0" '"MESSAGE":"ready"'
+
+# --- The watchdog: a process that stops altogether is restarted ------------------------------
 restarts=$(prop NRestarts)
 t0=$(mark)
 kill -STOP "$pid"

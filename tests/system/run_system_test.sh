@@ -85,6 +85,8 @@ mkdir -p "$work/module"
 cp "$source_dir/tests/vm/gpio_recorder.c" "$source_dir/tests/vm/Kbuild" "$work/module/"
 make -s -C "$headers" M="$work/module" modules > "$work/module.log" 2>&1 ||
   { cat "$work/module.log" >&2; exit 1; }
+# The thread freezer, static: the image has no compiler and needs no C library of its own.
+gcc -O2 -Wall -Wextra -Werror -static -o "$share/freeze_thread" "$source_dir/tests/system/freeze_thread.c"
 cp "$work/module/gpio_recorder.ko" "$source_dir/tests/system/guest_test.sh" \
   "$source_dir/tests/system/site.yaml" "$source_dir/tests/system/vivid-calibration.yaml" "$share/"
 
