@@ -51,7 +51,8 @@ find_path(READERWRITERQUEUE_INCLUDE_DIR readerwriterqueue/readerwriterqueue.h RE
 # #include "pipeline/dropoff_classifier.h".
 include_directories(${PROJECT_SOURCE_DIR})
 # One version for `stepguard --version`, the manual pages and the package
-# (packaging/debian/changelog must name the same: scripts/package checks it).
+# (packaging/debian/changelog must name the same: the package build's smoke test checks
+# it, and scripts/package does for the cross-built armhf binary under qemu-arm).
 add_compile_definitions(STEPGUARD_VERSION="${PROJECT_VERSION}")
 
 # Under ThreadSanitizer, OpenCV's (uninstrumented) TBB pool is switched off in every
@@ -72,7 +73,8 @@ if(STEPGUARD_BUILD_TOOLS)
   add_subdirectory(bench)
 endif()
 
-# What the package installs (packaging/debian: dh_auto_install runs this into debian/tmp).
+# What the package installs (packaging/debian: dh_auto_install runs this into
+# debian/stepguard, the one binary package's tree).
 include(GNUInstallDirs)
 install(TARGETS stepguard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES config/stepguard.yaml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/stepguard)

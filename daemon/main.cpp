@@ -128,13 +128,16 @@ int main_with_exceptions(int argc, char** argv) {
 
   // check-config
   std::string check_file;
-  bool print_defaults = false, print_reference = false, print_man = false;
+  bool print_defaults = false, print_reference = false, print_man = false, as_service = false;
   CLI::App* check = app.add_subcommand("check-config", "validate a configuration file and exit");
   check->add_option("file", check_file, "configuration file");
   check->add_flag("--print-defaults", print_defaults,
                   "print the default configuration (the shipped stepguard.yaml)");
   check->add_flag("--print-reference", print_reference,
                   "print the parameter reference (docs/configuration.md)");
+  check->add_flag("--service", as_service,
+                  "also what `stepguard run` needs to start: a recording to replay, or a "
+                  "calibration for live cameras (the unit's ExecReload checks this way)");
   check->add_flag("--print-man", print_man,
                   "print the stepguard.yaml(5) manual page in roff (docs/stepguard.yaml.5)");
 
@@ -309,7 +312,11 @@ int main_with_exceptions(int argc, char** argv) {
       std::fprintf(stderr, "stepguard check-config: name a file, or --print-defaults\n");
       return 2;
     }
-    load_config_file(check_file);
+    const Config checked = load_config_file(check_file);
+    if (as_service) {
+      check_source_config(checked, check_file);
+      configured_calibration(checked);  // the calibration (or recording) must read
+    }
     std::printf("%s: valid\n", check_file.c_str());
     return 0;
   }

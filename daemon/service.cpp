@@ -344,11 +344,32 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
                           const ConfigReload& reload) {
   ServiceNotifier notifier;
   Config running = config;
+  // The configuration before the last reload: a file that loads but cannot run (a
+  // calibration that does not fit, a GPIO line that is not there, a format the camera
+  // refuses) is found only when the pipeline is rebuilt, after the old one stopped. The
+  // service then goes back to the one that ran, rather than exit and be restarted on the
+  // same file until systemd gives up.
+  std::optional<Config> before_reload;
   for (;;) {
-    RunEnd end = run_once(running, outputs, logger, notifier, reload);
+    RunEnd end;
+    try {
+      end = run_once(running, outputs, logger, notifier, reload);
+    } catch (const std::exception& e) {
+      if (!before_reload) {
+        throw;
+      }
+      logger.error(std::string("the reloaded configuration cannot run, the one before is "
+                               "restored: ") +
+                       e.what(),
+                   {{"FAULT", "config"}});
+      running = *before_reload;
+      before_reload.reset();
+      continue;
+    }
     if (!end.reload) {
       return end.stats;
     }
+    before_reload = running;
     running = *end.reload;
   }
 }

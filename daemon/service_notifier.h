@@ -8,7 +8,8 @@ namespace stepguard {
 // What the service tells systemd through sd_notify(3) (the unit is Type=notify):
 // READY=1 once the first frame pair has been through the whole pipeline, STATUS= lines a
 // tester sees in `systemctl status`, WATCHDOG=1 while every stage is alive, RELOADING=1
-// before a reload and STOPPING=1 at the end. Outside systemd (no NOTIFY_SOCKET) every
+// before a reload (with the watchdog lengthened while the pipeline is rebuilt, restored
+// at the READY=1 after it) and STOPPING=1 at the end. Outside systemd (no NOTIFY_SOCKET) every
 // call does nothing, so `stepguard run` behaves the same from a shell.
 class ServiceNotifier {
  public:
@@ -31,7 +32,11 @@ class ServiceNotifier {
  private:
   void notify(const std::string& state);
 
+  // The watchdog's time while a reload rebuilds the pipeline.
+  static constexpr std::uint64_t kReloadWatchdogUsec = 30'000'000;
+
   std::uint64_t watchdog_usec_ = 0;
+  bool watchdog_extended_ = false;  // reloading() lengthened it; ready() restores it
   std::int64_t last_ping_ns_ = 0;
 };
 

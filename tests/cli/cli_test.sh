@@ -36,6 +36,9 @@ check "the manual page is the rendered one" \
 check "run on the shipped file exits 2" test $? -eq 2
 check "run on the shipped file names source.path" \
   grep -q "config/stepguard.yaml: source.path: empty, and source.type replay" "$work/unconfigured.err"
+"$stepguard" check-config --service "$source_dir/config/stepguard.yaml" 2> "$work/service-check.err"
+check "check-config --service refuses what run refuses (exit 2)" test $? -eq 2
+check "and names source.path" grep -q "source.path: empty" "$work/service-check.err"
 "$stepguard" run -c "$source_dir/config/stepguard.yaml" --set source.type=v4l2 \
   2> "$work/uncalibrated.err"
 check "live cameras without a calibration exit 2" test $? -eq 2

@@ -93,9 +93,9 @@ TEST(ServiceNotify, ReadyWatchdogReloadAndStopAsSystemdSeesThem) {
       fs::temp_directory_path() / ("stepguard-notify-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path config = dir / "site.yaml";
-  const std::string good =
-      "source:\n  path: \"" + walk.string() +
-      "\"\n  loop: true\naudio:\n  enabled: false\nhaptics:\n  enabled: false\n";
+  const std::string source = "source:\n  path: \"" + walk.string() + "\"\n  loop: true\n";
+  const std::string outputs_off = "audio:\n  enabled: false\nhaptics:\n  enabled: false\n";
+  const std::string good = source + outputs_off;
   write_file(config, good);
   NotifySocket systemd(dir / "notify");
   const fs::path log = dir / "stderr.log";
@@ -145,10 +145,34 @@ TEST(ServiceNotify, ReadyWatchdogReloadAndStopAsSystemdSeesThem) {
   systemd.forget();
   ::kill(child, SIGHUP);
   ASSERT_TRUE(systemd.wait_for("RELOADING=1", 5.0));
+  // The rebuild sends no pings: the watchdog is given 30 s for it, and WatchdogSec= back
+  // with the READY=1 after it.
+  EXPECT_NE(systemd.seen().back().find("\nWATCHDOG_USEC=30000000"), std::string::npos)
+      << systemd.seen().back();
   ASSERT_TRUE(systemd.wait_for("READY=1", 30.0)) << read_file(log);
+  EXPECT_NE(systemd.seen().back().find("\nWATCHDOG_USEC=400000"), std::string::npos)
+      << systemd.seen().back();
   const std::string reloaded = read_file(log);
   EXPECT_NE(reloaded.find("reloading the configuration"), std::string::npos);
   EXPECT_NE(reloaded.find("WIDTH=160 HEIGHT=120"), std::string::npos) << reloaded;
+
+  // A file that loads but cannot run (its calibration is not there): found only when the
+  // pipeline is rebuilt, after the old one stopped. The service goes back to the
+  // configuration that ran instead of exiting.
+  write_file(config, source + "  calibration_file: /nonexistent/stereo.yaml\n" + outputs_off);
+  systemd.forget();
+  ::kill(child, SIGHUP);
+  ASSERT_TRUE(systemd.wait_for("RELOADING=1", 5.0));
+  ASSERT_TRUE(systemd.wait_for("READY=1", 30.0)) << read_file(log);
+  systemd.forget();
+  systemd.wait_for("never", 1.0);
+  EXPECT_GE(systemd.count("WATCHDOG=1"), 3)
+      << "the service stopped after a reload it could not run";
+  const std::string restored = read_file(log);
+  EXPECT_NE(restored.find("the reloaded configuration cannot run, the one before is restored"),
+            std::string::npos)
+      << restored;
+  EXPECT_NE(restored.find("/nonexistent/stereo.yaml"), std::string::npos) << restored;
 
   systemd.forget();
   ::kill(child, SIGTERM);

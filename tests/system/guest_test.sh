@@ -83,7 +83,7 @@ check "stepguard(1) and stepguard.yaml(5) are installed" \
 wait_until 30 bash -c '[ "$(systemctl show -P ActiveState stepguard)" = failed ]'
 check "the shipped configuration is refused with exit status 2" \
   bash -c '[ "$(systemctl show -P ExecMainStatus stepguard)" = 2 ]'
-check "the refusal names source.path" has_text "$t0" "stepguard.yaml: source.path: empty"
+check "the refusal names source.path" wait_until 10 has_text "$t0" "stepguard.yaml: source.path: empty"
 check "a configuration error is not restarted" bash -c '[ "$(systemctl show -P NRestarts stepguard)" = 0 ]'
 
 # --- Configure it for the VM's rig and start -------------------------------------------------
@@ -101,7 +101,7 @@ wait_until 10 bash -c 'systemctl show -P StatusText stepguard | grep -q "frames/
 figure "STATUS: $(prop StatusText)"
 check "STATUS= tells frames/s and the cue" \
   bash -c 'systemctl show -P StatusText stepguard | grep -qE "^[0-9.]+ frames/s, cue "'
-check "journald holds the ready event with its source" \
+check "journald holds the ready event with its source" wait_until 10 \
   has_event "$t0" '"MESSAGE":"ready".*"SOURCE":"/dev/video0,/dev/video1"|"SOURCE":"/dev/video0,/dev/video1".*"MESSAGE":"ready"'
 wait_until 20 has_event "$t0" '"CUE":"'
 check "journald holds cue events as fields (CUE=)" has_event "$t0" '"CUE":"(safe|warning|danger|unknown|fault|none)"'
@@ -112,8 +112,12 @@ cp /etc/stepguard/stepguard.yaml /tmp/good.yaml
 line=$(grep -n '^  tilt_deg:' /tmp/good.yaml | cut -d: -f1)
 sed 's/^  tilt_deg: .*/  tilt_deg: 400.0/' /tmp/good.yaml > /etc/stepguard/stepguard.yaml
 t0=$(mark)
-check "systemctl reload of a bad file returns" systemctl reload stepguard.service
-check "the reload is refused naming file, line, column and key" wait_until 20 \
+check "systemctl reload of a bad file fails" bash -c '! systemctl reload stepguard.service'
+check "the reload's check names file, line, column and key" wait_until 20 \
+  has_text "$t0" "^/etc/stepguard/stepguard.yaml:$line:[0-9]+: mount.tilt_deg"
+# A SIGHUP straight to the service (past the unit's check): the service refuses it too.
+kill -HUP "$pid"
+check "the service refuses it itself, naming file, line, column and key" wait_until 20 \
   has_text "$t0" "reload refused.*/etc/stepguard/stepguard.yaml:$line:[0-9]+: mount.tilt_deg"
 check "the refusal is a structured fault (FAULT=config)" has_event "$t0" '"FAULT":"config"'
 check "the service kept running, same process" \
@@ -123,27 +127,36 @@ sleep 3
 frames_after=$(prop StatusText | sed -E 's/.*, ([0-9]+) frames.*/\1/')
 check "frames still flow on the old configuration ($frames_before, then $frames_after)" \
   test "${frames_after:-0}" -gt "${frames_before:-0}"
-cp /tmp/good.yaml /etc/stepguard/stepguard.yaml
+# A good file that changes something the journal shows: the working resolution.
+sed -e '/^rectifier:/,/^[a-z]/ s/^  width_px: .*/  width_px: 160/' \
+  -e '/^rectifier:/,/^[a-z]/ s/^  height_px: .*/  height_px: 90/' /tmp/good.yaml \
+  > /etc/stepguard/stepguard.yaml
 t0=$(mark)
-systemctl reload stepguard.service
+check "systemctl reload of a good file succeeds" systemctl reload stepguard.service
 check "a good file is reloaded" wait_until 30 has_text "$t0" "reloading the configuration"
-check "and the service is ready again on it, same process" wait_until 30 has_event "$t0" '"MESSAGE":"ready"'
+check "and the pipeline runs on it: 160x90" wait_until 30 has_event "$t0" '"WIDTH":"160"'
+check "(its height too)" has_event "$t0" '"HEIGHT":"90"'
+check "and the service is ready again, same process" wait_until 30 has_event "$t0" '"MESSAGE":"ready"'
 check "same process after the reload" bash -c "[ \"\$(systemctl show -P MainPID stepguard)\" = $pid ]"
 
 # --- A camera unplugged mid-run, and back ----------------------------------------------------
-edges() { dmesg | grep -c "gpio_recorder: line" || true; }
-playing() { grep -qs "state: RUNNING" /proc/asound/Loopback/pcm0p/sub0/status; }
+# Motor edges since a mark, from the recording chip's lines in the kernel log.
+edges_since() { journalctl -k --since "@$1" -o cat --no-pager | grep -c "gpio_recorder: line" || true; }
+# Samples above a whisper on the loopback card's capture side over 2 s: what the user hears.
+loud_samples() {
+  arecord -q -D hw:Loopback,1,0 -f S16_LE -c 2 -r 22050 -d 2 -t raw 2> /dev/null |
+    od -An -v -td2 -w2 | awk '$1 > 300 || $1 < -300 { n++ } END { print n + 0 }'
+}
 wait_until 20 has_event "$t0" '"CUE":"'
-edges_before=$(edges)
 t0=$(mark)
 echo vivid.0 > /sys/bus/platform/drivers/vivid/unbind
 check "the lost camera is a structured fault (FAULT=camera)" wait_until 20 has_event "$t0" '"FAULT":"camera"'
 check "the fault cue is raised" wait_until 20 has_event "$t0" '"CUE":"fault"'
-check "the fault is heard: the loopback card plays" wait_until 10 playing
-sleep 2
-edges_fault=$(edges)
-check "the fault is felt: the motors buzzed ($((edges_fault - edges_before)) line changes)" \
-  test $((edges_fault - edges_before)) -ge 6
+t_fault=$(mark)
+loud=$(loud_samples)
+check "the fault is heard on the sound card ($loud loud samples in 2 s)" test "$loud" -gt 2000
+fault_edges=$(edges_since "$t_fault")
+check "the fault is felt: the motors buzzed ($fault_edges line changes in 2 s)" test "$fault_edges" -ge 6
 t_back=$(mark)
 echo vivid.0 > /sys/bus/platform/drivers/vivid/bind
 check "the camera's return is logged" wait_until 30 has_text "$t_back" "camera back"
@@ -162,7 +175,10 @@ for attempt in 1 2 3 4 5; do
   t0=$(mark)
   "$share/freeze_thread" "$match" 40 > /tmp/freeze.log 2>&1 &
   freezer=$!
-  if wait_until 6 has_event "$t0" '"STAGE":"match"'; then
+  # Once it holds the thread (caught running, so inside a frame), the service must tell
+  # the stall within runtime.stall_s (2 s) and its own check period.
+  if wait_until 15 grep -q "stopped (it was R)" /tmp/freeze.log &&
+    wait_until 8 has_event "$t0" '"STAGE":"match"'; then
     stalled=yes
     break
   fi
@@ -203,7 +219,7 @@ check "and is ready again" wait_until 60 has_event "$t0" '"MESSAGE":"ready"'
 t0=$(mark)
 check "systemctl stop stops it" systemctl stop stepguard.service
 check "the motor thread ran realtime without a capability (LimitRTPRIO)" \
-  has_event "$t0" '"REALTIME":"yes"'
+  wait_until 10 has_event "$t0" '"REALTIME":"yes"'
 check "dpkg --purge removes the package" dpkg --purge stepguard
 check "the user is gone" bash -c '! id stepguard 2>/dev/null'
 check "/etc/stepguard and /var/lib/stepguard are gone" test ! -e /etc/stepguard -a ! -e /var/lib/stepguard

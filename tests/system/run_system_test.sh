@@ -22,27 +22,29 @@ mkdir -p "$work"
 work=$(realpath "$work")
 start=$SECONDS
 
-need=(mmdebstrap qemu-system-x86 e2fsprogs linux-headers-amd64 build-essential)
-missing=()
-for p in "${need[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2> /dev/null | grep -q 'install ok installed' || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -q
-  apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
-
-headers=$(ls -d /usr/src/linux-headers-*-amd64 | sort -V | tail -1)
-version=${headers#/usr/src/linux-headers-}
+# The tools, and the headers of the archive's current kernel: the metapackage upgraded,
+# because Debian drops a point release's kernel from the archive at the next one, and the
+# guest's kernel must be the one the GPIO chip is built against.
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q --no-install-recommends mmdebstrap qemu-system-x86 e2fsprogs \
+  linux-headers-amd64 build-essential
+# linux-headers-amd64 depends on exactly one linux-headers-VERSION-amd64.
+version=$(dpkg-query -W -f='${Depends}' linux-headers-amd64 | tr ',' '\n' |
+  sed -n 's/^ *linux-headers-\([^ ]*-amd64\).*/\1/p' | head -1)
+headers=/usr/src/linux-headers-$version
+[ -d "$headers" ] || { echo "run_system_test: no $headers" >&2; exit 1; }
 
 # What the package depends on, first alternatives, without versions: preinstalled in the
 # image so that the guest's dpkg -i has everything (it has no network).
 depends=$(dpkg-deb -f "$deb" Pre-Depends Depends | sed 's/^[A-Za-z-]*: //' | tr ',' '\n' |
   sed -e 's/|.*//' -e 's/(.*)//' -e 's/ //g' | grep -v '^$' | sort -u | paste -sd, -)
-# The driver uses procps (ps), kmod and udev; systemd-sysv boots systemd.
-include="systemd-sysv,udev,kmod,procps,linux-image-$version,$depends"
-key=$(echo "$include $(sha256sum "$0" | cut -c1-16)" | sha256sum | cut -c1-16)
+# The driver uses procps (ps), kmod, udev and alsa-utils (arecord, to hear the cues on the
+# loopback card's other side); systemd-sysv boots systemd.
+include="systemd-sysv,udev,kmod,procps,alsa-utils,linux-image-$version,$depends"
+# Versions too: a package needing newer libraries than an image holds needs a new image.
+key=$(echo "$include $(dpkg-deb -f "$deb" Depends) $(sha256sum "$0" | cut -c1-16)" |
+  sha256sum | cut -c1-16)
 image=$work/debian12-$key.img
 if [ ! -f "$image" ]; then
   rm -rf "$work"/debian12-*.img "$work/rootfs"
