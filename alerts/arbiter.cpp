@@ -25,6 +25,22 @@ int urgency(Cue cue) {
 
 }  // namespace
 
+std::string_view to_string(FaultKind kind) {
+  switch (kind) {
+    case FaultKind::kNone:
+      return "none";
+    case FaultKind::kCannotSee:
+      return "cannot-see";
+    case FaultKind::kTooDark:
+      return "too-dark";
+    case FaultKind::kCamera:
+      return "camera";
+    case FaultKind::kStalled:
+      return "stalled";
+  }
+  return "none";
+}
+
 std::string_view to_string(Cue cue) {
   switch (cue) {
     case Cue::kNone:
@@ -50,13 +66,15 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   last_frame_index_ = report.frame_index;
   last_t_ns_ = report.t_ns;
   window_[frames_seen_ % n] = state;
+  dark_[frames_seen_ % n] = report.mean_grey >= 0.0 && report.mean_grey < params_.dark_grey_level;
   ++frames_seen_;
 
-  int danger = 0, warning_or_worse = 0, readable = 0;
+  int danger = 0, warning_or_worse = 0, readable = 0, dark_unreadable = 0;
   for (std::size_t i = 0; i < std::min(frames_seen_, n); ++i) {
     danger += window_[i] == DropOffState::kDanger;
     warning_or_worse += window_[i] == DropOffState::kDanger || window_[i] == DropOffState::kWarning;
     readable += window_[i] != DropOffState::kUnknown;
+    dark_unreadable += window_[i] == DropOffState::kUnknown && dark_[i];
   }
   const int k = params_.confirm_k;
   // Unknown frames do not vote: a hazard is confirmed by k frames of the window, or, while
@@ -107,24 +125,31 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
     return follow_stillness(report, now_mono_ns);
   }
   released_ = false;
-  return change(wanted, report, now_mono_ns);
+  // Blind and mostly dark: the user can do something about that (light, or another way).
+  const int unreadable = static_cast<int>(std::min(frames_seen_, n)) - readable;
+  const FaultKind kind = wanted != Cue::kFault           ? FaultKind::kNone
+                         : 2 * dark_unreadable > unreadable ? FaultKind::kTooDark
+                                                            : FaultKind::kCannotSee;
+  return change(wanted, report, now_mono_ns, kind);
 }
 
 std::optional<CueEvent> Arbiter::frames_stopped(std::int64_t silent_ns, std::int64_t now_mono_ns) {
   if (cue_ == Cue::kFault || static_cast<double>(silent_ns) < params_.fault_after_s * 1e9) {
     return std::nullopt;
   }
-  return stall_fault(silent_ns, now_mono_ns);
+  return stall_fault(silent_ns, now_mono_ns, FaultKind::kStalled);
 }
 
 std::optional<CueEvent> Arbiter::source_lost(std::int64_t silent_ns, std::int64_t now_mono_ns) {
-  if (cue_ == Cue::kFault) {
+  // A fault already told for another reason becomes the camera's: the cameras going is
+  // what the user must hear now, whatever the window said before.
+  if (cue_ == Cue::kFault && fault_ == FaultKind::kCamera) {
     return std::nullopt;
   }
-  return stall_fault(silent_ns, now_mono_ns);
+  return stall_fault(silent_ns, now_mono_ns, FaultKind::kCamera);
 }
 
-CueEvent Arbiter::stall_fault(std::int64_t silent_ns, std::int64_t now_mono_ns) {
+CueEvent Arbiter::stall_fault(std::int64_t silent_ns, std::int64_t now_mono_ns, FaultKind kind) {
   // Nothing to see is never a safe floor. What came before the silence no longer counts:
   // recovery needs a fresh window, and nothing holds the fault once it is read.
   frames_seen_ = 0;
@@ -135,7 +160,7 @@ CueEvent Arbiter::stall_fault(std::int64_t silent_ns, std::int64_t now_mono_ns) 
   none.t_ns = last_t_ns_;
   none.t_mono_ns = now_mono_ns - silent_ns;
   none.dropoff.state = DropOffState::kUnknown;
-  return change(Cue::kFault, none, now_mono_ns);
+  return change(Cue::kFault, none, now_mono_ns, kind);
 }
 
 std::optional<CueEvent> Arbiter::follow_stillness(const HazardReport& report,
@@ -163,15 +188,18 @@ std::optional<CueEvent> Arbiter::follow_stillness(const HazardReport& report,
   if (quiet == quiet_) {
     return std::nullopt;
   }
-  CueEvent event = change(cue_, report, now_mono_ns);
+  CueEvent event = change(cue_, report, now_mono_ns, fault_);
   quiet_ = event.quiet = quiet;
   return event;
 }
 
-CueEvent Arbiter::change(Cue wanted, const HazardReport& report, std::int64_t now_mono_ns) {
+CueEvent Arbiter::change(Cue wanted, const HazardReport& report, std::int64_t now_mono_ns,
+                         FaultKind fault) {
   CueEvent event;
   event.previous = cue_;
   event.cue = wanted;
+  event.fault = fault;
+  fault_ = fault;
   event.frame_index = report.frame_index;
   event.t_ns = report.t_ns;
   event.latency_ns = now_mono_ns - report.t_mono_ns;

@@ -19,7 +19,9 @@ namespace stepguard {
 // and lowered only after release_m readable frames in a row call for less, clears one. A window
 // with fewer than confirm_k readable frames for fault_after_s raises a fault ("cannot see"), and so
 // does a pipeline that stops delivering frames; a fault clears once confirm_k readable frames say
-// what lies ahead. A user standing still before a warning or a danger already told (the
+// what lies ahead. Each fault says why (FaultKind): a blind window whose frames were mostly
+// dark is "too dark", otherwise "cannot see"; cameras the source reports gone, and frames
+// that stop, have kinds of their own. A user standing still before a warning or a danger already told (the
 // gait model says still, and the edge stays within still_distance_m for still_after_s) is
 // not told it again and again: the cue turns quiet until they move or it changes. A fault
 // is never quiet.
@@ -42,20 +44,24 @@ class Arbiter {
   std::optional<CueEvent> source_lost(std::int64_t silent_ns, std::int64_t now_mono_ns);
 
   Cue cue() const { return cue_; }
+  FaultKind fault() const { return fault_; }
   bool quiet() const { return quiet_; }
 
  private:
   static constexpr std::size_t kMaxWindow = 32;
 
-  CueEvent change(Cue wanted, const HazardReport& report, std::int64_t now_mono_ns);
-  CueEvent stall_fault(std::int64_t silent_ns, std::int64_t now_mono_ns);
+  CueEvent change(Cue wanted, const HazardReport& report, std::int64_t now_mono_ns,
+                  FaultKind fault);
+  CueEvent stall_fault(std::int64_t silent_ns, std::int64_t now_mono_ns, FaultKind kind);
   // Follows standing still; returns the quiet change it makes, if any.
   std::optional<CueEvent> follow_stillness(const HazardReport& report, std::int64_t now_mono_ns);
 
   ArbiterParams params_;
   std::array<DropOffState, kMaxWindow> window_{};
+  std::array<bool, kMaxWindow> dark_{};  // per frame of the window: below dark_grey_level
   std::size_t frames_seen_ = 0;
   Cue cue_ = Cue::kNone;
+  FaultKind fault_ = FaultKind::kNone;  // why, while cue_ is kFault
   std::int64_t confirmed_ns_ = 0;     // sensor time the current cue was last confirmed
   std::int64_t blind_since_ns_ = -1;  // sensor time the window became blind, -1 when not
   bool released_ = false;             // a stall fault: released without a hold time

@@ -28,6 +28,14 @@ std::chrono::steady_clock::time_point at_ns(std::int64_t ns) {
 
 }  // namespace
 
+const std::vector<std::int16_t>& CuePhrases::for_fault(FaultKind kind) const {
+  const std::vector<std::int16_t>* own = kind == FaultKind::kCannotSee ? &blind
+                                         : kind == FaultKind::kTooDark ? &dark
+                                         : kind == FaultKind::kStalled ? &stall
+                                                                       : &fault;
+  return own->empty() ? fault : *own;
+}
+
 AudioCuePlayer::AudioCuePlayer(const AudioParams& params, PcmOutput& output, CuePhrases phrases,
                                DeviceReport on_device)
     : params_(params),
@@ -37,7 +45,12 @@ AudioCuePlayer::AudioCuePlayer(const AudioParams& params, PcmOutput& output, Cue
   const int rate = params_.sample_rate_hz;
   const std::size_t beep = frames_of(params_.beep_s, rate);
   const std::size_t danger = phrases_.danger.size() + beep;
-  const std::size_t fault = 2 * frames_of(kFaultToneS, rate) + phrases_.fault.size();
+  std::size_t longest_fault_phrase = 0;
+  for (const FaultKind kind :
+       {FaultKind::kCamera, FaultKind::kCannotSee, FaultKind::kTooDark, FaultKind::kStalled}) {
+    longest_fault_phrase = std::max(longest_fault_phrase, phrases_.for_fault(kind).size());
+  }
+  const std::size_t fault = 2 * frames_of(kFaultToneS, rate) + longest_fault_phrase;
   clip_.assign(2 * (std::max(danger, fault) + 1), 0);
   period_frames_ = std::max<std::size_t>(1, frames_of(params_.period_ms / 1000.0, rate));
   period_.assign(2 * period_frames_, 0);
@@ -123,7 +136,7 @@ void AudioCuePlayer::start_sound(std::int64_t start_ns, bool first) {
       clip_frames_ = append_tone(0, kFaultHighHz, kFaultToneS, 0.0);
       clip_frames_ = append_tone(clip_frames_, kFaultLowHz, kFaultToneS, 0.0);
       if (params_.speak) {
-        clip_frames_ += render_phrase(phrases_.fault, params_.volume,
+        clip_frames_ += render_phrase(phrases_.for_fault(fault_), params_.volume,
                                       clip.subspan(std::min(2 * clip_frames_, clip.size())));
       }
       repeat_s = params_.fault_repeat_s;
@@ -204,8 +217,10 @@ void AudioCuePlayer::run() {
       if (event) {
         // Whatever is still queued of the old cue is not heard: the new one cuts in.
         output_.discard();
-        const bool same_cue = event->cue == event->previous;
+        // A fault that changes its kind (blind, then the cameras gone) is a new message.
+        const bool same_cue = event->cue == event->previous && event->fault == fault_;
         cue_ = event->cue;
+        fault_ = event->fault;
         quiet_ = event->quiet;
         cue_mono_ns_ = cue_ == Cue::kNone || same_cue ? -1 : event_mono_ns;
         stream_ns_ = now;

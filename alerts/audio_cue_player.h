@@ -21,15 +21,23 @@ namespace stepguard {
 // Spoken phrases, synthesised ahead of time: mono S16 at the player's sample rate.
 struct CuePhrases {
   std::vector<std::int16_t> danger;
-  std::vector<std::int16_t> fault;
+  std::vector<std::int16_t> fault;  // the cameras are gone, and any fault without its own
+  std::vector<std::int16_t> blind;  // FaultKind::kCannotSee
+  std::vector<std::int16_t> dark;   // FaultKind::kTooDark
+  std::vector<std::int16_t> stall;  // FaultKind::kStalled
+
+  // The phrase for a fault of this kind: its own, else the camera fault's.
+  const std::vector<std::int16_t>& for_fault(FaultKind kind) const;
 };
 
 // Plays cues on a thread of its own (navigation-assistance-rgbd.txt, section 6):
 //   danger:  the danger phrase (unless said less than phrase_cooldown_s ago), then a beep
 //            every danger_repeat_s while it lasts;
 //   warning: a beep every warning_repeat_s;
-//   fault:   a falling two-tone and the fault phrase, again every fault_repeat_s until it
-//            clears, so a device that cannot see never sounds like a quiet, safe floor;
+//   fault:   a falling two-tone and the phrase of its kind ("camera fault", "cannot see",
+//            "too dark", "system fault"), again every fault_repeat_s until it clears, so a
+//            device that cannot see never sounds like a quiet, safe floor; a fault that
+//            changes its kind is told anew at once;
 //   none:    silence.
 // Beep pitch follows the hazard's distance and the beep sits in the ear of its side. A new
 // cue discards whatever the device still holds of the old one, so a danger cuts off a
@@ -84,6 +92,7 @@ class AudioCuePlayer : public CueOutput {
 
   // Player thread only.
   Cue cue_ = Cue::kNone;
+  FaultKind fault_ = FaultKind::kNone;  // why, while cue_ is kFault
   bool quiet_ = false;              // the cue is held quietly: the user stands still before it
   std::vector<std::int16_t> clip_;  // the sound being played, allocated once
   std::size_t clip_frames_ = 0;

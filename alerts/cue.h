@@ -11,7 +11,16 @@ namespace stepguard {
 // must never feel like a safe floor.
 enum class Cue : std::uint8_t { kNone, kWarning, kDanger, kFault };
 
+// Why a fault was raised, which decides what the user is told: each has its own phrase, so
+// the user knows whether to wait, move to light, or stop and get help.
+//   kCannotSee: the window stayed blind (too few frames with readable depth);
+//   kTooDark:   ... and its frames were dark (mean grey level below arbiter.dark_grey_level);
+//   kCamera:    the source says its cameras are gone (unplugged, failing, silent);
+//   kStalled:   no frame has reached the arbiter for fault_after_s (a stage stuck).
+enum class FaultKind : std::uint8_t { kNone, kCannotSee, kTooDark, kCamera, kStalled };
+
 std::string_view to_string(Cue cue);
+std::string_view to_string(FaultKind kind);
 
 // A change of cue, with the frame that caused it. A change of quiet alone keeps the cue
 // (cue == previous): the user stood still before the hazard (quiet: told, not repeated), or
@@ -20,6 +29,9 @@ struct CueEvent {
   Cue cue = Cue::kNone;
   Cue previous = Cue::kNone;
   bool quiet = false;
+  // Why, when cue is kFault (else kNone). A fault can change its kind without clearing
+  // (a blind window whose cameras then go): cue == previous == kFault, kind changed.
+  FaultKind fault = FaultKind::kNone;
   std::uint64_t frame_index = 0;
   std::int64_t t_ns = 0;        // sensor timestamp of the deciding frame
   std::int64_t latency_ns = 0;  // from that frame's capture to the decision

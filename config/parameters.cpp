@@ -494,6 +494,9 @@ constexpr std::array kParameters{
     real<&Config::arbiter, &ArbiterParams::fault_after_s>(
         "arbiter.fault_after_s", "s", 0.1, 30.0,
         "Unknown depth for this long becomes a \"cannot see\" fault"),
+    real<&Config::arbiter, &ArbiterParams::dark_grey_level>(
+        "arbiter.dark_grey_level", "grey level", 0.0, 255.0,
+        "A blind window of frames darker than this on average is told as too dark; 0 = never"),
     real<&Config::arbiter, &ArbiterParams::still_after_s>(
         "arbiter.still_after_s", "s", 0.0, 600.0,
         "Standing still this long before a told hazard holds its cue quietly; 0 = never"),
@@ -533,8 +536,14 @@ constexpr std::array kParameters{
                                                  "espeak-ng voice, e.g. en, de, fr"),
     text<&Config::audio, &AudioParams::danger_phrase>("audio.danger_phrase",
                                                       "Said when a danger is raised"),
-    text<&Config::audio, &AudioParams::fault_phrase>("audio.fault_phrase",
-                                                     "Said when the device cannot see"),
+    text<&Config::audio, &AudioParams::fault_phrase>(
+        "audio.fault_phrase", "Said when the cameras are gone (and for a fault without a phrase)"),
+    text<&Config::audio, &AudioParams::blind_phrase>(
+        "audio.blind_phrase", "Said when no depth can be read for arbiter.fault_after_s"),
+    text<&Config::audio, &AudioParams::dark_phrase>(
+        "audio.dark_phrase", "Said when no depth can be read and the frames are dark"),
+    text<&Config::audio, &AudioParams::stall_phrase>(
+        "audio.stall_phrase", "Said when frames stop reaching the arbiter (a stage stuck)"),
 
     boolean<&Config::haptics, &HapticParams::enabled>(
         "haptics.enabled", "Drive the motors (stepguard replay only with --haptics)"),

@@ -23,6 +23,22 @@ const char* cue_phrase(Cue cue) {
   return "";
 }
 
+// The console's line for a fault, by its kind.
+const char* fault_phrase(FaultKind kind) {
+  switch (kind) {
+    case FaultKind::kTooDark:
+      return "FAULT       too dark to see the floor";
+    case FaultKind::kCamera:
+      return "FAULT       camera lost";
+    case FaultKind::kStalled:
+      return "FAULT       no frames (a stage is stuck)";
+    case FaultKind::kNone:
+    case FaultKind::kCannotSee:
+      break;
+  }
+  return "FAULT       cannot see the floor";
+}
+
 }  // namespace
 
 AlertStage::AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console,
@@ -133,15 +149,17 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
   if (event.distance_m >= 0.0 && (event.cue == Cue::kWarning || event.cue == Cue::kDanger)) {
     std::snprintf(distance, sizeof distance, " at %.2f m", event.distance_m);
   }
-  const bool quiet_change = event.cue == event.previous;
+  // The same cue again is a change of quiet, except a fault that changed its kind.
+  const bool kind_change = event.cue == Cue::kFault && event.previous == Cue::kFault;
+  const bool quiet_change = event.cue == event.previous && !kind_change;
+  const char* phrase = event.cue == Cue::kFault ? fault_phrase(event.fault) : cue_phrase(event.cue);
   if (console_ != nullptr && quiet_change) {
     std::fprintf(console_, "[%7.2f s] frame %5" PRIu64 "  %s: %s\n", t_s, event.frame_index,
-                 event.quiet ? "standing still, told quietly" : "moving again",
-                 cue_phrase(event.cue));
+                 event.quiet ? "standing still, told quietly" : "moving again", phrase);
     std::fflush(console_);
   } else if (console_ != nullptr) {
     std::fprintf(console_, "[%7.2f s] frame %5" PRIu64 "  %s%s%s%.*s  (latency %.0f ms)\n", t_s,
-                 event.frame_index, cue_phrase(event.cue), distance,
+                 event.frame_index, phrase, distance,
                  event.side != Side::kNone && distance[0] ? ", " : "",
                  event.side != Side::kNone && distance[0]
                      ? static_cast<int>(to_string(event.side).size())
@@ -160,10 +178,12 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
   logger_.log(
       level,
       std::string("cue ") + std::string(to_string(event.cue)) +
-          (quiet_change ? (event.quiet ? " quiet (standing still)" : " again (moving)") : ""),
+          (quiet_change ? (event.quiet ? " quiet (standing still)" : " again (moving)") : "") +
+          (event.cue == Cue::kFault ? " (" + std::string(to_string(event.fault)) + ")" : ""),
       {{"HAZARD", "dropoff"},
        {"CUE", std::string(to_string(event.cue))},
        {"PREVIOUS_CUE", std::string(to_string(event.previous))},
+       {"FAULT_KIND", std::string(to_string(event.fault))},
        {"QUIET", event.quiet ? "1" : "0"},
        {"FRAME", std::to_string(event.frame_index)},
        {"T_NS", std::to_string(event.t_ns)},

@@ -71,7 +71,10 @@ AudioPath make_audio(const AudioParams& params, Logger& logger) {
   CuePhrases phrases;
   if (params.speak) {
     for (auto [text, out] : {std::pair{&params.danger_phrase, &phrases.danger},
-                             std::pair{&params.fault_phrase, &phrases.fault}}) {
+                             std::pair{&params.fault_phrase, &phrases.fault},
+                             std::pair{&params.blind_phrase, &phrases.blind},
+                             std::pair{&params.dark_phrase, &phrases.dark},
+                             std::pair{&params.stall_phrase, &phrases.stall}}) {
       try {
         *out = synthesise_phrase(*text, params.language, params.sample_rate_hz);
       } catch (const AudioError& e) {

@@ -21,6 +21,7 @@ struct DisparityFrame {
   cv::Mat disparity16;
   cv::Rect valid_roi;  // where disparity could be measured (the matcher's window margin)
   GyroInterval gyro;   // the frame's, passed on to ground tracking
+  double mean_grey = -1.0;  // of the rectified left view, 0..255; -1 for a depth camera
 };
 
 }  // namespace stepguard

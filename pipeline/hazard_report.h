@@ -39,6 +39,10 @@ struct HazardReport {
   DropOffResult dropoff;
   GroundEstimate ground;           // the floor the frame was classified against
   double valid_depth_share = 0.0;  // share of the classified view with valid depth
+  // Mean grey level (0..255) of the rectified left view, telling a blind window that is
+  // dark from one that is not; -1 where no camera image was measured (a depth camera sees
+  // in the dark).
+  double mean_grey = -1.0;
 };
 
 }  // namespace stepguard

@@ -28,6 +28,7 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   out.t_ns = in.t_ns;
   out.t_mono_ns = in.t_mono_ns;
   out.gyro = in.gyro;
+  out.mean_grey = -1.0;  // a depth camera sees in the dark: darkness does not explain it
   if (!in.depth.empty()) {
     convert_depth(in, out);
     out.match_ns = monotonic_ns() - start;
@@ -36,6 +37,8 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   out.valid_roi = matcher_->valid_roi();
   rectifier_->rectify(in.left, in.right, rectified_left_, rectified_right_);
   out.rectify_ns = monotonic_ns() - start;
+  // cv::mean sums in place (no allocation): about 20 us at 320x240.
+  out.mean_grey = cv::mean(rectified_left_)[0];
   out.searched_share = 1.0;
   Mount floor;
   if (matcher_->guided() && prior_.latest(floor)) {
@@ -95,6 +98,7 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
   const std::uint32_t pixels = lower.pixels + upper.pixels;
   out.valid_depth_share = pixels ? static_cast<double>(lower.valid + upper.valid) / pixels : 0.0;
   out.frame_index = in.index;
+  out.mean_grey = in.mean_grey;
   out.t_ns = in.t_ns;
   out.t_mono_ns = in.t_mono_ns;
   out.match_ns = in.match_ns;

@@ -151,7 +151,8 @@ wait_until 20 has_event "$t0" '"CUE":"'
 t0=$(mark)
 echo vivid.0 > /sys/bus/platform/drivers/vivid/unbind
 check "the lost camera is a structured fault (FAULT=camera)" wait_until 20 has_event "$t0" '"FAULT":"camera"'
-check "the fault cue is raised" wait_until 20 has_event "$t0" '"CUE":"fault"'
+check "the fault cue is raised, saying the camera is gone (FAULT_KIND=camera)" \
+  wait_until 20 has_event "$t0" '"CUE":"fault".*"FAULT_KIND":"camera"|"FAULT_KIND":"camera".*"CUE":"fault"'
 t_fault=$(mark)
 loud=$(loud_samples)
 check "the fault is heard on the sound card ($loud loud samples in 2 s)" test "$loud" -gt 2000

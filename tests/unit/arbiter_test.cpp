@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 #include <vector>
 
 namespace stepguard {
@@ -165,6 +166,104 @@ TEST(Arbiter, ALostCameraIsAFaultAtOnceAndClearsOnFreshFrames) {
   const auto cues = drive(arbiter, {S, S, S}, &t);
   EXPECT_EQ(cues[1], Cue::kFault);
   EXPECT_EQ(cues[2], Cue::kNone);
+}
+
+// Feeds unknown frames of one grey level at 20 Hz until the cue changes; returns the event.
+std::optional<CueEvent> blind_until_fault(Arbiter& arbiter, double mean_grey, std::int64_t* t_ns,
+                                          int max_frames = 40) {
+  for (int i = 0; i < max_frames; ++i) {
+    HazardReport r;
+    r.t_ns = *t_ns;
+    r.t_mono_ns = *t_ns;
+    r.dropoff.state = DropOffState::kUnknown;
+    r.mean_grey = mean_grey;
+    *t_ns += kFrameNs;
+    if (auto event = arbiter.update(r, r.t_ns)) {
+      return event;
+    }
+  }
+  return std::nullopt;
+}
+
+TEST(Arbiter, EachFaultSaysWhy) {
+  struct Case {
+    double mean_grey;
+    FaultKind kind;
+  };
+  // Dark frames (grey level 8 of 255, below the default 20): too dark, which the user can
+  // act on. A lit scene the matcher cannot read, or a depth camera (no grey level, -1):
+  // cannot see. A level exactly at the threshold is not dark.
+  for (const Case c : {Case{8.0, FaultKind::kTooDark}, Case{120.0, FaultKind::kCannotSee},
+                       Case{-1.0, FaultKind::kCannotSee}, Case{20.0, FaultKind::kCannotSee}}) {
+    Arbiter arbiter(ArbiterParams{});
+    std::int64_t t = 0;
+    drive(arbiter, {S, S, S}, &t);
+    const auto fault = blind_until_fault(arbiter, c.mean_grey, &t);
+    ASSERT_TRUE(fault.has_value()) << c.mean_grey;
+    EXPECT_EQ(fault->cue, Cue::kFault) << c.mean_grey;
+    EXPECT_EQ(fault->fault, c.kind) << c.mean_grey;
+    EXPECT_EQ(arbiter.fault(), c.kind) << c.mean_grey;
+  }
+  Arbiter off([] {
+    ArbiterParams p;
+    p.dark_grey_level = 0.0;  // darkness never told
+    return p;
+  }());
+  std::int64_t t = 0;
+  const auto fault = blind_until_fault(off, 0.0, &t);
+  ASSERT_TRUE(fault.has_value());
+  EXPECT_EQ(fault->fault, FaultKind::kCannotSee);
+}
+
+TEST(Arbiter, AWindowMostlyLitIsNotTooDark) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  drive(arbiter, {S, S, S}, &t);
+  // A flicker of dark frames (one in four) among lit blind ones: not "too dark".
+  std::optional<CueEvent> fault;
+  for (int i = 0; i < 40 && !fault; ++i) {
+    HazardReport r;
+    r.t_ns = r.t_mono_ns = t;
+    r.mean_grey = i % 4 == 0 ? 5.0 : 90.0;
+    fault = arbiter.update(r, t);
+    t += kFrameNs;
+  }
+  ASSERT_TRUE(fault.has_value());
+  EXPECT_EQ(fault->fault, FaultKind::kCannotSee);
+}
+
+TEST(Arbiter, CamerasGoneDuringABlindFaultAreToldAsTheCamerasFault) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  drive(arbiter, {S, S, S}, &t);
+  ASSERT_EQ(blind_until_fault(arbiter, 5.0, &t)->fault, FaultKind::kTooDark);
+  const auto lost = arbiter.source_lost(100'000'000, t);
+  ASSERT_TRUE(lost.has_value());
+  EXPECT_EQ(lost->cue, Cue::kFault);
+  EXPECT_EQ(lost->previous, Cue::kFault);
+  EXPECT_EQ(lost->fault, FaultKind::kCamera);
+  EXPECT_FALSE(arbiter.source_lost(200'000'000, t).has_value());  // told once
+  // Stopped frames while the cameras are gone say nothing new.
+  EXPECT_FALSE(arbiter.frames_stopped(2'000'000'000, t).has_value());
+  EXPECT_EQ(arbiter.fault(), FaultKind::kCamera);
+  // Recovery clears the kind with the fault.
+  drive(arbiter, {S, S, S}, &t);
+  EXPECT_EQ(arbiter.cue(), Cue::kNone);
+  EXPECT_EQ(arbiter.fault(), FaultKind::kNone);
+}
+
+TEST(Arbiter, StoppedFramesAreAStallFault) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  drive(arbiter, {S, S, S}, &t);
+  const auto fault = arbiter.frames_stopped(1'500'000'000, t);
+  ASSERT_TRUE(fault.has_value());
+  EXPECT_EQ(fault->fault, FaultKind::kStalled);
+  // Hazard cues carry no fault kind.
+  Arbiter other(ArbiterParams{});
+  std::int64_t t2 = 0;
+  drive(other, {D, D, D}, &t2);
+  EXPECT_EQ(other.fault(), FaultKind::kNone);
 }
 
 // Table-driven: a state sequence and the cue after each frame (N none, W warning,

@@ -302,6 +302,64 @@ TEST_F(AlsaFile, AFaultCutsOffAPhraseAndIsToldAgainUntilItClears) {
   EXPECT_GT(stream_s - last_sound_end_s, 0.9) << "silent after the fault cleared";
 }
 
+// A phrase stand-in: a mono tone, so the test can tell which phrase was played by its pitch.
+std::vector<std::int16_t> tone_phrase(double frequency_hz, double duration_s) {
+  Tone tone;
+  tone.frequency_hz = frequency_hz;
+  tone.duration_s = duration_s;
+  std::vector<std::int16_t> stereo(2 * tone_frames(tone, kRate));
+  render_tone(tone, kRate, stereo);
+  std::vector<std::int16_t> mono(stereo.size() / 2);
+  for (std::size_t i = 0; i < mono.size(); ++i) {
+    mono[i] = stereo[2 * i];
+  }
+  return mono;
+}
+
+TEST_F(AlsaFile, EachFaultIsToldByItsOwnPhraseAndAChangeOfKindAtOnce) {
+  AudioParams params;
+  params.fault_repeat_s = 10.0;  // no repeats inside the test
+  CuePhrases phrases;
+  phrases.fault = tone_phrase(500.0, 0.4);  // the cameras are gone
+  phrases.blind = tone_phrase(650.0, 0.4);  // cannot see
+  phrases.dark = tone_phrase(750.0, 0.4);   // too dark
+  // (no stall phrase: a stall says the camera fault's)
+  auto fault = [](FaultKind kind, Cue previous) {
+    CueEvent e;
+    e.cue = Cue::kFault;
+    e.previous = previous;
+    e.fault = kind;
+    return e;
+  };
+  {
+    AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    player.start();
+    player.on_cue(fault(FaultKind::kTooDark, Cue::kNone), monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    // Still a fault, now the cameras': told anew, not held as the same cue.
+    player.on_cue(fault(FaultKind::kCamera, Cue::kFault), monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    player.on_cue(fault(FaultKind::kStalled, Cue::kFault), monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    player.on_cue(fault(FaultKind::kCannotSee, Cue::kFault), monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    player.stop();
+  }
+  const std::vector<std::int16_t> samples = played();
+  const auto runs = sounds(samples);
+  ASSERT_EQ(runs.size(), 4u);
+  // Each: the falling two-tone (0.3 s), then the phrase of its kind.
+  const double expected_hz[] = {750.0, 500.0, 500.0, 650.0};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::size_t tones_end = runs[i].first + static_cast<std::size_t>(0.3 * kRate);
+    EXPECT_NEAR(frequency_hz(samples, runs[i].first + 300, runs[i].first + 3000, 0), 880.0, 30.0)
+        << "sound " << i;
+    EXPECT_NEAR(frequency_hz(samples, tones_end + 500, tones_end + 6000, 0), expected_hz[i], 15.0)
+        << "sound " << i;
+  }
+}
+
 TEST_F(AlsaFile, ADangerBackSoonIsNotAnnouncedAgain) {
   AudioParams params;
   params.phrase_cooldown_s = 5.0;

@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include <optional>
+
+#include "alerts/arbiter.h"
+#include "daemon/service.h"
+#include "pipeline/stereo_stages.h"
+#include "tools/scenegen/presets.h"
+#include "tools/scenegen/render.h"
+
+namespace stepguard {
+namespace {
+
+// The rendered rig's own calibration: ideal pinholes, the right camera baseline_m to the
+// right, so rectification is the identity.
+StereoCalibration rig_calibration(const scenegen::Rig& rig) {
+  StereoCalibration c;
+  c.left.K = cv::Matx33d(rig.focal_px, 0.0, rig.cx(), 0.0, rig.focal_px, rig.cy(), 0.0, 0.0, 1.0);
+  c.left.D.assign(5, 0.0);
+  c.right = c.left;
+  c.R = cv::Matx33d::eye();
+  c.T = cv::Vec3d(-rig.baseline_m, 0.0, 0.0);
+  c.image_size = cv::Size(rig.width, rig.height);
+  return c;
+}
+
+// The curb walk's floor as the stages see it, lit as rendered or dimmed to `gain` of it (a
+// corridor at night: the sensor's gain cannot lift texture it never received), through the
+// real matcher, then the arbiter: dark frames that the matcher cannot read are told as
+// "too dark", lit frames go on being read.
+TEST(LowLight, DarkFramesTheMatcherCannotReadAreToldAsTooDark) {
+  scenegen::Scene scene = scenegen::preset("curb-12cm");
+  scenegen::set_resolution(scene, 320, 240);
+  const scenegen::Renderer renderer(scene);
+  Config config;
+  config.rectifier = {320, 240};
+  config.mount.camera_height_m = scene.rig.camera_height_m;
+  config.mount.tilt_deg = scene.rig.tilt_deg;
+  const PipelineParams p = pipeline_params(config, rig_calibration(scene.rig));
+  StereoStages stages(p.calibration, p.rectifier, p.matcher, p.mount, p.dropoff, p.ground,
+                      p.ground_fit, p.gait);
+  Arbiter arbiter(config.arbiter);
+
+  StereoFrame frame;
+  DisparityFrame disparity;
+  HazardReport report;
+  std::optional<CueEvent> fault;
+  auto look = [&](double gain, std::uint64_t index) {
+    const double edge_z = scene.edges.front().z_m;
+    const scenegen::StereoPair pair = renderer.render(renderer.pose_at(0.0, edge_z - 3.0), index);
+    pair.left.convertTo(frame.left, -1, gain);
+    pair.right.convertTo(frame.right, -1, gain);
+    frame.index = index;
+    frame.t_ns = frame.t_mono_ns = static_cast<std::int64_t>(index) * 50'000'000;
+    stages.match(frame, disparity);
+    stages.perceive(disparity, report);
+    if (auto event = arbiter.update(report, frame.t_ns)) {
+      fault = event;
+    }
+  };
+  std::uint64_t index = 0;
+  for (; index < 10; ++index) {
+    look(1.0, index);
+  }
+  EXPECT_EQ(report.dropoff.state, DropOffState::kSafe);
+  EXPECT_GT(report.mean_grey, config.arbiter.dark_grey_level);
+  const double lit_grey = report.mean_grey;
+  for (; index < 40 && !fault; ++index) {
+    look(0.02, index);
+  }
+  EXPECT_LT(report.mean_grey, config.arbiter.dark_grey_level);
+  EXPECT_NEAR(report.mean_grey, 0.02 * lit_grey, 1.0);
+  EXPECT_EQ(report.dropoff.state, DropOffState::kUnknown);
+  ASSERT_TRUE(fault.has_value()) << "dimmed frames were read as " << to_string(report.dropoff.state);
+  EXPECT_EQ(fault->cue, Cue::kFault);
+  EXPECT_EQ(fault->fault, FaultKind::kTooDark);
+  // About fault_after_s of dark frames at 20 Hz, not more.
+  EXPECT_LE(index - 10, 1 + static_cast<std::uint64_t>(config.arbiter.fault_after_s * 20.0) + 5);
+  // Light again: read, and the fault clears.
+  fault.reset();
+  for (int i = 0; i < 10; ++i, ++index) {
+    look(1.0, index);
+  }
+  ASSERT_TRUE(fault.has_value());
+  EXPECT_EQ(fault->cue, Cue::kNone);
+}
+
+}  // namespace
+}  // namespace stepguard
