@@ -62,11 +62,16 @@ Arbiter::Arbiter(const ArbiterParams& params) : params_(params) {
 
 std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t now_mono_ns) {
   const auto n = static_cast<std::size_t>(params_.confirm_n);
-  const DropOffState state = report.dropoff.state;
+  // A frame darker than dark_grey_level is not read at all: its few grey levels of texture
+  // drown in the sensor's noise, and the matcher's disparities there are noise too, which
+  // read as drop-offs (LowLight test: a dimmed floor under 3 grey levels of noise was
+  // called a danger). Unknown, so the window goes blind and the user is told "too dark".
+  const bool dark = report.mean_grey >= 0.0 && report.mean_grey < params_.dark_grey_level;
+  const DropOffState state = dark ? DropOffState::kUnknown : report.dropoff.state;
   last_frame_index_ = report.frame_index;
   last_t_ns_ = report.t_ns;
   window_[frames_seen_ % n] = state;
-  dark_[frames_seen_ % n] = report.mean_grey >= 0.0 && report.mean_grey < params_.dark_grey_level;
+  dark_[frames_seen_ % n] = dark;
   ++frames_seen_;
 
   int danger = 0, warning_or_worse = 0, readable = 0, dark_unreadable = 0;
@@ -127,7 +132,7 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   released_ = false;
   // Blind and mostly dark: the user can do something about that (light, or another way).
   const int unreadable = static_cast<int>(std::min(frames_seen_, n)) - readable;
-  const FaultKind kind = wanted != Cue::kFault           ? FaultKind::kNone
+  const FaultKind kind = wanted != Cue::kFault              ? FaultKind::kNone
                          : 2 * dark_unreadable > unreadable ? FaultKind::kTooDark
                                                             : FaultKind::kCannotSee;
   return change(wanted, report, now_mono_ns, kind);

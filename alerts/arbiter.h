@@ -21,8 +21,8 @@ namespace stepguard {
 // does a pipeline that stops delivering frames; a fault clears once confirm_k readable frames say
 // what lies ahead. Each fault says why (FaultKind): a blind window whose frames were mostly
 // dark is "too dark", otherwise "cannot see"; cameras the source reports gone, and frames
-// that stop, have kinds of their own. A user standing still before a warning or a danger already told (the
-// gait model says still, and the edge stays within still_distance_m for still_after_s) is
+// that stop, have kinds of their own. A user standing still before a warning or a danger already
+// told (the gait model says still, and the edge stays within still_distance_m for still_after_s) is
 // not told it again and again: the cue turns quiet until they move or it changes. A fault
 // is never quiet.
 //
@@ -62,10 +62,10 @@ class Arbiter {
   std::size_t frames_seen_ = 0;
   Cue cue_ = Cue::kNone;
   FaultKind fault_ = FaultKind::kNone;  // why, while cue_ is kFault
-  std::int64_t confirmed_ns_ = 0;     // sensor time the current cue was last confirmed
-  std::int64_t blind_since_ns_ = -1;  // sensor time the window became blind, -1 when not
-  bool released_ = false;             // a stall fault: released without a hold time
-  int clean_run_ = 0;                 // readable frames in a row calling for less than cue_
+  std::int64_t confirmed_ns_ = 0;       // sensor time the current cue was last confirmed
+  std::int64_t blind_since_ns_ = -1;    // sensor time the window became blind, -1 when not
+  bool released_ = false;               // a stall fault: released without a hold time
+  int clean_run_ = 0;                   // readable frames in a row calling for less than cue_
   std::uint64_t last_frame_index_ = 0;
   std::int64_t last_t_ns_ = 0;
   bool quiet_ = false;

@@ -12,8 +12,9 @@ struct ArbiterParams {
   double hold_s = 0.6;         // minimum time a cue stays on after its last confirmation
   int release_m = 3;           // readable frames in a row calling for less, to lower a cue
   double fault_after_s = 1.0;  // unknown depth for this long becomes a "cannot see" fault
-  // A blind window whose frames average below this grey level (0..255) is told as too
-  // dark rather than "cannot see". 0 never tells darkness.
+  // A frame whose rectified left view averages below this grey level (0..255) is not read
+  // (its depth is the sensor's noise), and a window blind with such frames is told as too
+  // dark rather than "cannot see". 0 reads every frame and never tells darkness.
   double dark_grey_level = 20.0;
   // Standing still before a hazard already told: once the gait model says still and the
   // edge has stayed within still_distance_m for still_after_s, the cue is held quietly

@@ -93,8 +93,8 @@ class AudioCuePlayer : public CueOutput {
   // Player thread only.
   Cue cue_ = Cue::kNone;
   FaultKind fault_ = FaultKind::kNone;  // why, while cue_ is kFault
-  bool quiet_ = false;              // the cue is held quietly: the user stands still before it
-  std::vector<std::int16_t> clip_;  // the sound being played, allocated once
+  bool quiet_ = false;                  // the cue is held quietly: the user stands still before it
+  std::vector<std::int16_t> clip_;      // the sound being played, allocated once
   std::size_t clip_frames_ = 0;
   std::size_t clip_at_ = 0;           // next frame of clip_ to write
   std::vector<std::int16_t> period_;  // one period of output

@@ -25,7 +25,7 @@ struct AudioParams {
   double phrase_cooldown_s = 5.0;  // a danger back sooner than this after its phrase beeps only
   std::string language = "en";     // espeak-ng voice
   std::string danger_phrase = "step down ahead";
-  std::string fault_phrase = "camera fault";   // the cameras are gone (FaultKind::kCamera)
+  std::string fault_phrase = "camera fault";  // the cameras are gone (FaultKind::kCamera)
   std::string blind_phrase = "cannot see";    // no readable depth (kCannotSee)
   std::string dark_phrase = "too dark";       // no readable depth, dark frames (kTooDark)
   std::string stall_phrase = "system fault";  // frames stopped reaching the arbiter (kStalled)

@@ -496,7 +496,7 @@ constexpr std::array kParameters{
         "Unknown depth for this long becomes a \"cannot see\" fault"),
     real<&Config::arbiter, &ArbiterParams::dark_grey_level>(
         "arbiter.dark_grey_level", "grey level", 0.0, 255.0,
-        "A blind window of frames darker than this on average is told as too dark; 0 = never"),
+        "Frames darker than this on average are not read, and told as too dark; 0 = never"),
     real<&Config::arbiter, &ArbiterParams::still_after_s>(
         "arbiter.still_after_s", "s", 0.0, 600.0,
         "Standing still this long before a told hazard holds its cue quietly; 0 = never"),

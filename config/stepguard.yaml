@@ -237,6 +237,8 @@ arbiter:
   release_m: 3
   # Unknown depth for this long becomes a "cannot see" fault [s, 0.1 .. 30]
   fault_after_s: 1.0
+  # Frames darker than this on average are not read, and told as too dark; 0 = never [grey level, 0 .. 255]
+  dark_grey_level: 20.0
   # Standing still this long before a told hazard holds its cue quietly; 0 = never [s, 0 .. 600]
   still_after_s: 3.0
   # The edge moving more than this ends standing still [m, 0.01 .. 2]
@@ -276,8 +278,14 @@ audio:
   language: "en"
   # Said when a danger is raised [text]
   danger_phrase: "step down ahead"
-  # Said when the device cannot see [text]
+  # Said when the cameras are gone (and for a fault without a phrase) [text]
   fault_phrase: "camera fault"
+  # Said when no depth can be read for arbiter.fault_after_s [text]
+  blind_phrase: "cannot see"
+  # Said when no depth can be read and the frames are dark [text]
+  dark_phrase: "too dark"
+  # Said when frames stop reaching the arbiter (a stage stuck) [text]
+  stall_phrase: "system fault"
 
 # Vibration motors on GPIO lines: which lines, and the pulse rates.
 haptics:

@@ -158,13 +158,12 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
                  event.quiet ? "standing still, told quietly" : "moving again", phrase);
     std::fflush(console_);
   } else if (console_ != nullptr) {
-    std::fprintf(console_, "[%7.2f s] frame %5" PRIu64 "  %s%s%s%.*s  (latency %.0f ms)\n", t_s,
-                 event.frame_index, phrase, distance,
-                 event.side != Side::kNone && distance[0] ? ", " : "",
-                 event.side != Side::kNone && distance[0]
-                     ? static_cast<int>(to_string(event.side).size())
-                     : 0,
-                 to_string(event.side).data(), latency_ms);
+    std::fprintf(
+        console_, "[%7.2f s] frame %5" PRIu64 "  %s%s%s%.*s  (latency %.0f ms)\n", t_s,
+        event.frame_index, phrase, distance, event.side != Side::kNone && distance[0] ? ", " : "",
+        event.side != Side::kNone && distance[0] ? static_cast<int>(to_string(event.side).size())
+                                                 : 0,
+        to_string(event.side).data(), latency_ms);
     std::fflush(console_);
   }
   char latency_text[32];

@@ -19,8 +19,8 @@ struct DisparityFrame {
   std::int64_t rectify_ns = 0;  // rectify + resize alone
   double searched_share = 1.0;  // share of the whole disparity range the matcher searched
   cv::Mat disparity16;
-  cv::Rect valid_roi;  // where disparity could be measured (the matcher's window margin)
-  GyroInterval gyro;   // the frame's, passed on to ground tracking
+  cv::Rect valid_roi;       // where disparity could be measured (the matcher's window margin)
+  GyroInterval gyro;        // the frame's, passed on to ground tracking
   double mean_grey = -1.0;  // of the rectified left view, 0..255; -1 for a depth camera
 };
 

@@ -215,6 +215,27 @@ TEST(Arbiter, EachFaultSaysWhy) {
   EXPECT_EQ(fault->fault, FaultKind::kCannotSee);
 }
 
+TEST(Arbiter, DarkFramesAreNotReadEvenWhenTheyCallForADanger) {
+  // The matcher's disparities in the dark are noise, and noise reads as drop-offs: a dark
+  // frame calling for a danger must not raise one (nor say "safe"); the user is told it
+  // is too dark instead.
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  drive(arbiter, {S, S, S}, &t);
+  std::optional<CueEvent> event;
+  for (int i = 0; i < 40 && !event; ++i) {
+    HazardReport r;
+    r.t_ns = r.t_mono_ns = t;
+    r.dropoff.state = DropOffState::kDanger;
+    r.mean_grey = 6.0;
+    event = arbiter.update(r, t);
+    t += kFrameNs;
+  }
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->cue, Cue::kFault);
+  EXPECT_EQ(event->fault, FaultKind::kTooDark);
+}
+
 TEST(Arbiter, AWindowMostlyLitIsNotTooDark) {
   Arbiter arbiter(ArbiterParams{});
   std::int64_t t = 0;

@@ -39,7 +39,9 @@ fi
 # vimc (the kernel's virtual media-controller camera, which libcamera's vimc pipeline
 # drives) is not in Debian's kernel build; its source is, in linux-source: built out of
 # tree against the same headers, as the GPIO chip is.
-vimc=$work/vimc
+# Per kernel version: a cached module of another kernel does not load (an upgraded
+# linux-headers-amd64 brings a new kernel).
+vimc=$work/vimc-$version
 if [ ! -f "$vimc/vimc.ko" ]; then
   source_version=$(dpkg-query -W -f='${Version}' "linux-headers-$version")
   rm -rf "$work/linux-source" && mkdir -p "$work/linux-source"
