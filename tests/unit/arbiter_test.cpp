@@ -168,14 +168,15 @@ TEST(Arbiter, ALostCameraIsAFaultAtOnceAndClearsOnFreshFrames) {
   EXPECT_EQ(cues[2], Cue::kNone);
 }
 
-// Feeds unknown frames of one grey level at 20 Hz until the cue changes; returns the event.
+// Feeds frames of one state and grey level at 20 Hz until the cue changes (unknown frames:
+// until the fault); returns the event.
 std::optional<CueEvent> blind_until_fault(Arbiter& arbiter, double mean_grey, std::int64_t* t_ns,
-                                          int max_frames = 40) {
-  for (int i = 0; i < max_frames; ++i) {
+                                          DropOffState state = DropOffState::kUnknown) {
+  for (int i = 0; i < 40; ++i) {
     HazardReport r;
     r.t_ns = *t_ns;
     r.t_mono_ns = *t_ns;
-    r.dropoff.state = DropOffState::kUnknown;
+    r.dropoff.state = state;
     r.mean_grey = mean_grey;
     *t_ns += kFrameNs;
     if (auto event = arbiter.update(r, r.t_ns)) {
@@ -222,15 +223,7 @@ TEST(Arbiter, DarkFramesAreNotReadEvenWhenTheyCallForADanger) {
   Arbiter arbiter(ArbiterParams{});
   std::int64_t t = 0;
   drive(arbiter, {S, S, S}, &t);
-  std::optional<CueEvent> event;
-  for (int i = 0; i < 40 && !event; ++i) {
-    HazardReport r;
-    r.t_ns = r.t_mono_ns = t;
-    r.dropoff.state = DropOffState::kDanger;
-    r.mean_grey = 6.0;
-    event = arbiter.update(r, t);
-    t += kFrameNs;
-  }
+  const auto event = blind_until_fault(arbiter, 6.0, &t, D);
   ASSERT_TRUE(event.has_value());
   EXPECT_EQ(event->cue, Cue::kFault);
   EXPECT_EQ(event->fault, FaultKind::kTooDark);
