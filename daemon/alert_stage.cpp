@@ -9,8 +9,9 @@ namespace stepguard {
 
 namespace {
 
-const char* cue_phrase(Cue cue) {
-  switch (cue) {
+// The console's line for a cue; a fault's says why.
+const char* cue_phrase(const CueEvent& event) {
+  switch (event.cue) {
     case Cue::kNone:
       return "clear       floor ahead is safe";
     case Cue::kWarning:
@@ -18,14 +19,9 @@ const char* cue_phrase(Cue cue) {
     case Cue::kDanger:
       return "DANGER      drop-off close";
     case Cue::kFault:
-      return "FAULT       cannot see the floor";
+      break;
   }
-  return "";
-}
-
-// The console's line for a fault, by its kind.
-const char* fault_phrase(FaultKind kind) {
-  switch (kind) {
+  switch (event.fault) {
     case FaultKind::kTooDark:
       return "FAULT       too dark to see the floor";
     case FaultKind::kCamera:
@@ -152,7 +148,7 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
   // The same cue again is a change of quiet, except a fault that changed its kind.
   const bool kind_change = event.cue == Cue::kFault && event.previous == Cue::kFault;
   const bool quiet_change = event.cue == event.previous && !kind_change;
-  const char* phrase = event.cue == Cue::kFault ? fault_phrase(event.fault) : cue_phrase(event.cue);
+  const char* phrase = cue_phrase(event);
   if (console_ != nullptr && quiet_change) {
     std::fprintf(console_, "[%7.2f s] frame %5" PRIu64 "  %s: %s\n", t_s, event.frame_index,
                  event.quiet ? "standing still, told quietly" : "moving again", phrase);
