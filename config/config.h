@@ -16,6 +16,7 @@
 #include "pipeline/ground_tracker_params.h"
 #include "pipeline/matcher_params.h"
 #include "pipeline/mount.h"
+#include "pipeline/obstacle_params.h"
 #include "pipeline/rectifier_params.h"
 #include "pipeline/runtime_params.h"
 
@@ -66,6 +67,7 @@ struct Config {
   RectifierParams rectifier;
   MatcherParams matcher;
   DropOffParams dropoff;
+  ObstacleParams obstacles;
   GroundTrackerParams ground;
   GroundFitParams ground_fit;
   GaitParams gait;

@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "config/imu_axes.h"
+#include "pipeline/obstacle_report.h"
 
 namespace stepguard {
 
@@ -201,6 +202,9 @@ constexpr std::array kSections{
     SectionSpec{"rectifier", "The working resolution the pipeline matches and classifies at."},
     SectionSpec{"matcher", "SAD block matching; the disparity range follows from the depths."},
     SectionSpec{"dropoff", "The drop-off classifier: floor bands in metres and thresholds."},
+    SectionSpec{"obstacles",
+                "What stands on the floor ahead: points above the tracked floor, clustered, the "
+                "nearest per bearing sector."},
     SectionSpec{"ground",
                 "Ground tracking: a Kalman filter over camera height, tilt and roll fusing each "
                 "frame's fit with the motion model."},
@@ -386,6 +390,29 @@ constexpr std::array kParameters{
     real<&Config::dropoff, &DropOffParams::edge_row_share>(
         "dropoff.edge_row_share", "share", 0.0, 1.0,
         "A row whose below-ground share reaches this is past the edge"),
+
+    boolean<&Config::obstacles, &ObstacleParams::enabled>(
+        "obstacles.enabled", "Find obstacles standing on the floor ahead"),
+    real<&Config::obstacles, &ObstacleParams::min_height_m>(
+        "obstacles.min_height_m", "m", 0.02, 1.0,
+        "A point this far above the floor stands on it (the paper's 10 cm)"),
+    real<&Config::obstacles, &ObstacleParams::max_height_m>(
+        "obstacles.max_height_m", "m", 0.1, 5.0,
+        "Points higher than this above the floor are not in the way"),
+    real<&Config::obstacles, &ObstacleParams::max_range_m>(
+        "obstacles.max_range_m", "m", 0.5, 10.0, "Obstacles further away are not reported"),
+    integer<&Config::obstacles, &ObstacleParams::sectors>(
+        "obstacles.sectors", "sectors", 1, ObstacleReport::kMaxSectors,
+        "Bearing sectors across obstacles.field_deg, left to right"),
+    real<&Config::obstacles, &ObstacleParams::field_deg>(
+        "obstacles.field_deg", "deg", 10.0, 170.0,
+        "The sectors' field centred ahead; obstacles outside it are not reported"),
+    real<&Config::obstacles, &ObstacleParams::min_area_m2>(
+        "obstacles.min_area_m2", "m2", 0.0005, 1.0,
+        "Surface a cluster of points must cover to be an obstacle"),
+    integer<&Config::obstacles, &ObstacleParams::min_cell_points>(
+        "obstacles.min_cell_points", "points", 1, 1000,
+        "A cell of the polar grid (5 cm rings) with fewer points is noise"),
 
     boolean<&Config::ground, &GroundTrackerParams::enabled>(
         "ground.enabled", "Track the ground per frame; off: every frame uses the mount"),
@@ -581,6 +608,7 @@ constexpr std::array kCrossRules{
     CrossRule{"matcher.max_depth_m", Relation::kGreater, "matcher.min_depth_m"},
     CrossRule{"dropoff.warning_distance_m", Relation::kGreater, "dropoff.danger_distance_m"},
     CrossRule{"arbiter.confirm_n", Relation::kGreaterOrEqual, "arbiter.confirm_k"},
+    CrossRule{"obstacles.max_height_m", Relation::kGreater, "obstacles.min_height_m"},
     CrossRule{"ground_fit.max_points", Relation::kGreaterOrEqual, "ground_fit.min_points"},
     // The tracker must never take a level lower than the detection margin for the user's
     // floor: that level would hide the drop the margin is there to see.

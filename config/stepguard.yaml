@@ -150,6 +150,25 @@ dropoff:
   # A row whose below-ground share reaches this is past the edge [share, 0 .. 1]
   edge_row_share: 0.25
 
+# What stands on the floor ahead: points above the tracked floor, clustered, the nearest per bearing sector.
+obstacles:
+  # Find obstacles standing on the floor ahead [true or false]
+  enabled: true
+  # A point this far above the floor stands on it (the paper's 10 cm) [m, 0.02 .. 1]
+  min_height_m: 0.1
+  # Points higher than this above the floor are not in the way [m, 0.1 .. 5]
+  max_height_m: 2.0
+  # Obstacles further away are not reported [m, 0.5 .. 10]
+  max_range_m: 5.0
+  # Bearing sectors across obstacles.field_deg, left to right [sectors, 1 .. 8]
+  sectors: 3
+  # The sectors' field centred ahead; obstacles outside it are not reported [deg, 10 .. 170]
+  field_deg: 60.0
+  # Surface a cluster of points must cover to be an obstacle [m2, 5e-04 .. 1]
+  min_area_m2: 0.01
+  # A cell of the polar grid (5 cm rings) with fewer points is noise [points, 1 .. 1000]
+  min_cell_points: 3
+
 # Ground tracking: a Kalman filter over camera height, tilt and roll fusing each frame's fit with the motion model.
 ground:
   # Track the ground per frame; off: every frame uses the mount [true or false]

@@ -330,8 +330,7 @@ MountCalibration measure_mount(const Config& config, const MountCalibrateRequest
   // The stages the service runs, for their rectification and matching alone: without a
   // tracked floor the guided matcher searches the whole range, so the floor is found
   // wherever the mount puts it.
-  StereoStages stages(calibration, config.rectifier, config.matcher, config.mount, config.dropoff,
-                      config.ground, config.ground_fit, config.gait);
+  StereoStages stages(pipeline_params(config, calibration));
   MountCalibrator calibrator(config.ground_fit, stages.geometry(), config.mount,
                              MountCalibrationParams{});
   const int min_d16 = stages.matcher().range().min_disparity_px * 16;

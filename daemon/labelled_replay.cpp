@@ -78,8 +78,7 @@ std::string replay_labelled(const Config& config, const std::string& dir,
   source.path = dir;
   const StereoCalibration calibration = calibration_for(source);
   ReplaySource replay(dir, config.recording, ReplayOptions{false, false, 0});
-  StereoStages stages(calibration, config.rectifier, config.matcher, config.mount, config.dropoff,
-                      config.ground, config.ground_fit, config.gait);
+  StereoStages stages(pipeline_params(config, calibration));
   stages.keep_height_histograms(true);  // training and evaluation read them
   StereoFrame frame;
   DisparityFrame disparity;

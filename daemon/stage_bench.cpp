@@ -52,8 +52,7 @@ void run_variant(const Config& config, const StereoCalibration& calibration,
   c.rectifier.width_px = width;
   c.rectifier.height_px = height;
   c.matcher.engine = engine;
-  StereoStages stages(calibration, c.rectifier, c.matcher, c.mount, c.dropoff, c.ground,
-                      c.ground_fit, c.gait);
+  StereoStages stages(pipeline_params(c, calibration));
   std::vector<double> rectify, match, ground, classify, total;
   double searched = 0.0;
   DisparityFrame disparity;

@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "pipeline/ground_estimate.h"
+#include "pipeline/obstacle_report.h"
 
 namespace stepguard {
 
@@ -31,12 +32,14 @@ struct DropOffResult {
 // Everything the perception stages say about one frame.
 struct HazardReport {
   std::uint64_t frame_index = 0;
-  std::int64_t t_ns = 0;         // capture timestamp of the frame (sensor clock)
-  std::int64_t t_mono_ns = 0;    // CLOCK_MONOTONIC when the frame entered the pipeline
-  std::int64_t match_ns = 0;     // time spent rectifying and matching this frame
-  std::int64_t perceive_ns = 0;  // time spent classifying it
-  std::int64_t ground_ns = 0;    // ... of which fitting and tracking the ground
+  std::int64_t t_ns = 0;          // capture timestamp of the frame (sensor clock)
+  std::int64_t t_mono_ns = 0;     // CLOCK_MONOTONIC when the frame entered the pipeline
+  std::int64_t match_ns = 0;      // time spent rectifying and matching this frame
+  std::int64_t perceive_ns = 0;   // time spent classifying it
+  std::int64_t ground_ns = 0;     // ... of which fitting and tracking the ground
+  std::int64_t obstacles_ns = 0;  // ... of which finding obstacles
   DropOffResult dropoff;
+  ObstacleReport obstacles;        // what stands on the floor ahead, per bearing sector
   GroundEstimate ground;           // the floor the frame was classified against
   double valid_depth_share = 0.0;  // share of the classified view with valid depth
   // Mean grey level (0..255) of the rectified left view, telling a blind window that is

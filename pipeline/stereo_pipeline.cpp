@@ -23,8 +23,7 @@ std::string_view to_string(PipelineStage stage) {
 StereoPipeline::StereoPipeline(FrameSource& source, ReportSink& sink, const PipelineParams& params)
     : source_(source),
       sink_(sink),
-      stages_(params.calibration, params.rectifier, params.matcher, params.mount, params.dropoff,
-              params.ground, params.ground_fit, params.gait),
+      stages_(params),
       captured_(static_cast<std::size_t>(params.runtime.queue_capacity), params.drop_policy,
                 [size = source.frame_size()](StereoFrame& f) {
                   f.left.create(size, CV_8UC1);

@@ -18,6 +18,7 @@
 #include "pipeline/latency_recorder.h"
 #include "pipeline/matcher_params.h"
 #include "pipeline/mount.h"
+#include "pipeline/pipeline_params.h"
 #include "pipeline/rectifier_params.h"
 #include "pipeline/report_sink.h"
 #include "pipeline/runtime_params.h"
@@ -29,20 +30,6 @@
 #include "pipeline/stereo_stages.h"
 
 namespace stepguard {
-
-// Everything the stages need to be built.
-struct PipelineParams {
-  StereoCalibration calibration;
-  RectifierParams rectifier;
-  MatcherParams matcher;
-  Mount mount;
-  DropOffParams dropoff;
-  GroundTrackerParams ground;
-  GroundFitParams ground_fit;
-  GaitParams gait;
-  RuntimeParams runtime;
-  DropPolicy drop_policy = DropPolicy::kNewestWins;
-};
 
 // Counters and per-stage latencies of a run; complete once the pipeline has stopped.
 struct PipelineStats {

@@ -4,19 +4,19 @@
 
 namespace stepguard {
 
-StereoStages::StereoStages(const StereoCalibration& calibration, const RectifierParams& rectifier,
-                           const MatcherParams& matcher, const Mount& mount,
-                           const DropOffParams& dropoff, const GroundTrackerParams& ground,
-                           const GroundFitParams& ground_fit, const GaitParams& gait)
-    : rectifier_(std::make_unique<StereoRectifier>(calibration, rectifier)),
-      matcher_(std::make_unique<StereoMatcher>(matcher, rectifier_->geometry())),
-      classifier_(std::make_unique<DropOffClassifier>(dropoff, rectifier_->geometry(), mount)),
-      fitter_(std::make_unique<GroundPlaneFitter>(ground_fit, rectifier_->geometry(), mount)),
-      tracker_(std::make_unique<GroundTracker>(ground, gait, mount,
+StereoStages::StereoStages(const PipelineParams& p)
+    : rectifier_(std::make_unique<StereoRectifier>(p.calibration, p.rectifier)),
+      matcher_(std::make_unique<StereoMatcher>(p.matcher, rectifier_->geometry())),
+      classifier_(std::make_unique<DropOffClassifier>(p.dropoff, rectifier_->geometry(), p.mount)),
+      obstacles_(p.obstacles.enabled
+                     ? std::make_unique<ObstacleDetector>(p.obstacles, rectifier_->geometry())
+                     : nullptr),
+      fitter_(std::make_unique<GroundPlaneFitter>(p.ground_fit, rectifier_->geometry(), p.mount)),
+      tracker_(std::make_unique<GroundTracker>(p.ground, p.gait, p.mount,
                                                rectifier_->geometry().rectified_from_camera)),
-      track_ground_(ground.enabled),
-      band_params_{mount.camera_height_m, matcher.band_drop_m, matcher.band_rise_m},
-      prior_(mount) {
+      track_ground_(p.ground.enabled),
+      band_params_{p.mount.camera_height_m, p.matcher.band_drop_m, p.matcher.band_rise_m},
+      prior_(p.mount) {
   bands_.set_full(matcher_->range(), rectifier_->geometry().size.height);
   rectified_left_.create(rectifier_->geometry().size, CV_8UC1);
   rectified_right_.create(rectifier_->geometry().size, CV_8UC1);
@@ -97,6 +97,14 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
   const HeightHistogram& upper = classifier_->upper_histogram();
   const std::uint32_t pixels = lower.pixels + upper.pixels;
   out.valid_depth_share = pixels ? static_cast<double>(lower.valid + upper.valid) / pixels : 0.0;
+  if (obstacles_) {
+    const std::int64_t obstacles_start = monotonic_ns();
+    out.obstacles = obstacles_->detect(in.disparity16, in.valid_roi, min_d16, out.ground.mount);
+    out.obstacles_ns = monotonic_ns() - obstacles_start;
+  } else {
+    out.obstacles = ObstacleReport{};
+    out.obstacles_ns = 0;
+  }
   out.frame_index = in.index;
   out.mean_grey = in.mean_grey;
   out.t_ns = in.t_ns;

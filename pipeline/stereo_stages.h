@@ -13,6 +13,8 @@
 #include "pipeline/hazard_report.h"
 #include "pipeline/matcher_params.h"
 #include "pipeline/mount.h"
+#include "pipeline/obstacle_detector.h"
+#include "pipeline/pipeline_params.h"
 #include "pipeline/rectifier_params.h"
 #include "pipeline/search_bands.h"
 #include "pipeline/stereo_calibration.h"
@@ -24,8 +26,8 @@ namespace stepguard {
 
 // The algorithms of one frame, in order, without threads: match (rectify, reduce to the
 // working resolution, disparity, searched around the last tracked floor when the matcher
-// is guided) and perceive (ground fit and tracking, then drop-off
-// classification against the tracked floor). The threaded
+// is guided) and perceive (ground fit and tracking, then drop-off classification and
+// obstacle detection against the tracked floor). The threaded
 // runtime calls match() and perceive() on two stage threads; evaluation calls them in one.
 // A depth camera's frame skips the matcher: its depth becomes the same disparity
 // (DepthToDisparity) and the stages after it cannot tell the two apart.
@@ -33,10 +35,7 @@ namespace stepguard {
 // StereoBM's own buffers).
 class StereoStages {
  public:
-  StereoStages(const StereoCalibration& calibration, const RectifierParams& rectifier,
-               const MatcherParams& matcher, const Mount& mount, const DropOffParams& dropoff,
-               const GroundTrackerParams& ground, const GroundFitParams& ground_fit,
-               const GaitParams& gait);
+  explicit StereoStages(const PipelineParams& params);
 
   void match(const StereoFrame& in, DisparityFrame& out);
   void perceive(const DisparityFrame& in, HazardReport& out);
@@ -44,6 +43,8 @@ class StereoStages {
   const RectifiedGeometry& geometry() const { return rectifier_->geometry(); }
   const StereoMatcher& matcher() const { return *matcher_; }
   const DropOffClassifier& classifier() const { return *classifier_; }
+  // Empty when obstacles.enabled is off.
+  const ObstacleDetector* obstacle_detector() const { return obstacles_.get(); }
   // Training and evaluation read the classifier's height histograms; the service does not.
   void keep_height_histograms(bool on) { classifier_->set_histograms(on); }
   const GroundPlaneFitter& ground_fitter() const { return *fitter_; }
@@ -57,6 +58,7 @@ class StereoStages {
   std::unique_ptr<StereoRectifier> rectifier_;
   std::unique_ptr<StereoMatcher> matcher_;
   std::unique_ptr<DropOffClassifier> classifier_;
+  std::unique_ptr<ObstacleDetector> obstacles_;  // null when off
   std::unique_ptr<GroundPlaneFitter> fitter_;
   std::unique_ptr<GroundTracker> tracker_;
   std::unique_ptr<DepthToDisparity> depth_;  // built on the first depth frame

@@ -268,8 +268,7 @@ TEST(SteadyState, DepthCameraFramesAllocateNothingInTheStages) {
     ASSERT_TRUE(source.read(frame));
   }
   const PipelineParams p = pipeline_params(config, configured_calibration(config));
-  StereoStages stages(p.calibration, p.rectifier, p.matcher, p.mount, p.dropoff, p.ground,
-                      p.ground_fit, p.gait);
+  StereoStages stages(p);
   DisparityFrame disparity;
   HazardReport report;
   for (std::size_t i = 0; i < 3; ++i) {

@@ -283,8 +283,7 @@ TEST(DepthCameraStages, ARenderedDepthFrameGivesTheMountAndTheDrop) {
   config.depth.cy_px = scene.rig.cy();
   config.rectifier = {160, 120};
   const PipelineParams p = pipeline_params(config, configured_calibration(config));
-  StereoStages stages(p.calibration, p.rectifier, p.matcher, p.mount, p.dropoff, p.ground,
-                      p.ground_fit, p.gait);
+  StereoStages stages(p);
 
   StereoFrame frame;
   DisparityFrame disparity;

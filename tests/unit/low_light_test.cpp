@@ -41,8 +41,7 @@ TEST(LowLight, DarkFramesTheMatcherCannotReadAreToldAsTooDark) {
   config.mount.camera_height_m = scene.rig.camera_height_m;
   config.mount.tilt_deg = scene.rig.tilt_deg;
   const PipelineParams p = pipeline_params(config, rig_calibration(scene.rig));
-  StereoStages stages(p.calibration, p.rectifier, p.matcher, p.mount, p.dropoff, p.ground,
-                      p.ground_fit, p.gait);
+  StereoStages stages(p);
   Arbiter arbiter(config.arbiter);
 
   StereoFrame frame;

@@ -1,7 +1,10 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -47,6 +50,61 @@ inline cv::Mat floor_disparity(const RectifiedGeometry& g, const Mount& mount, d
         z = (mount.camera_height_m + drop_m) / down;
       }
       d.at<short>(v, u) = static_cast<short>(std::lround(g.fx_px * g.baseline_m / z * 16.0));
+    }
+  }
+  return d;
+}
+
+// A box standing on the floor, in the floor frame under the camera: forward and to the
+// right of the camera's foot point, metres.
+struct FloorBox {
+  double forward0_m = 0.0, forward1_m = 0.0;
+  double lateral0_m = 0.0, lateral1_m = 0.0;  // positive right
+  double height_m = 0.0;
+};
+
+// Exact disparity (1/16 px) of a flat floor with boxes standing on it, seen from the
+// mount: each pixel's ray meets the floor or the nearest box (slab test in the floor
+// frame). Rays at or above the horizon that meet no box hold invalid16.
+inline cv::Mat floor_with_boxes_disparity(const RectifiedGeometry& g, const Mount& mount,
+                                          const std::vector<FloorBox>& boxes,
+                                          short invalid16 = -16) {
+  cv::Mat d(g.size, CV_16SC1, cv::Scalar(invalid16));
+  const double theta = mount.tilt_deg * std::numbers::pi / 180.0;
+  const double phi = mount.roll_deg * std::numbers::pi / 180.0;
+  const cv::Vec3d n(std::sin(phi) * std::cos(theta), std::cos(phi) * std::cos(theta),
+                    std::sin(theta));
+  const cv::Vec3d f = cv::normalize(cv::Vec3d(0, 0, 1) - n[2] * n);
+  const cv::Vec3d l = n.cross(f);
+  for (int v = 0; v < g.size.height; ++v) {
+    for (int u = 0; u < g.size.width; ++u) {
+      const cv::Vec3d r((u - g.cx_px) / g.fx_px, (v - g.cy_px) / g.fy_px, 1.0);
+      // The ray in the floor frame (ahead, right, up) from the camera at height h.
+      const double ra = r.dot(f), rl = r.dot(l), ru = -r.dot(n);
+      double t = ru < 0.0 ? mount.camera_height_m / -ru : std::numeric_limits<double>::infinity();
+      for (const FloorBox& b : boxes) {
+        double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+        const auto slab = [&](double origin, double dir, double lo, double hi) {
+          if (std::abs(dir) < 1e-12) {
+            if (origin < lo || origin > hi)
+              t0 = t1 + 1.0;
+            return;
+          }
+          double a = (lo - origin) / dir, c = (hi - origin) / dir;
+          if (a > c)
+            std::swap(a, c);
+          t0 = std::max(t0, a);
+          t1 = std::min(t1, c);
+        };
+        slab(0.0, ra, b.forward0_m, b.forward1_m);
+        slab(0.0, rl, b.lateral0_m, b.lateral1_m);
+        slab(mount.camera_height_m, ru, 0.0, b.height_m);
+        if (t0 <= t1 && t0 > 0.0)
+          t = std::min(t, t0);
+      }
+      if (std::isfinite(t)) {
+        d.at<short>(v, u) = static_cast<short>(std::lround(g.fx_px * g.baseline_m / t * 16.0));
+      }
     }
   }
   return d;

@@ -1,0 +1,192 @@
+#include "pipeline/obstacle_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "pipeline/ground_geometry.h"
+
+namespace stepguard {
+
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+}  // namespace
+
+ObstacleDetector::ObstacleDetector(const ObstacleParams& params, const RectifiedGeometry& geometry)
+    : params_(params), geometry_(geometry) {
+  params_.sectors = std::clamp(params_.sectors, 1, ObstacleReport::kMaxSectors);
+  params_.field_deg = std::clamp(params_.field_deg, 1.0, 170.0);
+  rings_ = std::max(1, static_cast<int>(std::ceil(params_.max_range_m / kRingM)));
+  columns_ = params_.sectors * kColumnsPerSector;
+  column_x_.resize(static_cast<std::size_t>(geometry.size.width));
+  for (int u = 0; u < geometry.size.width; ++u) {
+    column_x_[static_cast<std::size_t>(u)] =
+        static_cast<float>((u - geometry.cx_px) / geometry.fx_px);
+  }
+  column_tan_edges_.resize(static_cast<std::size_t>(columns_) + 1);
+  const double half = params_.field_deg / 2.0;
+  for (int c = 0; c <= columns_; ++c) {
+    const double bearing = -half + params_.field_deg * c / columns_;
+    column_tan_edges_[static_cast<std::size_t>(c)] =
+        static_cast<float>(std::tan(bearing / kDegrees));
+  }
+  const auto cells = static_cast<std::size_t>(rings_) * static_cast<std::size_t>(columns_);
+  cells_.resize(cells);
+  label_.resize(cells);
+  stack_.reserve(cells);
+  cluster_cells_.reserve(cells);
+}
+
+ObstacleReport ObstacleDetector::detect(const cv::Mat& disparity16, const cv::Rect& roi,
+                                        int min_valid_disparity16, const Mount& floor) {
+  ObstacleReport report;
+  report.sectors = params_.sectors;
+  const double sector_deg = params_.field_deg / params_.sectors;
+  for (int s = 0; s < params_.sectors; ++s) {
+    ObstacleSector& sector = report.sector[static_cast<std::size_t>(s)];
+    sector.bearing_min_deg = -params_.field_deg / 2.0 + s * sector_deg;
+    sector.bearing_max_deg = sector.bearing_min_deg + sector_deg;
+  }
+  std::fill(cells_.begin(), cells_.end(), Cell{});
+
+  // The floor frame in camera axes: down along the normal, forward along the floor, and
+  // lateral to the right (ground_point's axes). A pixel's ray r = (x, y, 1) at depth Z lies
+  // Z (n . r) below the camera, Z (f . r) ahead and Z (l . r) to the right.
+  const cv::Vec3d down = floor_down(floor);
+  const cv::Vec3d forward = cv::normalize(cv::Vec3d(0.0, 0.0, 1.0) - down[2] * down);
+  const cv::Vec3d lateral = down.cross(forward);
+  const auto h = static_cast<float>(floor.camera_height_m);
+  const auto min_h = static_cast<float>(params_.min_height_m);
+  const auto max_h = static_cast<float>(params_.max_height_m);
+  const auto max_r = static_cast<float>(params_.max_range_m);
+  const auto depth_k = static_cast<float>(geometry_.fx_px * geometry_.baseline_m * 16.0);
+  const auto area_k = static_cast<float>(1.0 / (geometry_.fx_px * geometry_.fx_px));
+  const float tan_min = column_tan_edges_.front();
+  const float tan_max = column_tan_edges_.back();
+  const auto inv_ring = static_cast<float>(1.0 / kRingM);
+
+  const cv::Rect area = roi & cv::Rect(cv::Point(0, 0), disparity16.size());
+  for (int v = area.y; v < area.y + area.height; ++v) {
+    const double y = (v - geometry_.cy_px) / geometry_.fy_px;
+    const auto n_x = static_cast<float>(down[0]);
+    const auto f_x = static_cast<float>(forward[0]);
+    const auto l_x = static_cast<float>(lateral[0]);
+    const auto n_row = static_cast<float>(down[1] * y + down[2]);
+    const auto f_row = static_cast<float>(forward[1] * y + forward[2]);
+    const auto l_row = static_cast<float>(lateral[1] * y + lateral[2]);
+    const auto* row = disparity16.ptr<std::int16_t>(v);
+    for (int u = area.x; u < area.x + area.width; ++u) {
+      const int d16 = row[u];
+      if (d16 < min_valid_disparity16 || d16 <= 0) {
+        continue;
+      }
+      const float z = depth_k / static_cast<float>(d16);
+      const float x = column_x_[static_cast<std::size_t>(u)];
+      const float height = h - z * (n_x * x + n_row);
+      if (height < min_h || height > max_h) {
+        continue;
+      }
+      const float ahead = z * (f_x * x + f_row);
+      if (ahead <= 0.0F) {
+        continue;
+      }
+      const float side = z * (l_x * x + l_row);
+      const float tan_bearing = side / ahead;
+      if (tan_bearing < tan_min || tan_bearing >= tan_max) {
+        continue;
+      }
+      const float range = std::sqrt(ahead * ahead + side * side);
+      if (range >= max_r) {
+        continue;
+      }
+      const auto column =
+          static_cast<int>(std::upper_bound(column_tan_edges_.begin() + 1,
+                                            column_tan_edges_.end() - 1, tan_bearing) -
+                           (column_tan_edges_.begin() + 1));
+      const int ring = std::min(rings_ - 1, static_cast<int>(range * inv_ring));
+      Cell& cell = cells_[static_cast<std::size_t>(ring * columns_ + column)];
+      ++cell.points;
+      cell.range_sum_m += range;
+      cell.tan_bearing_sum += tan_bearing;
+      cell.area_m2 += z * z * area_k;
+      cell.max_height_m = std::max(cell.max_height_m, height);
+    }
+  }
+  cluster(report);
+  return report;
+}
+
+void ObstacleDetector::cluster(ObstacleReport& report) {
+  std::fill(label_.begin(), label_.end(), -1);
+  const auto occupied = [&](int index) {
+    return cells_[static_cast<std::size_t>(index)].points >=
+           static_cast<std::uint32_t>(std::max(1, params_.min_cell_points));
+  };
+  int next_label = 0;
+  for (int seed = 0; seed < rings_ * columns_; ++seed) {
+    if (label_[static_cast<std::size_t>(seed)] >= 0 || !occupied(seed)) {
+      continue;
+    }
+    // Flood fill over the 8 neighbours: one object's surface spreads over neighbouring
+    // rings (depth noise) and columns.
+    cluster_cells_.clear();
+    stack_.clear();
+    stack_.push_back(seed);
+    label_[static_cast<std::size_t>(seed)] = next_label;
+    double area = 0.0;
+    float max_height = 0.0F;
+    while (!stack_.empty()) {
+      const int index = stack_.back();
+      stack_.pop_back();
+      cluster_cells_.push_back(index);
+      const Cell& cell = cells_[static_cast<std::size_t>(index)];
+      area += static_cast<double>(cell.area_m2);
+      max_height = std::max(max_height, cell.max_height_m);
+      const int ring = index / columns_, column = index % columns_;
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int r = ring + dr, c = column + dc;
+          if (r < 0 || r >= rings_ || c < 0 || c >= columns_) {
+            continue;
+          }
+          const int neighbour = r * columns_ + c;
+          if (label_[static_cast<std::size_t>(neighbour)] < 0 && occupied(neighbour)) {
+            label_[static_cast<std::size_t>(neighbour)] = next_label;
+            stack_.push_back(neighbour);
+          }
+        }
+      }
+    }
+    ++next_label;
+    if (area < params_.min_area_m2) {
+      continue;  // a few stray matches, not something standing there
+    }
+    ++report.clusters;
+    report.area_m2 += area;
+    // Each sector's nearest part of this cluster: the mean range of its nearest cell there
+    // (a front face's points fall in one or two rings; their mean is the face's range).
+    for (const int index : cluster_cells_) {
+      const Cell& cell = cells_[static_cast<std::size_t>(index)];
+      const int column = index % columns_;
+      auto& sector = report.sector[static_cast<std::size_t>(column / kColumnsPerSector)];
+      const double points = cell.points;
+      const double range = static_cast<double>(cell.range_sum_m) / points;
+      if (sector.distance_m < 0.0 || range < sector.distance_m) {
+        sector.distance_m = range;
+        sector.bearing_deg = std::atan(static_cast<double>(cell.tan_bearing_sum) / points) * kDegrees;
+        sector.height_m = static_cast<double>(max_height);
+      }
+    }
+  }
+  for (int s = 0; s < report.sectors; ++s) {
+    const double d = report.sector[static_cast<std::size_t>(s)].distance_m;
+    if (d >= 0.0 && (report.nearest < 0 ||
+                     d < report.sector[static_cast<std::size_t>(report.nearest)].distance_m)) {
+      report.nearest = s;
+    }
+  }
+}
+
+}  // namespace stepguard
