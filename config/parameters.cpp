@@ -410,9 +410,6 @@ constexpr std::array kParameters{
     real<&Config::obstacles, &ObstacleParams::min_area_m2>(
         "obstacles.min_area_m2", "m2", 0.0005, 1.0,
         "Surface a cluster of points must cover to be an obstacle"),
-    integer<&Config::obstacles, &ObstacleParams::min_cell_points>(
-        "obstacles.min_cell_points", "points", 1, 1000,
-        "A cell of the polar grid (5 cm rings) with fewer points is noise"),
 
     boolean<&Config::ground, &GroundTrackerParams::enabled>(
         "ground.enabled", "Track the ground per frame; off: every frame uses the mount"),

@@ -127,7 +127,7 @@ matcher:
   # guided-bm: deepest point below the predicted floor searched in full; deeper ones come from the quarter-size whole-range pass [m, 0.05 .. 5]
   band_drop_m: 0.3
   # guided-bm: tallest point above the predicted floor searched in full; taller ones come from the quarter-size whole-range pass [m, 0.05 .. 2]
-  band_rise_m: 0.15
+  band_rise_m: 0.5
 
 # The drop-off classifier: floor bands in metres and thresholds.
 dropoff:
@@ -163,11 +163,9 @@ obstacles:
   # Bearing sectors across obstacles.field_deg, left to right [sectors, 1 .. 8]
   sectors: 3
   # The sectors' field centred ahead; obstacles outside it are not reported [deg, 10 .. 170]
-  field_deg: 60.0
+  field_deg: 36.0
   # Surface a cluster of points must cover to be an obstacle [m2, 5e-04 .. 1]
   min_area_m2: 0.01
-  # A cell of the polar grid (5 cm rings) with fewer points is noise [points, 1 .. 1000]
-  min_cell_points: 3
 
 # Ground tracking: a Kalman filter over camera height, tilt and roll fusing each frame's fit with the motion model.
 ground:

@@ -29,7 +29,10 @@ struct MatcherParams {
   int speckle_range_px = 2;    // allowed disparity variation inside a speckle
   int lr_max_diff_px = -1;     // guided: left-right consistency tolerance; -1 disables
   double band_drop_m = 0.3;    // guided: deepest point below the predicted floor searched
-  double band_rise_m = 0.15;   // guided: tallest point above the predicted floor searched
+  // guided: tallest point above the predicted floor searched. Obstacles need it: above the
+  // band only the quarter-size guard sees them, too coarsely for a pole or a distance
+  // within 5 %, and its far misses read as obstacles on a flat floor (ObstacleScene).
+  double band_rise_m = 0.50;
 };
 
 }  // namespace stepguard

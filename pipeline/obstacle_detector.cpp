@@ -1,6 +1,7 @@
 #include "pipeline/obstacle_detector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -36,7 +37,8 @@ ObstacleDetector::ObstacleDetector(const ObstacleParams& params, const Rectified
   cells_.resize(cells);
   label_.resize(cells);
   stack_.reserve(cells);
-  cluster_cells_.reserve(cells);
+  cluster_area_.resize(cells);
+  cluster_height_.resize(cells);
 }
 
 ObstacleReport ObstacleDetector::detect(const cv::Mat& disparity16, const cv::Rect& roi,
@@ -120,27 +122,28 @@ ObstacleReport ObstacleDetector::detect(const cv::Mat& disparity16, const cv::Re
 
 void ObstacleDetector::cluster(ObstacleReport& report) {
   std::fill(label_.begin(), label_.end(), -1);
+  // A cell holding an eighth of the smallest obstacle's surface is occupied: stray
+  // matches spread thin over many cells, a surface fills its cells (a 5 cm ring of a
+  // vertical face 10 cm tall already holds 0.005 m^2 at every range).
+  const double cell_area = params_.min_area_m2 / 8.0;
   const auto occupied = [&](int index) {
-    return cells_[static_cast<std::size_t>(index)].points >=
-           static_cast<std::uint32_t>(std::max(1, params_.min_cell_points));
+    return static_cast<double>(cells_[static_cast<std::size_t>(index)].area_m2) >= cell_area;
   };
-  int next_label = 0;
+  int labels = 0;
   for (int seed = 0; seed < rings_ * columns_; ++seed) {
     if (label_[static_cast<std::size_t>(seed)] >= 0 || !occupied(seed)) {
       continue;
     }
     // Flood fill over the 8 neighbours: one object's surface spreads over neighbouring
     // rings (depth noise) and columns.
-    cluster_cells_.clear();
     stack_.clear();
     stack_.push_back(seed);
-    label_[static_cast<std::size_t>(seed)] = next_label;
+    label_[static_cast<std::size_t>(seed)] = labels;
     double area = 0.0;
     float max_height = 0.0F;
     while (!stack_.empty()) {
       const int index = stack_.back();
       stack_.pop_back();
-      cluster_cells_.push_back(index);
       const Cell& cell = cells_[static_cast<std::size_t>(index)];
       area += static_cast<double>(cell.area_m2);
       max_height = std::max(max_height, cell.max_height_m);
@@ -153,30 +156,54 @@ void ObstacleDetector::cluster(ObstacleReport& report) {
           }
           const int neighbour = r * columns_ + c;
           if (label_[static_cast<std::size_t>(neighbour)] < 0 && occupied(neighbour)) {
-            label_[static_cast<std::size_t>(neighbour)] = next_label;
+            label_[static_cast<std::size_t>(neighbour)] = labels;
             stack_.push_back(neighbour);
           }
         }
       }
     }
-    ++next_label;
-    if (area < params_.min_area_m2) {
-      continue;  // a few stray matches, not something standing there
+    cluster_area_[static_cast<std::size_t>(labels)] = area;
+    cluster_height_[static_cast<std::size_t>(labels)] = max_height;
+    ++labels;
+    if (area >= params_.min_area_m2) {
+      ++report.clusters;
+      report.area_m2 += area;
     }
-    ++report.clusters;
-    report.area_m2 += area;
-    // Each sector's nearest part of this cluster: the mean range of its nearest cell there
-    // (a front face's points fall in one or two rings; their mean is the face's range).
-    for (const int index : cluster_cells_) {
-      const Cell& cell = cells_[static_cast<std::size_t>(index)];
-      const int column = index % columns_;
-      auto& sector = report.sector[static_cast<std::size_t>(column / kColumnsPerSector)];
-      const double points = cell.points;
-      const double range = static_cast<double>(cell.range_sum_m) / points;
-      if (sector.distance_m < 0.0 || range < sector.distance_m) {
-        sector.distance_m = range;
-        sector.bearing_deg = std::atan(static_cast<double>(cell.tan_bearing_sum) / points) * kDegrees;
-        sector.height_m = static_cast<double>(max_height);
+  }
+
+  // Each sector's nearest obstacle: walking out ring by ring, the ring in which the
+  // obstacles' surface in that sector first adds up to a quarter of the smallest one's
+  // (5 cm x 5 cm by default). A few stray matches in front of a face do not move it; the
+  // face's own ring does. Its distance is that ring's mean range there.
+  const double near_area = params_.min_area_m2 / 4.0;
+  std::array<double, ObstacleReport::kMaxSectors> reached{};
+  for (int ring = 0; ring < rings_; ++ring) {
+    for (int s = 0; s < report.sectors; ++s) {
+      ObstacleSector& sector = report.sector[static_cast<std::size_t>(s)];
+      if (sector.distance_m >= 0.0) {
+        continue;
+      }
+      double range_sum = 0.0, tan_sum = 0.0, points = 0.0, area = 0.0;
+      float height = 0.0F;
+      for (int c = s * kColumnsPerSector; c < (s + 1) * kColumnsPerSector; ++c) {
+        const auto index = static_cast<std::size_t>(ring * columns_ + c);
+        const int label = label_[index];
+        if (label < 0 || cluster_area_[static_cast<std::size_t>(label)] < params_.min_area_m2) {
+          continue;
+        }
+        const Cell& cell = cells_[index];
+        range_sum += static_cast<double>(cell.range_sum_m);
+        tan_sum += static_cast<double>(cell.tan_bearing_sum);
+        points += cell.points;
+        area += static_cast<double>(cell.area_m2);
+        height = std::max(height, cluster_height_[static_cast<std::size_t>(label)]);
+      }
+      double& total = reached[static_cast<std::size_t>(s)];
+      total += area;
+      if (points > 0.0 && total >= near_area) {
+        sector.distance_m = range_sum / points;
+        sector.bearing_deg = std::atan(tan_sum / points) * kDegrees;
+        sector.height_m = static_cast<double>(height);
       }
     }
   }

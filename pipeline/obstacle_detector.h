@@ -58,9 +58,10 @@ class ObstacleDetector {
   std::vector<float>
       column_tan_edges_;     // tan of each bearing column's left edge, and the last right edge
   std::vector<Cell> cells_;  // rings_ x columns_, ring-major
-  std::vector<std::int32_t> label_;          // per cell: cluster id, -1 none
-  std::vector<std::int32_t> stack_;          // flood fill
-  std::vector<std::int32_t> cluster_cells_;  // the cells of the cluster being grown
+  std::vector<std::int32_t> label_;    // per cell: cluster id, -1 none
+  std::vector<std::int32_t> stack_;    // flood fill
+  std::vector<double> cluster_area_;   // per cluster label
+  std::vector<float> cluster_height_;  // per cluster label: its tallest point
 };
 
 }  // namespace stepguard

@@ -13,9 +13,11 @@ struct ObstacleParams {
   double max_height_m = 2.00;  // above this it is a ceiling or a canopy, not in the way
   double max_range_m = 5.00;   // beyond this depth is too coarse to tell an obstacle
   int sectors = 3;             // bearing sectors across field_deg, left to right
-  double field_deg = 60.0;     // the sectors' field, centred ahead; points outside are not reported
+  // The sectors' field, centred ahead; points outside are not reported. The default is
+  // about what the rig sees (+-17.7 degrees at f = 500 px and 320 columns), so the three
+  // sectors are centred near the belt paper's motors, ahead and +-15 degrees (section 6).
+  double field_deg = 36.0;
   double min_area_m2 = 0.010;  // a cluster must cover this much surface (10 cm x 10 cm)
-  int min_cell_points = 3;     // a polar cell with fewer points is noise
 };
 
 }  // namespace stepguard

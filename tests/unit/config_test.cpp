@@ -66,7 +66,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(obstacles, enabled), STEPGUARD_FIELD(obstacles, min_height_m),
       STEPGUARD_FIELD(obstacles, max_height_m), STEPGUARD_FIELD(obstacles, max_range_m),
       STEPGUARD_FIELD(obstacles, sectors), STEPGUARD_FIELD(obstacles, field_deg),
-      STEPGUARD_FIELD(obstacles, min_area_m2), STEPGUARD_FIELD(obstacles, min_cell_points),
+      STEPGUARD_FIELD(obstacles, min_area_m2),
       STEPGUARD_FIELD(ground, enabled), STEPGUARD_FIELD(ground, height_noise_m),
       STEPGUARD_FIELD(ground, angle_noise_deg), STEPGUARD_FIELD(ground, height_accel_mps2),
       STEPGUARD_FIELD(ground, angle_accel_dps2), STEPGUARD_FIELD(ground, rate_decay_s),
@@ -408,7 +408,6 @@ obstacles:
   sectors: 5
   field_deg: 50
   min_area_m2: 0.02
-  min_cell_points: 4
 ground:
   enabled: false
   height_noise_m: 0.008
@@ -504,7 +503,7 @@ log: {level: debug}
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
   expected.obstacles = {.enabled = false, .min_height_m = 0.15, .max_height_m = 1.8,
                         .max_range_m = 4.0, .sectors = 5, .field_deg = 50.0,
-                        .min_area_m2 = 0.02, .min_cell_points = 4};
+                        .min_area_m2 = 0.02};
   expected.ground = {.enabled = false, .height_noise_m = 0.008, .angle_noise_deg = 0.7,
                      .height_accel_mps2 = 2.0, .angle_accel_dps2 = 200.0, .rate_decay_s = 0.5, .gate_sigma = 5.0,
                      .lost_after_s = 2.0, .max_residual_ratio = 4.0, .use_gait = false,

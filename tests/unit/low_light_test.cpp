@@ -7,24 +7,12 @@
 #include "alerts/arbiter.h"
 #include "daemon/service.h"
 #include "pipeline/stereo_stages.h"
+#include "rig_calibration.h"
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/render.h"
 
 namespace stepguard {
 namespace {
-
-// The rendered rig's own calibration: ideal pinholes, the right camera baseline_m to the
-// right, so rectification is the identity.
-StereoCalibration rig_calibration(const scenegen::Rig& rig) {
-  StereoCalibration c;
-  c.left.K = cv::Matx33d(rig.focal_px, 0.0, rig.cx(), 0.0, rig.focal_px, rig.cy(), 0.0, 0.0, 1.0);
-  c.left.D.assign(5, 0.0);
-  c.right = c.left;
-  c.R = cv::Matx33d::eye();
-  c.T = cv::Vec3d(-rig.baseline_m, 0.0, 0.0);
-  c.image_size = cv::Size(rig.width, rig.height);
-  return c;
-}
 
 // The curb walk's floor as the stages see it, lit as rendered or dimmed to `gain` of it
 // with the sensor's own noise on top (a corridor at night: a few grey levels of texture
@@ -40,7 +28,7 @@ TEST(LowLight, DarkFramesTheMatcherCannotReadAreToldAsTooDark) {
   config.rectifier = {320, 240};
   config.mount.camera_height_m = scene.rig.camera_height_m;
   config.mount.tilt_deg = scene.rig.tilt_deg;
-  const PipelineParams p = pipeline_params(config, rig_calibration(scene.rig));
+  const PipelineParams p = pipeline_params(config, testing::rig_calibration(scene.rig));
   StereoStages stages(p);
   Arbiter arbiter(config.arbiter);
 

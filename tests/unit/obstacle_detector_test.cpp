@@ -15,8 +15,15 @@ class ObstacleDetectorTest : public ::testing::Test {
  protected:
   RectifiedGeometry geometry_ = testing::seed_geometry();
   Mount mount_{0.78, 15.0, 0.0};
-  ObstacleParams params_;
+  ObstacleParams params_ = wide();
   cv::Rect all_{0, 0, 320, 240};
+
+  // The synthetic disparity has depth in every column: sectors over 60 degrees.
+  static ObstacleParams wide() {
+    ObstacleParams p;
+    p.field_deg = 60.0;
+    return p;
+  }
 
   ObstacleReport detect(const std::vector<testing::FloorBox>& boxes) {
     ObstacleDetector detector(params_, geometry_);

@@ -13,6 +13,8 @@ namespace {
 
 constexpr double kTreadShade = 0.55;  // treads face the light a little more than risers
 constexpr double kRiserShade = 0.42;
+constexpr double kBoxTopShade = 0.62;  // boxes are lighter than the floor, their sides darker
+constexpr double kBoxSideShade = 0.36;
 constexpr double kTextureGain = 0.25;  // texture std as a share of the mean brightness
 constexpr double kNoSurface = 0.7;     // a ray that meets nothing (above the horizon)
 constexpr double kOverexposed = 4.0;   // far beyond white: stays 255 through blur and noise
@@ -50,6 +52,47 @@ bool inside(const Region& region, double a, double b) {
 Renderer::Renderer(const Scene& scene)
     : scene_(scene), terrain_(scene.edges), texture_(texture_for_seed(scene.seed)) {
   validate(scene_);
+  for (const Box& box : scene_.boxes) {
+    box_base_y_.push_back(terrain_.height_at((box.x0 + box.x1) / 2.0, (box.z0 + box.z1) / 2.0));
+  }
+}
+
+Hit Renderer::cast_scene(const Terrain::Origin& origin, const Vec3& dir) const {
+  Hit hit = terrain_.cast_from(origin, dir);
+  const Vec3& o = origin.point;
+  for (std::size_t i = 0; i < scene_.boxes.size(); ++i) {
+    const Box& box = scene_.boxes[i];
+    // Slab test: the ray is inside the box between the latest entry and the earliest exit.
+    double t_in = 0.0, t_out = hit.surface == Surface::kNone ? 1.0e4 : hit.t;
+    BoxFace face = BoxFace::kTop;
+    bool missed = false;
+    const auto slab = [&](double origin_c, double dir_c, double lo, double hi, BoxFace side) {
+      if (std::abs(dir_c) < 1e-12) {
+        missed = missed || origin_c < lo || origin_c > hi;
+        return;
+      }
+      double a = (lo - origin_c) / dir_c, b = (hi - origin_c) / dir_c;
+      if (a > b) {
+        std::swap(a, b);
+      }
+      if (a > t_in) {
+        t_in = a;
+        face = side;
+      }
+      t_out = std::min(t_out, b);
+    };
+    slab(o.x, dir.x, box.x0, box.x1, BoxFace::kSideX);
+    slab(o.z, dir.z, box.z0, box.z1, BoxFace::kSideZ);
+    slab(o.y, dir.y, box_base_y_[i], box_base_y_[i] + box.height_m, BoxFace::kTop);
+    if (missed || t_in <= 0.0 || t_in >= t_out) {
+      continue;  // a camera inside a box sees through it
+    }
+    hit.surface = Surface::kBox;
+    hit.t = t_in;
+    hit.point = {o.x + t_in * dir.x, o.y + t_in * dir.y, o.z + t_in * dir.z};
+    hit.face = face;
+  }
+  return hit;
 }
 
 CameraPose Renderer::pose_at(double x_m, double z_m) const {
@@ -86,7 +129,7 @@ Hit Renderer::cast_pixel(const CameraPose& pose, double u, double v, bool right_
     origin.y += scene_.rig.baseline_m * axes.x.y;
     origin.z += scene_.rig.baseline_m * axes.x.z;
   }
-  return terrain_.cast(origin, ray_dir(axes, u, v));
+  return cast_scene(terrain_.origin(origin), ray_dir(axes, u, v));
 }
 
 double Renderer::radiance(const Hit& hit, double u_frac, double v_frac) const {
@@ -111,6 +154,20 @@ double Renderer::radiance(const Hit& hit, double u_frac, double v_frac) const {
   // keep a riser from repeating the tread that meets it.
   if (hit.surface == Surface::kTread) {
     return kTreadShade * (1.0 + kTextureGain * contrast * texture_->at(hit.point.x, hit.point.z));
+  }
+  if (hit.surface == Surface::kBox) {
+    // Each face textured over its own two axes, offset from the floor's texture.
+    switch (hit.face) {
+      case BoxFace::kTop:
+        return kBoxTopShade * (1.0 + kTextureGain * contrast *
+                                         texture_->at(hit.point.x + 71.3, hit.point.z + 5.9));
+      case BoxFace::kSideX:
+        return kBoxSideShade * (1.0 + kTextureGain * contrast *
+                                          texture_->at(hit.point.z + 19.7, hit.point.y + 43.1));
+      case BoxFace::kSideZ:
+        return kBoxSideShade * (1.0 + kTextureGain * contrast *
+                                          texture_->at(hit.point.x + 53.5, hit.point.y + 29.3));
+    }
   }
   return kRiserShade *
          (1.0 + kTextureGain * contrast * texture_->at(hit.riser_u + 37.1, hit.point.y + 11.3));
@@ -144,13 +201,13 @@ void Renderer::render_rows(const CameraPose& pose, int row_begin, int row_end, c
           const Vec3 dir = ray_dir(axes, su, sv);
           const double uf = (su + 0.5) * inv_w;
           const double vf = (sv + 0.5) * inv_h;
-          sum_left += radiance(terrain_.cast_from(origin_left, dir), uf, vf);
-          sum_right += radiance(terrain_.cast_from(origin_right, dir), uf, vf);
+          sum_left += radiance(cast_scene(origin_left, dir), uf, vf);
+          sum_right += radiance(cast_scene(origin_right, dir), uf, vf);
         }
       }
       out_left[u] = static_cast<float>(sum_left * weight);
       out_right[u] = static_cast<float>(sum_right * weight);
-      const Hit centre = terrain_.cast_from(origin_left, ray_dir(axes, u, v));
+      const Hit centre = cast_scene(origin_left, ray_dir(axes, u, v));
       out_disp[u] = centre.surface == Surface::kNone ? 0.0f : static_cast<float>(fb / centre.t);
     }
   }

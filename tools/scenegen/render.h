@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -59,6 +60,8 @@ class Renderer {
 
  private:
   Vec3 ray_dir(const Axes& axes, double u, double v) const;
+  // The terrain's hit, or a box's where one is nearer.
+  Hit cast_scene(const Terrain::Origin& origin, const Vec3& dir) const;
   double radiance(const Hit& hit, double u_frac, double v_frac) const;
   void render_rows(const CameraPose& pose, int row_begin, int row_end, cv::Mat& left,
                    cv::Mat& right, cv::Mat& disparity) const;
@@ -66,6 +69,7 @@ class Renderer {
 
   Scene scene_;
   Terrain terrain_;
+  std::vector<double> box_base_y_;  // per box: the floor height under its centre
   std::shared_ptr<const Texture> texture_;
 };
 

@@ -53,6 +53,12 @@ Edge stairs(double z_m, double riser_m, double tread_m, int steps, double yaw_de
   return edge;
 }
 
+Edge stairs_up(double z_m, double riser_m, double tread_m, int steps, double yaw_deg) {
+  Edge edge = stairs(z_m, riser_m, tread_m, steps, yaw_deg);
+  edge.up = true;
+  return edge;
+}
+
 std::vector<ProfileStep> edge_profile(const Edge& edge) {
   std::vector<ProfileStep> steps;
   switch (edge.kind) {
@@ -61,7 +67,7 @@ std::vector<ProfileStep> edge_profile(const Edge& edge) {
       break;
     case EdgeKind::kStairs:
       for (int i = 0; i < edge.steps; ++i) {
-        steps.push_back({i * edge.tread_m, -edge.riser_m});
+        steps.push_back({i * edge.tread_m, edge.up ? edge.riser_m : -edge.riser_m});
       }
       break;
     case EdgeKind::kProfile:
@@ -128,6 +134,14 @@ void validate(const Scene& scene) {
   require(
       total_steps <= kMaxProfileSteps,
       "the terrain has more than " + std::to_string(kMaxProfileSteps) + " profile steps in all");
+
+  for (std::size_t i = 0; i < scene.boxes.size(); ++i) {
+    const Box& box = scene.boxes[i];
+    const std::string where = "boxes[" + std::to_string(i) + "]";
+    require(finite(box.x0) && finite(box.x1) && box.x1 > box.x0, where + ".x_m must rise");
+    require(finite(box.z0) && finite(box.z1) && box.z1 > box.z0, where + ".z_m must rise");
+    require(finite(box.height_m) && box.height_m > 0.0, where + ".height_m must be positive");
+  }
 
   const Walk& walk = scene.walk;
   require(finite(walk.start_z_m) && finite(walk.x_m), "walk.start_z_m and walk.x_m must be finite");

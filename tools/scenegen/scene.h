@@ -55,6 +55,7 @@ struct Edge {
   double riser_m = 0.17;             // kStairs: height of each step
   double tread_m = 0.28;             // kStairs: depth of each tread between two risers
   int steps = 8;                     // kStairs: number of risers, the last one onto the lower floor
+  bool up = false;                   // kStairs: the flight rises (each riser lifts the floor)
   std::vector<ProfileStep> profile;  // kProfile: the steps themselves
 };
 
@@ -62,6 +63,19 @@ struct Edge {
 Edge curb(double z_m, double drop_m, double yaw_deg = 0.0);
 // A descending staircase whose first riser is at z_m.
 Edge stairs(double z_m, double riser_m, double tread_m, int steps, double yaw_deg = 0.0);
+// An ascending staircase whose first riser is at z_m: the floor rises by riser_m at each.
+Edge stairs_up(double z_m, double riser_m, double tread_m, int steps, double yaw_deg = 0.0);
+
+// An axis-aligned box standing on the floor (an obstacle, a pole when thin, a wall when
+// wide and tall): x0..x1 across and z0..z1 along the walk, in metres, its base on the floor
+// under its centre and its top height_m above that.
+struct Box {
+  double x0 = 0.0;
+  double x1 = 0.0;
+  double z0 = 0.0;
+  double z1 = 0.0;
+  double height_m = 0.5;
+};
 // The profile steps of an edge (curbs and stairs expanded), sorted by s.
 std::vector<ProfileStep> edge_profile(const Edge& edge);
 
@@ -162,6 +176,7 @@ struct Scene {
   std::uint64_t seed = 1;
   Rig rig;
   std::vector<Edge> edges;
+  std::vector<Box> boxes;
   Walk walk;
   Motion motion;
   ImuModel imu;

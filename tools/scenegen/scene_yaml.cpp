@@ -110,8 +110,10 @@ class Reader {
 };
 
 Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& where) {
-  r.check_keys(node, {"type", "z_m", "yaw_deg", "drop_m", "riser_m", "tread_m", "steps", "profile"},
-               where);
+  r.check_keys(
+      node,
+      {"type", "z_m", "yaw_deg", "drop_m", "riser_m", "tread_m", "steps", "direction", "profile"},
+      where);
   std::string type = "curb";
   r.read(node, "type", type, where);
   Edge edge;
@@ -130,6 +132,12 @@ Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& where
   r.read(node, "riser_m", edge.riser_m, where);
   r.read(node, "tread_m", edge.tread_m, where);
   r.read(node, "steps", edge.steps, where);
+  std::string direction = "down";
+  r.read(node, "direction", direction, where);
+  if (direction != "down" && direction != "up") {
+    r.fail(node["direction"], where + ".direction: expected down or up, not '" + direction + "'");
+  }
+  edge.up = direction == "up";
   if (const YAML::Node profile = node["profile"]) {
     if (!profile.IsSequence()) {
       r.fail(profile, where + ".profile: expected a list of [s_m, dh_m]");
@@ -146,6 +154,33 @@ Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& where
     }
   }
   return edge;
+}
+
+// A pair [lo, hi] of numbers.
+void read_span(const Reader& r, const YAML::Node& node, const char* key, double& lo, double& hi,
+               const std::string& where) {
+  const YAML::Node span = node[key];
+  if (!span) {
+    r.fail(node, where + "." + key + ": missing");
+  }
+  if (!span.IsSequence() || span.size() != 2) {
+    r.fail(span, where + "." + key + ": expected [from, to]");
+  }
+  try {
+    lo = span[0].as<double>();
+    hi = span[1].as<double>();
+  } catch (const YAML::Exception&) {
+    r.fail(span, where + "." + key + ": expected two numbers");
+  }
+}
+
+Box read_box(const Reader& r, const YAML::Node& node, const std::string& where) {
+  r.check_keys(node, {"x_m", "z_m", "height_m"}, where);
+  Box box;
+  read_span(r, node, "x_m", box.x0, box.x1, where);
+  read_span(r, node, "z_m", box.z0, box.z1, where);
+  r.read(node, "height_m", box.height_m, where);
+  return box;
 }
 
 std::vector<Region> read_regions(const Reader& r, const YAML::Node& list, bool with_factor,
@@ -187,8 +222,8 @@ std::vector<Region> read_regions(const Reader& r, const YAML::Node& list, bool w
 
 Scene read_scene(const Reader& r, const YAML::Node& root) {
   r.check_keys(root,
-               {"preset", "name", "description", "seed", "rig", "edges", "walk", "motion", "imu",
-                "render", "labels", "output"},
+               {"preset", "name", "description", "seed", "rig", "edges", "boxes", "walk", "motion",
+                "imu", "render", "labels", "output"},
                "the scene");
   Scene scene;
   if (const YAML::Node base = root["preset"]) {
@@ -222,6 +257,15 @@ Scene read_scene(const Reader& r, const YAML::Node& root) {
     scene.edges.clear();
     for (std::size_t i = 0; i < edges.size(); ++i) {
       scene.edges.push_back(read_edge(r, edges[i], "edges[" + std::to_string(i) + "]"));
+    }
+  }
+  if (const YAML::Node boxes = root["boxes"]) {
+    if (!boxes.IsSequence()) {
+      r.fail(boxes, "boxes: expected a list");
+    }
+    scene.boxes.clear();
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      scene.boxes.push_back(read_box(r, boxes[i], "boxes[" + std::to_string(i) + "]"));
     }
   }
   if (const YAML::Node walk = root["walk"]) {
@@ -414,6 +458,7 @@ std::string scene_to_yaml(const Scene& scene) {
       e << YAML::Key << "riser_m" << YAML::Value << number(edge.riser_m);
       e << YAML::Key << "tread_m" << YAML::Value << number(edge.tread_m);
       e << YAML::Key << "steps" << YAML::Value << edge.steps;
+      e << YAML::Key << "direction" << YAML::Value << (edge.up ? "up" : "down");
     } else {
       e << YAML::Key << "type" << YAML::Value << "profile";
       e << YAML::Key << "z_m" << YAML::Value << number(edge.z_m);
@@ -427,6 +472,20 @@ std::string scene_to_yaml(const Scene& scene) {
     e << YAML::EndMap;
   }
   e << YAML::EndSeq;
+
+  if (!scene.boxes.empty()) {
+    e << YAML::Key << "boxes" << YAML::Value << YAML::BeginSeq;
+    for (const Box& box : scene.boxes) {
+      e << YAML::Flow << YAML::BeginMap;
+      e << YAML::Key << "x_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << number(box.x0)
+        << number(box.x1) << YAML::EndSeq;
+      e << YAML::Key << "z_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << number(box.z0)
+        << number(box.z1) << YAML::EndSeq;
+      e << YAML::Key << "height_m" << YAML::Value << number(box.height_m);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
 
   const Walk& walk = scene.walk;
   e << YAML::Key << "walk" << YAML::Value << YAML::BeginMap;

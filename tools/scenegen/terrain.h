@@ -16,7 +16,10 @@ struct Vec3 {
 };
 
 // Which kind of face a ray met.
-enum class Surface { kNone, kTread, kRiser };
+enum class Surface { kNone, kTread, kRiser, kBox };
+
+// Which face of a box a ray met: its top, or a side facing along x or along z.
+enum class BoxFace { kTop, kSideX, kSideZ };
 
 // Where a ray meets the terrain. t is the ray parameter: with a direction whose component
 // along the camera's optical axis is 1, it is the depth Z in the camera frame.
@@ -24,7 +27,8 @@ struct Hit {
   Surface surface = Surface::kNone;
   double t = 0.0;
   Vec3 point;
-  double riser_u = 0.0;  // on a riser: the coordinate along its edge line (for texturing)
+  double riser_u = 0.0;          // on a riser: the coordinate along its edge line (for texturing)
+  BoxFace face = BoxFace::kTop;  // on a box
 };
 
 // The ground: a start floor at y = 0 plus the edges' piecewise-constant profiles. Rays are
