@@ -9,18 +9,29 @@ namespace {
 
 // Urgency order for raising: a confirmed danger preempts a fault (it is evidence of a real
 // edge), and a fault preempts a warning (the device cannot see what lies ahead).
+// An obstacle is told below both drop-off cues: an edge is a fall, a box a bump.
 int urgency(Cue cue) {
   switch (cue) {
     case Cue::kNone:
       return 0;
-    case Cue::kWarning:
+    case Cue::kObstacle:
       return 1;
-    case Cue::kFault:
+    case Cue::kWarning:
       return 2;
-    case Cue::kDanger:
+    case Cue::kFault:
       return 3;
+    case Cue::kDanger:
+      return 4;
   }
   return 0;
+}
+
+// The hazard a cue tells: the obstacle's for kObstacle, the drop edge's otherwise.
+NearestObstacle hazard_of(Cue cue, const HazardReport& report, double reach_m) {
+  if (cue == Cue::kObstacle) {
+    return nearest_obstacle(report.obstacles, reach_m);
+  }
+  return {report.dropoff.distance_m, report.dropoff.side};
 }
 
 }  // namespace
@@ -41,10 +52,24 @@ std::string_view to_string(FaultKind kind) {
   return "none";
 }
 
+NearestObstacle nearest_obstacle(const ObstacleReport& obstacles, double reach_m) {
+  const ObstacleSector* nearest = obstacles.nearest_sector();
+  if (nearest == nullptr || nearest->distance_m > reach_m) {
+    return {};
+  }
+  static constexpr Side kThirds[] = {Side::kLeft, Side::kCentre, Side::kRight};
+  const Side side = obstacles.sectors <= 1
+                        ? Side::kCentre
+                        : kThirds[std::clamp(obstacles.nearest * 3 / obstacles.sectors, 0, 2)];
+  return {nearest->distance_m, side};
+}
+
 std::string_view to_string(Cue cue) {
   switch (cue) {
     case Cue::kNone:
       return "none";
+    case Cue::kObstacle:
+      return "obstacle";
     case Cue::kWarning:
       return "warning";
     case Cue::kDanger:
@@ -70,12 +95,17 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   const DropOffState state = dark ? DropOffState::kUnknown : report.dropoff.state;
   last_frame_index_ = report.frame_index;
   last_t_ns_ = report.t_ns;
+  // An obstacle is seen in a dark frame no better than an edge.
+  const bool obstacle =
+      !dark && nearest_obstacle(report.obstacles, params_.obstacle_distance_m).distance_m >= 0.0;
   window_[frames_seen_ % n] = state;
   dark_[frames_seen_ % n] = dark;
+  obstacle_[frames_seen_ % n] = obstacle;
   ++frames_seen_;
 
-  int danger = 0, warning_or_worse = 0, readable = 0, dark_unreadable = 0;
+  int danger = 0, warning_or_worse = 0, readable = 0, dark_unreadable = 0, obstacles = 0;
   for (std::size_t i = 0; i < std::min(frames_seen_, n); ++i) {
+    obstacles += obstacle_[i];
     danger += window_[i] == DropOffState::kDanger;
     warning_or_worse += window_[i] == DropOffState::kDanger || window_[i] == DropOffState::kWarning;
     readable += window_[i] != DropOffState::kUnknown;
@@ -97,10 +127,14 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   }
 
   // Frames in a row that could be read and call for less than the current cue.
-  const bool calls_for_less =
-      state != DropOffState::kUnknown &&
-      (cue_ == Cue::kFault || (cue_ == Cue::kDanger && state != DropOffState::kDanger) ||
-       (cue_ == Cue::kWarning && state == DropOffState::kSafe));
+  // What this frame alone calls for; an unreadable one calls for nothing (it does not vote)
+  // unless it sees an obstacle.
+  const Cue frame_calls = state == DropOffState::kDanger    ? Cue::kDanger
+                          : state == DropOffState::kWarning ? Cue::kWarning
+                          : obstacle                        ? Cue::kObstacle
+                                                            : Cue::kNone;
+  const bool calls_for_less = (state != DropOffState::kUnknown || obstacle) &&
+                              (cue_ == Cue::kFault || urgency(frame_calls) < urgency(cue_));
   clean_run_ = calls_for_less ? clean_run_ + 1 : 0;
 
   Cue wanted = cue_;
@@ -110,9 +144,11 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   } else if (confirmed(warning_or_worse)) {
     wanted = Cue::kWarning;
   } else if (readable >= k) {
-    wanted = Cue::kNone;
+    wanted = obstacles >= k ? Cue::kObstacle : Cue::kNone;
   } else if (static_cast<double>(report.t_ns - blind_since_ns_) >= params_.fault_after_s * 1e9) {
-    wanted = Cue::kFault;
+    wanted = Cue::kFault;  // what stands ahead is no news beside a floor it cannot see
+  } else if (obstacles >= k) {
+    wanted = Cue::kObstacle;
   } else {
     evidence = false;  // too few readable frames to say anything yet: keep the cue
   }
@@ -172,7 +208,7 @@ std::optional<CueEvent> Arbiter::follow_stillness(const HazardReport& report,
                                                   std::int64_t now_mono_ns) {
   // Still: the gait model says so and the edge keeps its distance (a rollator rolls with
   // little pitch, so the gait alone cannot tell; an edge coming nearer always can).
-  const double distance = report.dropoff.distance_m;
+  const double distance = hazard_of(cue_, report, params_.obstacle_distance_m).distance_m;
   const bool still_now =
       report.ground.gait == GaitState::kStill &&
       (still_since_ns_ < 0 || std::abs(distance - still_distance_m_) <= params_.still_distance_m);
@@ -187,7 +223,8 @@ std::optional<CueEvent> Arbiter::follow_stillness(const HazardReport& report,
   // cue just raised is heard in full first).
   const double after_ns = params_.still_after_s * 1e9;
   const bool quiet = params_.still_after_s > 0.0 &&
-                     (cue_ == Cue::kWarning || cue_ == Cue::kDanger) && still_since_ns_ >= 0 &&
+                     (cue_ == Cue::kObstacle || cue_ == Cue::kWarning || cue_ == Cue::kDanger) &&
+                     still_since_ns_ >= 0 &&
                      static_cast<double>(report.t_ns - still_since_ns_) >= after_ns &&
                      static_cast<double>(report.t_ns - cue_since_ns_) >= after_ns;
   if (quiet == quiet_) {
@@ -208,8 +245,9 @@ CueEvent Arbiter::change(Cue wanted, const HazardReport& report, std::int64_t no
   event.frame_index = report.frame_index;
   event.t_ns = report.t_ns;
   event.latency_ns = now_mono_ns - report.t_mono_ns;
-  event.distance_m = report.dropoff.distance_m;
-  event.side = report.dropoff.side;
+  const NearestObstacle hazard = hazard_of(wanted, report, params_.obstacle_distance_m);
+  event.distance_m = hazard.distance_m;
+  event.side = hazard.side;
   if (wanted != cue_) {
     confirmed_ns_ = report.t_ns;
     clean_run_ = 0;

@@ -10,7 +10,9 @@
 
 namespace stepguard {
 
-// Decides from per-frame drop-off states what the user is told, and when that changes.
+// Decides from per-frame drop-off states and obstacles what the user is told, and when
+// that changes. Obstacles within obstacle_distance_m are confirmed by the same k of n and
+// told below both drop-off cues, and below a fault.
 //
 // A cue is raised once confirm_k of the last confirm_n frames call for it or for something
 // more urgent; frames without readable depth (unknown) do not vote, so when depth drops out
@@ -44,6 +46,7 @@ class Arbiter {
   std::optional<CueEvent> source_lost(std::int64_t silent_ns, std::int64_t now_mono_ns);
 
   Cue cue() const { return cue_; }
+  double obstacle_distance_m() const { return params_.obstacle_distance_m; }
   FaultKind fault() const { return fault_; }
   bool quiet() const { return quiet_; }
 
@@ -58,7 +61,8 @@ class Arbiter {
 
   ArbiterParams params_;
   std::array<DropOffState, kMaxWindow> window_{};
-  std::array<bool, kMaxWindow> dark_{};  // per frame of the window: below dark_grey_level
+  std::array<bool, kMaxWindow> dark_{};      // per frame of the window: below dark_grey_level
+  std::array<bool, kMaxWindow> obstacle_{};  // ... an obstacle within obstacle_distance_m
   std::size_t frames_seen_ = 0;
   Cue cue_ = Cue::kNone;
   FaultKind fault_ = FaultKind::kNone;  // why, while cue_ is kFault

@@ -12,6 +12,9 @@ struct ArbiterParams {
   double hold_s = 0.6;         // minimum time a cue stays on after its last confirmation
   int release_m = 3;           // readable frames in a row calling for less, to lower a cue
   double fault_after_s = 1.0;  // unknown depth for this long becomes a "cannot see" fault
+  // An obstacle nearer than this is told (navigation-assistance-rgbd.txt, section 6: a
+  // safety area of 2 m around the user); confirmed and released as the drop-off cues are.
+  double obstacle_distance_m = 2.0;
   // A frame whose rectified left view averages below this grey level (0..255) is not read
   // (its depth is the sensor's noise), and a window blind with such frames is told as too
   // dark rather than "cannot see". 0 reads every frame and never tells darkness.

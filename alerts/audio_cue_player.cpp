@@ -132,6 +132,19 @@ void AudioCuePlayer::start_sound(std::int64_t start_ns, bool first) {
       clip_frames_ = append_tone(0, pitch, params_.beep_s, pan);
       repeat_s = params_.warning_repeat_s;
       break;
+    case Cue::kObstacle: {
+      // The navigation paper's sound map (section 6): pitch by distance, in the ear of the
+      // obstacle's side; two short beeps, so that it is not heard as a drop-off warning.
+      const double short_s = params_.beep_s / 2.0;
+      clip_frames_ = append_tone(0, pitch, short_s, pan);
+      const auto gap = static_cast<std::size_t>(short_s * params_.sample_rate_hz);
+      std::fill_n(
+          clip_.begin() + static_cast<std::ptrdiff_t>(std::min(2 * clip_frames_, clip_.size())),
+          std::min(2 * gap, clip_.size() - std::min(2 * clip_frames_, clip_.size())), 0);
+      clip_frames_ = append_tone(clip_frames_ + gap, pitch, short_s, pan);
+      repeat_s = params_.obstacle_repeat_s;
+      break;
+    }
     case Cue::kFault:
       clip_frames_ = append_tone(0, kFaultHighHz, kFaultToneS, 0.0);
       clip_frames_ = append_tone(clip_frames_, kFaultLowHz, kFaultToneS, 0.0);

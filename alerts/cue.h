@@ -7,9 +7,10 @@
 
 namespace stepguard {
 
-// What the user is being told, in rising urgency. kFault is a device that cannot see: it
-// must never feel like a safe floor.
-enum class Cue : std::uint8_t { kNone, kWarning, kDanger, kFault };
+// What the user is being told, in rising urgency. kObstacle is something standing within
+// the safety distance (arbiter.obstacle_distance_m); kWarning and kDanger are drop-offs;
+// kFault is a device that cannot see: it must never feel like a safe floor.
+enum class Cue : std::uint8_t { kNone, kObstacle, kWarning, kDanger, kFault };
 
 // Why a fault was raised, which decides what the user is told: each has its own phrase, so
 // the user knows whether to wait, move to light, or stop and get help.
@@ -20,6 +21,14 @@ enum class Cue : std::uint8_t { kNone, kWarning, kDanger, kFault };
 enum class FaultKind : std::uint8_t { kNone, kCannotSee, kTooDark, kCamera, kStalled };
 
 std::string_view to_string(Cue cue);
+
+// The nearest obstacle of a report within reach_m, as the cue tells it: its distance and
+// the side of its sector (thirds of the sectors, left to right); distance -1 when none.
+struct NearestObstacle {
+  double distance_m = -1.0;
+  Side side = Side::kNone;
+};
+NearestObstacle nearest_obstacle(const ObstacleReport& obstacles, double reach_m);
 std::string_view to_string(FaultKind kind);
 
 // A change of cue, with the frame that caused it. A change of quiet alone keeps the cue
@@ -35,7 +44,7 @@ struct CueEvent {
   std::uint64_t frame_index = 0;
   std::int64_t t_ns = 0;        // sensor timestamp of the deciding frame
   std::int64_t latency_ns = 0;  // from that frame's capture to the decision
-  double distance_m = -1.0;     // of the drop edge, when known
+  double distance_m = -1.0;     // of the drop edge (of the obstacle for kObstacle), when known
   Side side = Side::kNone;
 };
 

@@ -32,15 +32,27 @@ std::uint8_t motors_for(Side side, std::uint8_t fitted) {
   return (wanted & fitted) != 0 ? static_cast<std::uint8_t>(wanted & fitted) : fitted;
 }
 
-double warning_period_s(const HapticParams& params, const PulseRange& range, double distance_m) {
-  if (!(distance_m >= 0.0) || distance_m >= range.far_m) {
+namespace {
+
+double period_between(const HapticParams& params, double near_m, double far_m, double distance_m) {
+  if (!(distance_m >= 0.0) || distance_m >= far_m) {
     return params.far_period_s;
   }
-  if (distance_m <= range.near_m) {
+  if (distance_m <= near_m) {
     return params.near_period_s;
   }
-  const double share = (distance_m - range.near_m) / (range.far_m - range.near_m);
+  const double share = (distance_m - near_m) / (far_m - near_m);
   return params.near_period_s + (params.far_period_s - params.near_period_s) * share;
+}
+
+}  // namespace
+
+double warning_period_s(const HapticParams& params, const PulseRange& range, double distance_m) {
+  return period_between(params, range.near_m, range.far_m, distance_m);
+}
+
+double obstacle_period_s(const HapticParams& params, const PulseRange& range, double distance_m) {
+  return period_between(params, range.obstacle_near_m, range.obstacle_far_m, distance_m);
 }
 
 MotorState motor_state(const HapticParams& params, const PulseRange& range, std::uint8_t fitted,
@@ -51,6 +63,22 @@ MotorState motor_state(const HapticParams& params, const PulseRange& range, std:
       return {0, kNever};
     case Cue::kDanger:
       return {motors_for(command.side, fitted), kNever};
+    case Cue::kObstacle: {
+      // A double tap each period: tap, gap, tap, each half a warning pulse (at least 30 ms,
+      // what a coin motor needs to spin up and be felt), the rest of the period off.
+      const auto period = std::max<std::int64_t>(
+          static_cast<std::int64_t>(1e9 * obstacle_period_s(params, range, command.distance_m)),
+          4 * 30'000'000);
+      const auto tap = std::clamp(static_cast<std::int64_t>(1e9 * params.pulse_s / 2),
+                                  std::int64_t{30'000'000}, period / 4);
+      const std::int64_t phase = since % period;
+      const std::int64_t cycle_start = t_ns - phase;
+      const std::int64_t slot = phase / tap;  // 0 and 2: on, 1: gap, 3 and on: off
+      if (slot == 0 || slot == 2) {
+        return {motors_for(command.side, fitted), cycle_start + (slot + 1) * tap};
+      }
+      return {0, slot == 1 ? cycle_start + 2 * tap : cycle_start + period};
+    }
     case Cue::kWarning: {
       const auto period =
           static_cast<std::int64_t>(1e9 * warning_period_s(params, range, command.distance_m));

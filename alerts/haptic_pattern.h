@@ -24,11 +24,14 @@ struct MotorState {
   std::int64_t next_change_ns = 0;
 };
 
-// The distances between which a warning's pulse period runs from near to far: the
-// drop-off classifier's bands.
+// The distances between which a pulse period runs from near to far: for a warning the
+// drop-off classifier's bands, for an obstacle from obstacle_near_m to the arbiter's
+// obstacle distance.
 struct PulseRange {
   double near_m = 1.00;
   double far_m = 1.69;
+  double obstacle_near_m = 0.50;
+  double obstacle_far_m = 2.00;
 };
 
 // The fault's rhythm: three short buzzes, then a pause (1.18 s a cycle), on every motor.
@@ -41,6 +44,10 @@ std::uint8_t motors_for(Side side, std::uint8_t fitted);
 // The warning's pulse period at a distance: near_period_s at range.near_m, far_period_s at
 // range.far_m and beyond (or an unknown distance), linear between.
 double warning_period_s(const HapticParams& params, const PulseRange& range, double distance_m);
+// The obstacle's, the same over range.obstacle_near_m .. obstacle_far_m. Its pulses are
+// half a warning's long and come in pairs (a double tap), so an obstacle never feels like
+// an edge.
+double obstacle_period_s(const HapticParams& params, const PulseRange& range, double distance_m);
 
 // The pattern of a command at t_ns (pure: the player thread asks it for every edge).
 MotorState motor_state(const HapticParams& params, const PulseRange& range, std::uint8_t fitted,

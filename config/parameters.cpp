@@ -518,6 +518,9 @@ constexpr std::array kParameters{
     real<&Config::arbiter, &ArbiterParams::fault_after_s>(
         "arbiter.fault_after_s", "s", 0.1, 30.0,
         "Unknown depth for this long becomes a \"cannot see\" fault"),
+    real<&Config::arbiter, &ArbiterParams::obstacle_distance_m>(
+        "arbiter.obstacle_distance_m", "m", 0.3, 10.0,
+        "An obstacle nearer than this is told (the paper's 2 m safety area)"),
     real<&Config::arbiter, &ArbiterParams::dark_grey_level>(
         "arbiter.dark_grey_level", "grey level", 0.0, 255.0,
         "Frames darker than this on average are not read, and told as too dark; 0 = never"),
@@ -549,6 +552,8 @@ constexpr std::array kParameters{
                                                         "Beep period while a danger lasts"),
     real<&Config::audio, &AudioParams::warning_repeat_s>("audio.warning_repeat_s", "s", 0.2, 10.0,
                                                          "Beep period while a warning lasts"),
+    real<&Config::audio, &AudioParams::obstacle_repeat_s>(
+        "audio.obstacle_repeat_s", "s", 0.2, 10.0, "Double-beep period while an obstacle is near"),
     real<&Config::audio, &AudioParams::fault_repeat_s>(
         "audio.fault_repeat_s", "s", 1.0, 60.0, "A fault is told again this often until it clears"),
     boolean<&Config::audio, &AudioParams::speak>("audio.speak",
@@ -614,6 +619,7 @@ constexpr std::array kCrossRules{
     CrossRule{"gait.max_frequency_hz", Relation::kGreater, "gait.min_frequency_hz"},
     CrossRule{"audio.danger_repeat_s", Relation::kGreater, "audio.beep_s"},
     CrossRule{"audio.warning_repeat_s", Relation::kGreater, "audio.beep_s"},
+    CrossRule{"audio.obstacle_repeat_s", Relation::kGreater, "audio.beep_s"},
     CrossRule{"haptics.far_period_s", Relation::kGreaterOrEqual, "haptics.near_period_s"},
 };
 

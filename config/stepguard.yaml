@@ -254,6 +254,8 @@ arbiter:
   release_m: 3
   # Unknown depth for this long becomes a "cannot see" fault [s, 0.1 .. 30]
   fault_after_s: 1.0
+  # An obstacle nearer than this is told (the paper's 2 m safety area) [m, 0.3 .. 10]
+  obstacle_distance_m: 2.0
   # Frames darker than this on average are not read, and told as too dark; 0 = never [grey level, 0 .. 255]
   dark_grey_level: 20.0
   # Standing still this long before a told hazard holds its cue quietly; 0 = never [s, 0 .. 600]
@@ -285,6 +287,8 @@ audio:
   danger_repeat_s: 0.3
   # Beep period while a warning lasts [s, 0.2 .. 10]
   warning_repeat_s: 1.2
+  # Double-beep period while an obstacle is near [s, 0.2 .. 10]
+  obstacle_repeat_s: 0.9
   # A fault is told again this often until it clears [s, 1 .. 60]
   fault_repeat_s: 4.0
   # Say phrases for dangers and faults [true or false]

@@ -16,13 +16,13 @@ namespace stepguard {
 
 namespace {
 
-// Plays cue changes on an output: warning, danger, fault, none in turn, 230..329 ms apart,
-// so that changes fall at every phase of a device's periods and a pattern's cycle.
+// Plays cue changes on an output: warning, danger, fault, obstacle, none in turn, 230..329 ms
+// apart, so that changes fall at every phase of a device's periods and a pattern's cycle.
 void play_cue_changes(CueOutput& output, std::uint64_t cue_changes, double distance_m) {
-  const Cue order[] = {Cue::kWarning, Cue::kDanger, Cue::kFault, Cue::kNone};
+  const Cue order[] = {Cue::kWarning, Cue::kDanger, Cue::kFault, Cue::kObstacle, Cue::kNone};
   for (std::uint64_t i = 0; i < cue_changes; ++i) {
     CueEvent event;
-    event.cue = order[i % 4];
+    event.cue = order[i % 5];
     event.distance_m = distance_m;
     output.on_cue(event, monotonic_ns());
     std::this_thread::sleep_for(std::chrono::milliseconds(230 + static_cast<int>((i * 37) % 100)));
@@ -69,8 +69,9 @@ int run_haptic_bench(const Config& config, std::uint64_t cue_changes) {
   std::string failure;
   HapticPlayer player(
       config.haptics,
-      PulseRange{config.dropoff.danger_distance_m, config.dropoff.warning_distance_m}, *lines,
-      [&failure](std::string_view message) {
+      PulseRange{config.dropoff.danger_distance_m, config.dropoff.warning_distance_m, 0.5,
+                 config.arbiter.obstacle_distance_m},
+      *lines, [&failure](std::string_view message) {
         if (failure.empty()) {
           failure = std::string(message);
         }

@@ -112,8 +112,9 @@ HapticPath make_haptics(const Config& config, Logger& logger) {
   path.lines = std::make_unique<GpiodMotorLines>(config.haptics);
   path.player = std::make_unique<HapticPlayer>(
       config.haptics,
-      PulseRange{config.dropoff.danger_distance_m, config.dropoff.warning_distance_m}, *path.lines,
-      [&logger](std::string_view message) {
+      PulseRange{config.dropoff.danger_distance_m, config.dropoff.warning_distance_m, 0.5,
+                 config.arbiter.obstacle_distance_m},
+      *path.lines, [&logger](std::string_view message) {
         logger.error(message, {{"FAULT", "haptics"}});
       });
   return path;

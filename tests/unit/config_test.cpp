@@ -89,14 +89,16 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(gait, max_rate_hz),
       STEPGUARD_FIELD(arbiter, confirm_k), STEPGUARD_FIELD(arbiter, confirm_n),
       STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, release_m),
-      STEPGUARD_FIELD(arbiter, fault_after_s), STEPGUARD_FIELD(arbiter, dark_grey_level),
+      STEPGUARD_FIELD(arbiter, fault_after_s), STEPGUARD_FIELD(arbiter, obstacle_distance_m),
+      STEPGUARD_FIELD(arbiter, dark_grey_level),
       STEPGUARD_FIELD(arbiter, still_after_s), STEPGUARD_FIELD(arbiter, still_distance_m),
       STEPGUARD_FIELD(audio, enabled), STEPGUARD_FIELD(audio, device),
       STEPGUARD_FIELD(audio, sample_rate_hz), STEPGUARD_FIELD(audio, period_ms),
       STEPGUARD_FIELD(audio, volume), STEPGUARD_FIELD(audio, safety_distance_m),
       STEPGUARD_FIELD(audio, near_tone_hz), STEPGUARD_FIELD(audio, far_tone_hz),
       STEPGUARD_FIELD(audio, beep_s), STEPGUARD_FIELD(audio, danger_repeat_s),
-      STEPGUARD_FIELD(audio, warning_repeat_s), STEPGUARD_FIELD(audio, fault_repeat_s),
+      STEPGUARD_FIELD(audio, warning_repeat_s), STEPGUARD_FIELD(audio, obstacle_repeat_s),
+      STEPGUARD_FIELD(audio, fault_repeat_s),
       STEPGUARD_FIELD(audio, speak), STEPGUARD_FIELD(audio, phrase_cooldown_s),
       STEPGUARD_FIELD(audio, language),
       STEPGUARD_FIELD(audio, danger_phrase), STEPGUARD_FIELD(audio, fault_phrase),
@@ -438,7 +440,7 @@ gait: {window_s: 5.0, min_frequency_hz: 0.5, max_frequency_hz: 1.6, frequency_st
        pitch_harmonic: 1, min_explained_share: 0.6, still_amplitude_deg: 0.5,
        fit_interval_s: 0.1, max_rate_hz: 400.0}
 arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, release_m: 5, fault_after_s: 2.5,
-          dark_grey_level: 12.5, still_after_s: 5.0, still_distance_m: 0.2}
+          obstacle_distance_m: 1.5, dark_grey_level: 12.5, still_after_s: 5.0, still_distance_m: 0.2}
 audio:
   enabled: false
   device: "plughw:1,0"
@@ -451,6 +453,7 @@ audio:
   beep_s: 0.05
   danger_repeat_s: 0.25
   warning_repeat_s: 1.0
+  obstacle_repeat_s: 0.7
   fault_repeat_s: 6
   speak: false
   phrase_cooldown_s: 10
@@ -517,12 +520,13 @@ log: {level: debug}
                    .frequency_step_hz = 0.01, .pitch_harmonic = 1, .min_explained_share = 0.6,
                    .still_amplitude_deg = 0.5, .fit_interval_s = 0.1, .max_rate_hz = 400.0};
   expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .release_m = 5,
-                      .fault_after_s = 2.5, .dark_grey_level = 12.5, .still_after_s = 5.0,
+                      .fault_after_s = 2.5, .obstacle_distance_m = 1.5, .dark_grey_level = 12.5, .still_after_s = 5.0,
                       .still_distance_m = 0.2};
   expected.audio = {.enabled = false, .device = "plughw:1,0", .sample_rate_hz = 48000,
                     .period_ms = 5, .volume = 0.4, .safety_distance_m = 3.0,
                     .near_tone_hz = 2000.0, .far_tone_hz = 400.0, .beep_s = 0.05,
-                    .danger_repeat_s = 0.25, .warning_repeat_s = 1.0, .fault_repeat_s = 6.0,
+                    .danger_repeat_s = 0.25, .warning_repeat_s = 1.0, .obstacle_repeat_s = 0.7,
+                    .fault_repeat_s = 6.0,
                     .speak = false, .phrase_cooldown_s = 10.0, .language = "de", .danger_phrase = "Stufe",
                     .fault_phrase = "Kamerafehler", .blind_phrase = "Keine Sicht",
                     .dark_phrase = "zu dunkel", .stall_phrase = "Systemfehler"};

@@ -54,6 +54,32 @@ TEST(HapticPattern, WarningPulsesFasterAsTheEdgeNears) {
   EXPECT_EQ(motor_state(p, kBands, kCentreMotor, near, 360 * kMs).on, 0);
 }
 
+TEST(HapticPattern, AnObstacleIsADoubleTapOnItsSideComingFasterAsItNears) {
+  HapticParams p;
+  const PulseRange range{1.00, 1.69, 0.5, 2.0};
+  EXPECT_DOUBLE_EQ(obstacle_period_s(p, range, 2.0), p.far_period_s);
+  EXPECT_DOUBLE_EQ(obstacle_period_s(p, range, 0.5), p.near_period_s);
+  EXPECT_LT(obstacle_period_s(p, range, 1.0), obstacle_period_s(p, range, 1.5));
+  const std::uint8_t all = kLeftMotor | kCentreMotor | kRightMotor;
+  const HapticCommand far = command(Cue::kObstacle, Side::kRight, 2.0);
+  // Taps of 50 ms (half a warning pulse): on, off, on, then off to the end of 800 ms.
+  const std::int64_t expected_on[] = {0, 10, 49, 100, 120};
+  for (const std::int64_t ms : expected_on) {
+    EXPECT_EQ(motor_state(p, range, all, far, ms * kMs).on, kRightMotor) << ms;
+  }
+  for (const std::int64_t ms : {50, 99, 150, 400, 799}) {
+    EXPECT_EQ(motor_state(p, range, all, far, ms * kMs).on, 0) << ms;
+  }
+  EXPECT_EQ(motor_state(p, range, all, far, 0).next_change_ns, 50 * kMs);
+  EXPECT_EQ(motor_state(p, range, all, far, 60 * kMs).next_change_ns, 100 * kMs);
+  EXPECT_EQ(motor_state(p, range, all, far, 160 * kMs).next_change_ns, 800 * kMs);
+  EXPECT_EQ(motor_state(p, range, all, far, 810 * kMs).on, kRightMotor);
+  // Near, the period is 250 ms: the next double tap starts at 250 ms.
+  const HapticCommand near = command(Cue::kObstacle, Side::kLeft, 0.4);
+  EXPECT_EQ(motor_state(p, range, all, near, 260 * kMs).on, kLeftMotor);
+  EXPECT_EQ(motor_state(p, range, all, near, 310 * kMs).on, 0);
+}
+
 TEST(HapticPattern, FaultHasARhythmOfItsOwnOnEveryMotor) {
   const HapticParams p;
   const std::uint8_t fitted = kLeftMotor | kRightMotor;

@@ -1,0 +1,165 @@
+#include <gtest/gtest.h>
+
+#include <optional>
+#include <vector>
+
+#include "alerts/arbiter.h"
+
+namespace stepguard {
+namespace {
+
+constexpr std::int64_t kFrameNs = 50'000'000;  // 20 Hz
+
+// One frame: a drop-off state, and an obstacle at distance_m in sector `sector` of three
+// (none when distance_m < 0).
+struct Frame {
+  DropOffState state = DropOffState::kSafe;
+  double obstacle_m = -1.0;
+  int sector = 1;
+};
+
+HazardReport report_of(const Frame& f, std::int64_t t_ns) {
+  HazardReport r;
+  r.t_ns = r.t_mono_ns = t_ns;
+  r.dropoff.state = f.state;
+  r.obstacles.sectors = 3;
+  if (f.obstacle_m >= 0.0) {
+    r.obstacles.nearest = f.sector;
+    r.obstacles.sector[static_cast<std::size_t>(f.sector)].distance_m = f.obstacle_m;
+    r.obstacles.clusters = 1;
+  }
+  return r;
+}
+
+// Feeds frames at 20 Hz; returns the cue after each and keeps the last event.
+std::vector<Cue> drive(Arbiter& arbiter, const std::vector<Frame>& frames, std::int64_t* t_ns,
+                       std::optional<CueEvent>* last = nullptr) {
+  std::vector<Cue> cues;
+  for (const Frame& f : frames) {
+    if (auto event = arbiter.update(report_of(f, *t_ns), *t_ns + 1'000'000); event && last) {
+      *last = event;
+    }
+    cues.push_back(arbiter.cue());
+    *t_ns += kFrameNs;
+  }
+  return cues;
+}
+
+std::vector<Frame> repeat(const Frame& f, int n) {
+  return std::vector<Frame>(static_cast<std::size_t>(n), f);
+}
+
+constexpr auto S = DropOffState::kSafe;
+constexpr auto W = DropOffState::kWarning;
+constexpr auto U = DropOffState::kUnknown;
+
+TEST(ArbiterObstacle, AnObstacleInsideTheSafetyDistanceIsToldWithItsDistanceAndSide) {
+  Arbiter arbiter(ArbiterParams{});  // 3 of 5, 2 m
+  std::int64_t t = 0;
+  std::optional<CueEvent> event;
+  const auto cues = drive(arbiter, repeat({S, 1.6, 0}, 3), &t, &event);
+  EXPECT_EQ(cues[1], Cue::kNone);
+  EXPECT_EQ(cues[2], Cue::kObstacle);
+  ASSERT_TRUE(event);
+  EXPECT_EQ(event->cue, Cue::kObstacle);
+  EXPECT_DOUBLE_EQ(event->distance_m, 1.6);
+  EXPECT_EQ(event->side, Side::kLeft);
+}
+
+TEST(ArbiterObstacle, BeyondTheSafetyDistanceIsNotTold) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  for (const Cue c : drive(arbiter, repeat({S, 2.4, 1}, 10), &t)) {
+    EXPECT_EQ(c, Cue::kNone);
+  }
+  ArbiterParams far;
+  far.obstacle_distance_m = 3.0;
+  Arbiter wider(far);
+  EXPECT_EQ(drive(wider, repeat({S, 2.4, 1}, 3), &t).back(), Cue::kObstacle);
+}
+
+TEST(ArbiterObstacle, OneFrameOfAnObstacleRaisesNothingAndOneMissingFrameDropsNothing) {
+  ArbiterParams params;
+  params.hold_s = 0.3;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  for (const Cue c : drive(arbiter, {{S}, {S, 1.0}, {S}, {S}, {S, 1.0}, {S}, {S}}, &t)) {
+    EXPECT_EQ(c, Cue::kNone);
+  }
+  drive(arbiter, repeat({S, 1.0}, 5), &t);
+  ASSERT_EQ(arbiter.cue(), Cue::kObstacle);
+  for (const Cue c : drive(arbiter, {{S}, {S, 1.0}, {S}, {S, 1.0}}, &t)) {
+    EXPECT_EQ(c, Cue::kObstacle);
+  }
+  // Gone for good: released after the hold time and release_m clean frames.
+  const auto cues = drive(arbiter, repeat({S}, 20), &t);
+  EXPECT_EQ(cues.back(), Cue::kNone);
+}
+
+TEST(ArbiterObstacle, ADropOffIsToldAboveAnObstacleAndTheObstacleAfterIt) {
+  ArbiterParams params;
+  params.hold_s = 0.0;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  drive(arbiter, repeat({S, 1.2, 2}, 5), &t);
+  ASSERT_EQ(arbiter.cue(), Cue::kObstacle);
+  std::optional<CueEvent> event;
+  drive(arbiter, repeat({W, 1.2, 2}, 3), &t, &event);
+  EXPECT_EQ(arbiter.cue(), Cue::kWarning);
+  EXPECT_EQ(event->previous, Cue::kObstacle);
+  // The edge passes (the user turned); the box is still there and is told again.
+  drive(arbiter, repeat({S, 1.2, 2}, 8), &t, &event);
+  EXPECT_EQ(arbiter.cue(), Cue::kObstacle);
+  EXPECT_EQ(event->side, Side::kRight);
+}
+
+TEST(ArbiterObstacle, AWallFillingTheViewIsAnObstacleBeforeTheWindowGoesBlind) {
+  // Depth of the floor bands unreadable, but something stands 0.8 m ahead: told as an
+  // obstacle, and once the floor has been unseen for fault_after_s, as a fault (the
+  // device cannot see whether the floor drops beside the wall).
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  const auto cues = drive(arbiter, repeat({U, 0.8, 1}, 30), &t);
+  EXPECT_EQ(cues[2], Cue::kObstacle);
+  EXPECT_EQ(cues[15], Cue::kObstacle);
+  EXPECT_EQ(cues.back(), Cue::kFault);
+}
+
+TEST(ArbiterObstacle, StandingStillBeforeAnObstacleIsToldQuietly) {
+  ArbiterParams params;
+  params.still_after_s = 1.0;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  bool quiet = false;
+  for (int i = 0; i < 40; ++i) {
+    HazardReport r = report_of({S, 1.0, 1}, t);
+    r.ground.gait = GaitState::kStill;
+    if (auto e = arbiter.update(r, t)) {
+      quiet = e->quiet;
+    }
+    t += kFrameNs;
+  }
+  EXPECT_EQ(arbiter.cue(), Cue::kObstacle);
+  EXPECT_TRUE(quiet);
+}
+
+TEST(ArbiterObstacle, SectorsMapToTheSidesByThirds) {
+  ObstacleReport five;
+  five.sectors = 5;
+  for (const auto& [sector, side] :
+       {std::pair{0, Side::kLeft}, std::pair{1, Side::kLeft}, std::pair{2, Side::kCentre},
+        std::pair{3, Side::kCentre}, std::pair{4, Side::kRight}}) {
+    five.nearest = sector;
+    five.sector[static_cast<std::size_t>(sector)].distance_m = 1.0;
+    EXPECT_EQ(nearest_obstacle(five, 2.0).side, side) << sector;
+  }
+  ObstacleReport one;
+  one.sectors = 1;
+  one.nearest = 0;
+  one.sector[0].distance_m = 1.5;
+  EXPECT_EQ(nearest_obstacle(one, 2.0).side, Side::kCentre);
+  EXPECT_LT(nearest_obstacle(one, 1.0).distance_m, 0.0);
+}
+
+}  // namespace
+}  // namespace stepguard

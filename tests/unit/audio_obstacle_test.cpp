@@ -1,0 +1,63 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "alerts/audio_cue_player.h"
+#include "alerts/tone.h"
+#include "alsa_file_fixture.h"
+#include "drivers/alsa_playback.h"
+#include "pipeline/clock.h"
+
+namespace stepguard {
+namespace {
+
+using testing::AlsaFile;
+using testing::cue;
+using testing::frequency_hz;
+using testing::kRate;
+using testing::rms;
+using testing::sounds;
+
+// The navigation paper's sound map (section 6): an obstacle is two short beeps whose pitch
+// follows its distance, in the ear of its side, again every obstacle_repeat_s.
+TEST_F(AlsaFile, AnObstacleIsADoubleBeepAtItsPitchInTheEarOfItsSide) {
+  AudioParams params;
+  params.obstacle_repeat_s = 0.5;
+  {
+    AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+    AudioCuePlayer player(params, playback, {}, [](std::string_view, bool) {});
+    player.start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    player.on_hazard(1.2, Side::kRight);
+    player.on_cue(cue(Cue::kObstacle, 1.2, Side::kRight), monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1150));
+    player.stop();
+  }
+  const std::vector<std::int16_t> samples = played();
+  // Beeps apart by less than the default gap of sounds() would merge: split at 20 frames.
+  const auto beeps = sounds(samples, 200, 20);
+  ASSERT_GE(beeps.size(), 6u) << "three double beeps in 1.15 s";
+  const double short_s = params.beep_s / 2.0;
+  for (std::size_t k = 0; k + 1 < 6; k += 2) {
+    const double length_s = static_cast<double>(beeps[k].second - beeps[k].first) / kRate;
+    EXPECT_NEAR(length_s, short_s, 0.006) << k;
+    const double tap_gap_s = static_cast<double>(beeps[k + 1].first - beeps[k].first) / kRate;
+    EXPECT_NEAR(tap_gap_s, 2.0 * short_s, 0.006) << "the second beep one beep later";
+    if (k + 2 < beeps.size()) {
+      const double spacing_s = static_cast<double>(beeps[k + 2].first - beeps[k].first) / kRate;
+      EXPECT_NEAR(spacing_s, params.obstacle_repeat_s, 0.03);
+    }
+    const double pitch = beep_pitch_hz(params, 1.2);
+    EXPECT_NEAR(frequency_hz(samples, beeps[k].first, beeps[k].second, 1), pitch, 0.06 * pitch);
+    const PanGains g = pan_gains(side_pan(Side::kRight));
+    const double right = rms(samples, beeps[k].first, beeps[k].second, 1);
+    const double left = rms(samples, beeps[k].first, beeps[k].second, 0);
+    EXPECT_NEAR(right / left, g.right / g.left, 0.05 * g.right / g.left);
+  }
+  // A nearer obstacle sounds higher (the pitch is the same map as the drop-offs').
+  EXPECT_GT(beep_pitch_hz(params, 0.6), beep_pitch_hz(params, 1.2));
+}
+
+}  // namespace
+}  // namespace stepguard
