@@ -29,6 +29,7 @@ add_executable(stepguard_integration_tests
   integration/ground_walk_test.cpp
   integration/matcher_agreement_test.cpp
   integration/haptic_walk_test.cpp
+  integration/obstacle_walk_test.cpp
   integration/walk_fixture.cpp
   integration/service_notify_test.cpp
   integration/walk_test.cpp
