@@ -10,6 +10,7 @@
 #include "drivers/depth_params.h"
 #include "drivers/imu_params.h"
 #include "drivers/recording_params.h"
+#include "pipeline/accessible_section_params.h"
 #include "pipeline/dropoff_params.h"
 #include "pipeline/gait_params.h"
 #include "pipeline/ground_fit_params.h"
@@ -68,6 +69,7 @@ struct Config {
   MatcherParams matcher;
   DropOffParams dropoff;
   ObstacleParams obstacles;
+  AccessibleSectionParams accessible;
   GroundTrackerParams ground;
   GroundFitParams ground_fit;
   GaitParams gait;

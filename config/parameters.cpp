@@ -202,6 +202,9 @@ constexpr std::array kSections{
     SectionSpec{"rectifier", "The working resolution the pipeline matches and classifies at."},
     SectionSpec{"matcher", "SAD block matching; the disparity range follows from the depths."},
     SectionSpec{"dropoff", "The drop-off classifier: floor bands in metres and thresholds."},
+    SectionSpec{"accessible",
+                "The directly accessible section: blocks oriented as the floor, grown from the "
+                "image bottom; the free path's bearing and width."},
     SectionSpec{"obstacles",
                 "What stands on the floor ahead: points above the tracked floor, clustered, the "
                 "nearest per bearing sector."},
@@ -390,6 +393,30 @@ constexpr std::array kParameters{
     real<&Config::dropoff, &DropOffParams::edge_row_share>(
         "dropoff.edge_row_share", "share", 0.0, 1.0,
         "A row whose below-ground share reaches this is past the edge"),
+
+    boolean<&Config::accessible, &AccessibleSectionParams::enabled>(
+        "accessible.enabled", "Find the accessible section and the free path"),
+    integer<&Config::accessible, &AccessibleSectionParams::block_px>(
+        "accessible.block_px", "px", 4, 128,
+        "Coarse block side at 480 rows (the paper's 32), scaled to the working size"),
+    integer<&Config::accessible, &AccessibleSectionParams::fine_block_px>(
+        "accessible.fine_block_px", "px", 4, 64,
+        "Fine block side at 480 rows, for the section's edges"),
+    real<&Config::accessible, &AccessibleSectionParams::angle_tolerance_deg>(
+        "accessible.angle_tolerance_deg", "deg", 1.0, 90.0,
+        "A block's gradient within this of the floor's direction (the paper's pi/8)"),
+    real<&Config::accessible, &AccessibleSectionParams::gradient_ratio>(
+        "accessible.gradient_ratio", "ratio", 1.05, 10.0,
+        "... and within this factor of the floor's gradient magnitude"),
+    real<&Config::accessible, &AccessibleSectionParams::height_tolerance_m>(
+        "accessible.height_tolerance_m", "m", 0.005, 0.5,
+        "... and this close to the floor, to be accessible"),
+    real<&Config::accessible, &AccessibleSectionParams::min_valid_share>(
+        "accessible.min_valid_share", "share", 0.05, 1.0,
+        "A block with less valid depth than this is not read"),
+    real<&Config::accessible, &AccessibleSectionParams::width_at_m>(
+        "accessible.width_at_m", "m", 0.2, 10.0,
+        "The free path's width is measured this far ahead"),
 
     boolean<&Config::obstacles, &ObstacleParams::enabled>(
         "obstacles.enabled", "Find obstacles standing on the floor ahead"),
@@ -611,6 +638,7 @@ constexpr std::array kCrossRules{
     CrossRule{"dropoff.warning_distance_m", Relation::kGreater, "dropoff.danger_distance_m"},
     CrossRule{"arbiter.confirm_n", Relation::kGreaterOrEqual, "arbiter.confirm_k"},
     CrossRule{"obstacles.max_height_m", Relation::kGreater, "obstacles.min_height_m"},
+    CrossRule{"accessible.block_px", Relation::kGreaterOrEqual, "accessible.fine_block_px"},
     CrossRule{"ground_fit.max_points", Relation::kGreaterOrEqual, "ground_fit.min_points"},
     // The tracker must never take a level lower than the detection margin for the user's
     // floor: that level would hide the drop the margin is there to see.

@@ -150,6 +150,25 @@ dropoff:
   # A row whose below-ground share reaches this is past the edge [share, 0 .. 1]
   edge_row_share: 0.25
 
+# The directly accessible section: blocks oriented as the floor, grown from the image bottom; the free path's bearing and width.
+accessible:
+  # Find the accessible section and the free path [true or false]
+  enabled: true
+  # Coarse block side at 480 rows (the paper's 32), scaled to the working size [px, 4 .. 128]
+  block_px: 32
+  # Fine block side at 480 rows, for the section's edges [px, 4 .. 64]
+  fine_block_px: 16
+  # A block's gradient within this of the floor's direction (the paper's pi/8) [deg, 1 .. 90]
+  angle_tolerance_deg: 22.5
+  # ... and within this factor of the floor's gradient magnitude [ratio, 1.05 .. 10]
+  gradient_ratio: 2.0
+  # ... and this close to the floor, to be accessible [m, 0.005 .. 0.5]
+  height_tolerance_m: 0.05
+  # A block with less valid depth than this is not read [share, 0.05 .. 1]
+  min_valid_share: 0.5
+  # The free path's width is measured this far ahead [m, 0.2 .. 10]
+  width_at_m: 1.0
+
 # What stands on the floor ahead: points above the tracked floor, clustered, the nearest per bearing sector.
 obstacles:
   # Find obstacles standing on the floor ahead [true or false]

@@ -50,6 +50,7 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   params.ground_fit = config.ground_fit;
   params.gait = config.gait;
   params.obstacles = config.obstacles;
+  params.accessible = config.accessible;
   params.runtime = config.runtime;
   // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts.
   // Live cameras are always paced by the world.

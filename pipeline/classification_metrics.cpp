@@ -112,4 +112,35 @@ MeanAndError mean_and_error(const std::vector<double>& per_scene) {
   return m;
 }
 
+double f_beta(const BinaryCounts& counts, double beta) {
+  const double tp = static_cast<double>(counts.tp);
+  const double precision = tp / static_cast<double>(counts.tp + counts.fp);
+  const double recall = tp / static_cast<double>(counts.tp + counts.fn);
+  const double b2 = beta * beta;
+  if (tp == 0.0) {
+    return counts.tp + counts.fp == 0 || counts.tp + counts.fn == 0
+               ? std::numeric_limits<double>::quiet_NaN()
+               : 0.0;
+  }
+  return (1.0 + b2) * precision * recall / (b2 * precision + recall);
+}
+
+BinaryCounts mask_counts(const cv::Mat& truth, const cv::Mat& predicted) {
+  CV_Assert(truth.size() == predicted.size() && truth.type() == CV_8U &&
+            predicted.type() == CV_8U);
+  BinaryCounts counts;
+  for (int v = 0; v < truth.rows; ++v) {
+    const auto* t = truth.ptr<std::uint8_t>(v);
+    const auto* p = predicted.ptr<std::uint8_t>(v);
+    for (int u = 0; u < truth.cols; ++u) {
+      const bool positive = t[u] != 0, said = p[u] != 0;
+      counts.tp += positive && said;
+      counts.fp += !positive && said;
+      counts.tn += !positive && !said;
+      counts.fn += positive && !said;
+    }
+  }
+  return counts;
+}
+
 }  // namespace stepguard

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "pipeline/hazard_report.h"
 
 namespace stepguard {
@@ -24,6 +26,13 @@ struct BinaryRates {
 };
 
 BinaryRates rates_of(const BinaryCounts& counts);
+
+// F_beta (accessible-section-detection.txt, eq. 4): (1 + b^2) P R / (b^2 P + R); b = 0.5
+// weighs precision over recall. NaN without positives predicted or present.
+double f_beta(const BinaryCounts& counts, double beta);
+
+// Counts of two masks of the same size, pixel by pixel (non-zero: positive).
+BinaryCounts mask_counts(const cv::Mat& truth, const cv::Mat& predicted);
 
 // Labels (safe, warning, danger) against predictions (unknown, safe, warning, danger) of a
 // set of frames.

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "pipeline/accessible_section_params.h"
 #include "pipeline/dropoff_params.h"
 #include "pipeline/frame_queue.h"
 #include "pipeline/gait_params.h"
@@ -26,6 +27,7 @@ struct PipelineParams {
   GroundFitParams ground_fit;
   GaitParams gait;
   ObstacleParams obstacles;
+  AccessibleSectionParams accessible;
   RuntimeParams runtime;
   DropPolicy drop_policy = DropPolicy::kNewestWins;
 };

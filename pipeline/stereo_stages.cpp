@@ -11,6 +11,9 @@ StereoStages::StereoStages(const PipelineParams& p)
       obstacles_(p.obstacles.enabled
                      ? std::make_unique<ObstacleDetector>(p.obstacles, rectifier_->geometry())
                      : nullptr),
+      accessible_(p.accessible.enabled
+                      ? std::make_unique<AccessibleSection>(p.accessible, rectifier_->geometry())
+                      : nullptr),
       fitter_(std::make_unique<GroundPlaneFitter>(p.ground_fit, rectifier_->geometry(), p.mount)),
       tracker_(std::make_unique<GroundTracker>(p.ground, p.gait, p.mount,
                                                rectifier_->geometry().rectified_from_camera)),
@@ -104,6 +107,14 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
   } else {
     out.obstacles = ObstacleReport{};
     out.obstacles_ns = 0;
+  }
+  if (accessible_) {
+    const std::int64_t accessible_start = monotonic_ns();
+    out.free_path = accessible_->compute(in.disparity16, in.valid_roi, min_d16, out.ground.mount);
+    out.free_path_ns = monotonic_ns() - accessible_start;
+  } else {
+    out.free_path = FreePath{};
+    out.free_path_ns = 0;
   }
   out.frame_index = in.index;
   out.mean_grey = in.mean_grey;

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "pipeline/accessible_section.h"
 #include "pipeline/depth_to_disparity.h"
 #include "pipeline/disparity_frame.h"
 #include "pipeline/dropoff_classifier.h"
@@ -45,6 +46,8 @@ class StereoStages {
   const DropOffClassifier& classifier() const { return *classifier_; }
   // Empty when obstacles.enabled is off.
   const ObstacleDetector* obstacle_detector() const { return obstacles_.get(); }
+  // Empty when accessible.enabled is off.
+  const AccessibleSection* accessible_section() const { return accessible_.get(); }
   // Training and evaluation read the classifier's height histograms; the service does not.
   void keep_height_histograms(bool on) { classifier_->set_histograms(on); }
   const GroundPlaneFitter& ground_fitter() const { return *fitter_; }
@@ -58,7 +61,8 @@ class StereoStages {
   std::unique_ptr<StereoRectifier> rectifier_;
   std::unique_ptr<StereoMatcher> matcher_;
   std::unique_ptr<DropOffClassifier> classifier_;
-  std::unique_ptr<ObstacleDetector> obstacles_;  // null when off
+  std::unique_ptr<ObstacleDetector> obstacles_;    // null when off
+  std::unique_ptr<AccessibleSection> accessible_;  // null when off
   std::unique_ptr<GroundPlaneFitter> fitter_;
   std::unique_ptr<GroundTracker> tracker_;
   std::unique_ptr<DepthToDisparity> depth_;  // built on the first depth frame

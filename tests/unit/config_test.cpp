@@ -63,6 +63,10 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(dropoff, t_rl), STEPGUARD_FIELD(dropoff, t_ru),
       STEPGUARD_FIELD(dropoff, min_valid_share), STEPGUARD_FIELD(dropoff, histogram_bin_m),
       STEPGUARD_FIELD(dropoff, edge_row_share),
+      STEPGUARD_FIELD(accessible, enabled), STEPGUARD_FIELD(accessible, block_px),
+      STEPGUARD_FIELD(accessible, fine_block_px), STEPGUARD_FIELD(accessible, angle_tolerance_deg),
+      STEPGUARD_FIELD(accessible, gradient_ratio), STEPGUARD_FIELD(accessible, height_tolerance_m),
+      STEPGUARD_FIELD(accessible, min_valid_share), STEPGUARD_FIELD(accessible, width_at_m),
       STEPGUARD_FIELD(obstacles, enabled), STEPGUARD_FIELD(obstacles, min_height_m),
       STEPGUARD_FIELD(obstacles, max_height_m), STEPGUARD_FIELD(obstacles, max_range_m),
       STEPGUARD_FIELD(obstacles, sectors), STEPGUARD_FIELD(obstacles, field_deg),
@@ -236,6 +240,7 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
       {"rectifier", field_count<RectifierParams>()},
       {"matcher", field_count<MatcherParams>()},
       {"dropoff", field_count<DropOffParams>()},
+      {"accessible", field_count<AccessibleSectionParams>()},
       {"obstacles", field_count<ObstacleParams>()},
       {"ground", field_count<GroundTrackerParams>()},
       {"ground_fit", field_count<GroundFitParams>()},
@@ -402,6 +407,15 @@ dropoff:
   min_valid_share: 0.5
   histogram_bin_m: 0.02
   edge_row_share: 0.3
+accessible:
+  enabled: false
+  block_px: 24
+  fine_block_px: 12
+  angle_tolerance_deg: 30
+  gradient_ratio: 1.5
+  height_tolerance_m: 0.08
+  min_valid_share: 0.4
+  width_at_m: 1.2
 obstacles:
   enabled: false
   min_height_m: 0.15
@@ -504,6 +518,9 @@ log: {level: debug}
   expected.dropoff = {.danger_distance_m = 1.2, .warning_distance_m = 2.0, .t_gl_margin_m = 0.05,
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
+  expected.accessible = {.enabled = false, .block_px = 24, .fine_block_px = 12,
+                         .angle_tolerance_deg = 30.0, .gradient_ratio = 1.5,
+                         .height_tolerance_m = 0.08, .min_valid_share = 0.4, .width_at_m = 1.2};
   expected.obstacles = {.enabled = false, .min_height_m = 0.15, .max_height_m = 1.8,
                         .max_range_m = 4.0, .sectors = 5, .field_deg = 50.0,
                         .min_area_m2 = 0.02};

@@ -10,6 +10,7 @@ add_library(stepguard_scenegen STATIC
   sequence.cpp
   terrain.cpp
   texture.cpp
+  truth_masks.cpp
 )
 target_link_libraries(stepguard_scenegen PUBLIC ${OpenCV_LIBS} yaml-cpp)
 target_include_directories(stepguard_scenegen SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
