@@ -20,6 +20,7 @@
 #include "pipeline/obstacle_params.h"
 #include "pipeline/rectifier_params.h"
 #include "pipeline/runtime_params.h"
+#include "pipeline/staircase_params.h"
 
 namespace stepguard {
 
@@ -70,6 +71,7 @@ struct Config {
   DropOffParams dropoff;
   ObstacleParams obstacles;
   AccessibleSectionParams accessible;
+  StaircaseParams staircase;
   GroundTrackerParams ground;
   GroundFitParams ground_fit;
   GaitParams gait;

@@ -205,6 +205,9 @@ constexpr std::array kSections{
     SectionSpec{"accessible",
                 "The directly accessible section: blocks oriented as the floor, grown from the "
                 "image bottom; the free path's bearing and width."},
+    SectionSpec{"staircase",
+                "Staircases up and down: horizontal regions of the depth image, chained by "
+                "risers of the building code, modelled by PCA."},
     SectionSpec{"obstacles",
                 "What stands on the floor ahead: points above the tracked floor, clustered, the "
                 "nearest per bearing sector."},
@@ -417,6 +420,34 @@ constexpr std::array kParameters{
     real<&Config::accessible, &AccessibleSectionParams::width_at_m>(
         "accessible.width_at_m", "m", 0.2, 10.0,
         "The free path's width is measured this far ahead"),
+
+    boolean<&Config::staircase, &StaircaseParams::enabled>("staircase.enabled",
+                                                           "Find and model staircases"),
+    integer<&Config::staircase, &StaircaseParams::every_n_frames>(
+        "staircase.every_n_frames", "frames", 1, 30,
+        "Model staircases on every n-th frame (drop-offs are classified on all)"),
+    integer<&Config::staircase, &StaircaseParams::cell_px>(
+        "staircase.cell_px", "px", 2, 32, "Grid cell side at 240 rows, scaled to the working size"),
+    real<&Config::staircase, &StaircaseParams::max_range_m>("staircase.max_range_m", "m", 0.5, 10.0,
+                                                            "Cells further away are not modelled"),
+    real<&Config::staircase, &StaircaseParams::horizontal_deg>(
+        "staircase.horizontal_deg", "deg", 1.0, 45.0,
+        "A cell whose plane tilts less than this is horizontal"),
+    real<&Config::staircase, &StaircaseParams::level_tolerance_m>(
+        "staircase.level_tolerance_m", "m", 0.005, 0.1,
+        "Cells and regions this close in height are one level"),
+    real<&Config::staircase, &StaircaseParams::riser_min_m>(
+        "staircase.riser_min_m", "m", 0.02, 0.5, "H_min: the lowest riser of the building code"),
+    real<&Config::staircase, &StaircaseParams::riser_max_m>(
+        "staircase.riser_max_m", "m", 0.05, 0.6, "H_max: the highest riser of the building code"),
+    real<&Config::staircase, &StaircaseParams::riser_tolerance_m>(
+        "staircase.riser_tolerance_m", "m", 0.0, 0.2,
+        "H_tol: levels differ by H_min - H_tol/2 .. H_max + H_tol/2"),
+    real<&Config::staircase, &StaircaseParams::min_step_width_m>(
+        "staircase.min_step_width_m", "m", 0.1, 5.0,
+        "A level narrower than this is not a step (a box top)"),
+    real<&Config::staircase, &StaircaseParams::min_level_area_m2>(
+        "staircase.min_level_area_m2", "m2", 0.001, 1.0, "Levels smaller than this are noise"),
 
     boolean<&Config::obstacles, &ObstacleParams::enabled>(
         "obstacles.enabled", "Find obstacles standing on the floor ahead"),
@@ -639,6 +670,7 @@ constexpr std::array kCrossRules{
     CrossRule{"arbiter.confirm_n", Relation::kGreaterOrEqual, "arbiter.confirm_k"},
     CrossRule{"obstacles.max_height_m", Relation::kGreater, "obstacles.min_height_m"},
     CrossRule{"accessible.block_px", Relation::kGreaterOrEqual, "accessible.fine_block_px"},
+    CrossRule{"staircase.riser_max_m", Relation::kGreater, "staircase.riser_min_m"},
     CrossRule{"ground_fit.max_points", Relation::kGreaterOrEqual, "ground_fit.min_points"},
     // The tracker must never take a level lower than the detection margin for the user's
     // floor: that level would hide the drop the margin is there to see.

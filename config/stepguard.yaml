@@ -169,6 +169,31 @@ accessible:
   # The free path's width is measured this far ahead [m, 0.2 .. 10]
   width_at_m: 1.0
 
+# Staircases up and down: horizontal regions of the depth image, chained by risers of the building code, modelled by PCA.
+staircase:
+  # Find and model staircases [true or false]
+  enabled: true
+  # Model staircases on every n-th frame (drop-offs are classified on all) [frames, 1 .. 30]
+  every_n_frames: 2
+  # Grid cell side at 240 rows, scaled to the working size [px, 2 .. 32]
+  cell_px: 4
+  # Cells further away are not modelled [m, 0.5 .. 10]
+  max_range_m: 4.0
+  # A cell whose plane tilts less than this is horizontal [deg, 1 .. 45]
+  horizontal_deg: 12.0
+  # Cells and regions this close in height are one level [m, 0.005 .. 0.1]
+  level_tolerance_m: 0.04
+  # H_min: the lowest riser of the building code [m, 0.02 .. 0.5]
+  riser_min_m: 0.13
+  # H_max: the highest riser of the building code [m, 0.05 .. 0.6]
+  riser_max_m: 0.185
+  # H_tol: levels differ by H_min - H_tol/2 .. H_max + H_tol/2 [m, 0 .. 0.2]
+  riser_tolerance_m: 0.06
+  # A level narrower than this is not a step (a box top) [m, 0.1 .. 5]
+  min_step_width_m: 0.5
+  # Levels smaller than this are noise [m2, 0.001 .. 1]
+  min_level_area_m2: 0.015
+
 # What stands on the floor ahead: points above the tracked floor, clustered, the nearest per bearing sector.
 obstacles:
   # Find obstacles standing on the floor ahead [true or false]

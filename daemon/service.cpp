@@ -51,6 +51,7 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   params.gait = config.gait;
   params.obstacles = config.obstacles;
   params.accessible = config.accessible;
+  params.staircase = config.staircase;
   params.runtime = config.runtime;
   // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts.
   // Live cameras are always paced by the world.

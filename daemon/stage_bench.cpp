@@ -53,7 +53,7 @@ void run_variant(const Config& config, const StereoCalibration& calibration,
   c.rectifier.height_px = height;
   c.matcher.engine = engine;
   StereoStages stages(pipeline_params(c, calibration));
-  std::vector<double> rectify, match, ground, classify, obstacles, free_path, total;
+  std::vector<double> rectify, match, ground, classify, obstacles, free_path, stairs, total;
   double searched = 0.0;
   DisparityFrame disparity;
   HazardReport report;
@@ -68,8 +68,12 @@ void run_variant(const Config& config, const StereoCalibration& calibration,
     match.push_back(static_cast<double>(disparity.match_ns - disparity.rectify_ns) * ms);
     ground.push_back(static_cast<double>(report.ground_ns) * ms);
     classify.push_back(static_cast<double>(report.perceive_ns - report.ground_ns -
-                                           report.obstacles_ns - report.free_path_ns) *
+                                           report.obstacles_ns - report.free_path_ns -
+                                           report.staircase_ns) *
                        ms);
+    if (report.staircase_ns > 0) {
+      stairs.push_back(static_cast<double>(report.staircase_ns) * ms);
+    }
     obstacles.push_back(static_cast<double>(report.obstacles_ns) * ms);
     free_path.push_back(static_cast<double>(report.free_path_ns) * ms);
     total.push_back(static_cast<double>(disparity.match_ns + report.perceive_ns) * ms);
@@ -78,13 +82,13 @@ void run_variant(const Config& config, const StereoCalibration& calibration,
   const double counted = static_cast<double>(std::max<std::size_t>(rectify.size(), 1));
   const Quantiles r = quantiles(rectify), m = quantiles(match), g = quantiles(ground),
                   k = quantiles(classify), o = quantiles(obstacles), f = quantiles(free_path),
-                  t = quantiles(total);
+                  s = quantiles(stairs), t = quantiles(total);
   std::printf(
       "%4dx%-4d %-11s %8.2f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f "
-      "%7.3f %7.3f %7.3f\n",
+      "%7.3f %7.3f %7.3f %7.3f %7.3f\n",
       width, height, engine_name(engine), searched / counted, r.median_ms, r.p99_ms, m.median_ms,
       m.p99_ms, g.median_ms, g.p99_ms, k.median_ms, k.p99_ms, o.median_ms, o.p99_ms, f.median_ms,
-      f.p99_ms, t.median_ms, t.p99_ms);
+      f.p99_ms, s.median_ms, s.p99_ms, t.median_ms, t.p99_ms);
   std::fflush(stdout);
 }
 
@@ -114,12 +118,12 @@ int run_stage_bench(const Config& config, const StageBenchRequest& request) {
       "recording: %s, %zu frames in memory (the first %zu of each run not counted), "
       "one thread\n",
       config.source.path.c_str(), frames.size(), kWarmupFrames);
-  std::printf("%-9s %-11s %8s %15s %15s %15s %15s %15s %15s %15s\n", "size", "engine", "searched",
-              "rectify ms", "match ms", "ground ms", "classify ms", "obstacles ms", "free path ms",
-              "total ms");
-  std::printf("%-9s %-11s %8s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s\n", "", "",
-              "share", "p50", "p99", "p50", "p99", "p50", "p99", "p50", "p99", "p50", "p99", "p50",
-              "p99", "p50", "p99");
+  std::printf("%-9s %-11s %8s %15s %15s %15s %15s %15s %15s %15s %15s\n", "size", "engine",
+              "searched", "rectify ms", "match ms", "ground ms", "classify ms", "obstacles ms",
+              "free path ms", "stairs ms", "total ms");
+  std::printf("%-9s %-11s %8s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s\n",
+              "", "", "share", "p50", "p99", "p50", "p99", "p50", "p99", "p50", "p99", "p50", "p99",
+              "p50", "p99", "p50", "p99", "p50", "p99");
   int status = 0;
   for (const auto& [width, height] : request.resolutions) {
     for (const MatcherEngine engine : request.engines) {

@@ -6,6 +6,7 @@
 #include "pipeline/free_path.h"
 #include "pipeline/ground_estimate.h"
 #include "pipeline/obstacle_report.h"
+#include "pipeline/staircase_model.h"
 
 namespace stepguard {
 
@@ -40,9 +41,11 @@ struct HazardReport {
   std::int64_t ground_ns = 0;     // ... of which fitting and tracking the ground
   std::int64_t obstacles_ns = 0;  // ... of which finding obstacles
   std::int64_t free_path_ns = 0;  // ... of which the accessible section
+  std::int64_t staircase_ns = 0;  // ... of which the staircase model (0 on frames it skips)
   DropOffResult dropoff;
   ObstacleReport obstacles;        // what stands on the floor ahead, per bearing sector
   FreePath free_path;              // the directly accessible floor: which way, how far, how wide
+  StaircaseModel staircase;        // the last staircase model (it runs every n-th frame)
   GroundEstimate ground;           // the floor the frame was classified against
   double valid_depth_share = 0.0;  // share of the classified view with valid depth
   // Mean grey level (0..255) of the rectified left view, telling a blind window that is

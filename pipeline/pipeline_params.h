@@ -11,6 +11,7 @@
 #include "pipeline/obstacle_params.h"
 #include "pipeline/rectifier_params.h"
 #include "pipeline/runtime_params.h"
+#include "pipeline/staircase_params.h"
 #include "pipeline/stereo_calibration.h"
 
 namespace stepguard {
@@ -28,6 +29,7 @@ struct PipelineParams {
   GaitParams gait;
   ObstacleParams obstacles;
   AccessibleSectionParams accessible;
+  StaircaseParams staircase;
   RuntimeParams runtime;
   DropPolicy drop_policy = DropPolicy::kNewestWins;
 };

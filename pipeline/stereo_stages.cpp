@@ -1,5 +1,7 @@
 #include "pipeline/stereo_stages.h"
 
+#include <algorithm>
+
 #include "pipeline/clock.h"
 
 namespace stepguard {
@@ -14,6 +16,10 @@ StereoStages::StereoStages(const PipelineParams& p)
       accessible_(p.accessible.enabled
                       ? std::make_unique<AccessibleSection>(p.accessible, rectifier_->geometry())
                       : nullptr),
+      staircase_(p.staircase.enabled
+                     ? std::make_unique<StaircaseDetector>(p.staircase, rectifier_->geometry())
+                     : nullptr),
+      staircase_every_(std::max(1, p.staircase.every_n_frames)),
       fitter_(std::make_unique<GroundPlaneFitter>(p.ground_fit, rectifier_->geometry(), p.mount)),
       tracker_(std::make_unique<GroundTracker>(p.ground, p.gait, p.mount,
                                                rectifier_->geometry().rectified_from_camera)),
@@ -116,6 +122,17 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
     out.free_path = FreePath{};
     out.free_path_ns = 0;
   }
+  // The staircase model may run at a lower rate than the drop-off classifier; the frames it
+  // skips carry the last model (with the time of the frame it was made on).
+  out.staircase_ns = 0;
+  if (staircase_ && perceived_ % static_cast<std::uint64_t>(staircase_every_) == 0) {
+    const std::int64_t staircase_start = monotonic_ns();
+    staircase_model_ = staircase_->detect(in.disparity16, in.valid_roi, min_d16, out.ground.mount);
+    staircase_model_.t_ns = in.t_ns;
+    out.staircase_ns = monotonic_ns() - staircase_start;
+  }
+  ++perceived_;
+  out.staircase = staircase_model_;
   out.frame_index = in.index;
   out.mean_grey = in.mean_grey;
   out.t_ns = in.t_ns;

@@ -18,6 +18,7 @@
 #include "pipeline/pipeline_params.h"
 #include "pipeline/rectifier_params.h"
 #include "pipeline/search_bands.h"
+#include "pipeline/staircase_detector.h"
 #include "pipeline/stereo_calibration.h"
 #include "pipeline/stereo_frame.h"
 #include "pipeline/stereo_matcher.h"
@@ -48,6 +49,8 @@ class StereoStages {
   const ObstacleDetector* obstacle_detector() const { return obstacles_.get(); }
   // Empty when accessible.enabled is off.
   const AccessibleSection* accessible_section() const { return accessible_.get(); }
+  // Empty when staircase.enabled is off.
+  const StaircaseDetector* staircase_detector() const { return staircase_.get(); }
   // Training and evaluation read the classifier's height histograms; the service does not.
   void keep_height_histograms(bool on) { classifier_->set_histograms(on); }
   const GroundPlaneFitter& ground_fitter() const { return *fitter_; }
@@ -63,6 +66,10 @@ class StereoStages {
   std::unique_ptr<DropOffClassifier> classifier_;
   std::unique_ptr<ObstacleDetector> obstacles_;    // null when off
   std::unique_ptr<AccessibleSection> accessible_;  // null when off
+  std::unique_ptr<StaircaseDetector> staircase_;   // null when off
+  int staircase_every_ = 1;
+  std::uint64_t perceived_ = 0;  // frames perceived, for the staircase's rate
+  StaircaseModel staircase_model_;  // the last one
   std::unique_ptr<GroundPlaneFitter> fitter_;
   std::unique_ptr<GroundTracker> tracker_;
   std::unique_ptr<DepthToDisparity> depth_;  // built on the first depth frame

@@ -67,6 +67,12 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(accessible, fine_block_px), STEPGUARD_FIELD(accessible, angle_tolerance_deg),
       STEPGUARD_FIELD(accessible, gradient_ratio), STEPGUARD_FIELD(accessible, height_tolerance_m),
       STEPGUARD_FIELD(accessible, min_valid_share), STEPGUARD_FIELD(accessible, width_at_m),
+      STEPGUARD_FIELD(staircase, enabled), STEPGUARD_FIELD(staircase, every_n_frames),
+      STEPGUARD_FIELD(staircase, cell_px), STEPGUARD_FIELD(staircase, max_range_m),
+      STEPGUARD_FIELD(staircase, horizontal_deg), STEPGUARD_FIELD(staircase, level_tolerance_m),
+      STEPGUARD_FIELD(staircase, riser_min_m), STEPGUARD_FIELD(staircase, riser_max_m),
+      STEPGUARD_FIELD(staircase, riser_tolerance_m), STEPGUARD_FIELD(staircase, min_step_width_m),
+      STEPGUARD_FIELD(staircase, min_level_area_m2),
       STEPGUARD_FIELD(obstacles, enabled), STEPGUARD_FIELD(obstacles, min_height_m),
       STEPGUARD_FIELD(obstacles, max_height_m), STEPGUARD_FIELD(obstacles, max_range_m),
       STEPGUARD_FIELD(obstacles, sectors), STEPGUARD_FIELD(obstacles, field_deg),
@@ -241,6 +247,7 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
       {"matcher", field_count<MatcherParams>()},
       {"dropoff", field_count<DropOffParams>()},
       {"accessible", field_count<AccessibleSectionParams>()},
+      {"staircase", field_count<StaircaseParams>()},
       {"obstacles", field_count<ObstacleParams>()},
       {"ground", field_count<GroundTrackerParams>()},
       {"ground_fit", field_count<GroundFitParams>()},
@@ -416,6 +423,18 @@ accessible:
   height_tolerance_m: 0.08
   min_valid_share: 0.4
   width_at_m: 1.2
+staircase:
+  enabled: false
+  every_n_frames: 3
+  cell_px: 6
+  max_range_m: 3.5
+  horizontal_deg: 10
+  level_tolerance_m: 0.03
+  riser_min_m: 0.12
+  riser_max_m: 0.2
+  riser_tolerance_m: 0.05
+  min_step_width_m: 0.6
+  min_level_area_m2: 0.02
 obstacles:
   enabled: false
   min_height_m: 0.15
@@ -521,6 +540,10 @@ log: {level: debug}
   expected.accessible = {.enabled = false, .block_px = 24, .fine_block_px = 12,
                          .angle_tolerance_deg = 30.0, .gradient_ratio = 1.5,
                          .height_tolerance_m = 0.08, .min_valid_share = 0.4, .width_at_m = 1.2};
+  expected.staircase = {.enabled = false, .every_n_frames = 3, .cell_px = 6, .max_range_m = 3.5,
+                        .horizontal_deg = 10.0, .level_tolerance_m = 0.03, .riser_min_m = 0.12,
+                        .riser_max_m = 0.2, .riser_tolerance_m = 0.05, .min_step_width_m = 0.6,
+                        .min_level_area_m2 = 0.02};
   expected.obstacles = {.enabled = false, .min_height_m = 0.15, .max_height_m = 1.8,
                         .max_range_m = 4.0, .sectors = 5, .field_deg = 50.0,
                         .min_area_m2 = 0.02};

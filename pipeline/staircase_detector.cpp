@@ -1,0 +1,469 @@
+#include "pipeline/staircase_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "pipeline/ground_geometry.h"
+
+namespace stepguard {
+
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+// The principal axes of a 2-D covariance: the unit eigenvector of the larger eigenvalue,
+// and both eigenvalues.
+struct Axes2 {
+  double e1_f = 1.0, e1_l = 0.0;
+  double large = 0.0, small = 0.0;
+};
+
+Axes2 principal_axes(double cff, double cfl, double cll) {
+  const double mean = 0.5 * (cff + cll);
+  const double half_diff = 0.5 * (cff - cll);
+  const double root = std::sqrt(half_diff * half_diff + cfl * cfl);
+  Axes2 a;
+  a.large = mean + root;
+  a.small = mean - root;
+  const double angle = 0.5 * std::atan2(2.0 * cfl, cff - cll);
+  a.e1_f = std::cos(angle);
+  a.e1_l = std::sin(angle);
+  return a;
+}
+
+}  // namespace
+
+std::string_view to_string(StairDirection direction) {
+  switch (direction) {
+    case StairDirection::kNone:
+      return "none";
+    case StairDirection::kUp:
+      return "up";
+    case StairDirection::kDown:
+      return "down";
+  }
+  return "none";
+}
+
+StaircaseDetector::StaircaseDetector(const StaircaseParams& params,
+                                     const RectifiedGeometry& geometry)
+    : params_(params), geometry_(geometry) {
+  cell_px_ =
+      std::max(2, static_cast<int>(std::lround(params_.cell_px * geometry.size.height / 240.0)));
+  cols_ = std::max(1, geometry.size.width / cell_px_);
+  rows_ = std::max(1, geometry.size.height / cell_px_);
+  column_x_.resize(static_cast<std::size_t>(geometry.size.width));
+  for (int u = 0; u < geometry.size.width; ++u) {
+    column_x_[static_cast<std::size_t>(u)] =
+        static_cast<float>((u - geometry.cx_px) / geometry.fx_px);
+  }
+  const auto cells = static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_);
+  cells_.resize(cells);
+  horizontal_.resize(cells);
+  cell_h_.resize(cells);
+  cell_f_.resize(cells);
+  cell_l_.resize(cells);
+  label_.resize(cells);
+  stack_.reserve(cells);
+  regions_.reserve(cells);
+  region_level_.reserve(cells);
+  levels_.reserve(cells);
+  projections_.reserve(cells);
+  histogram_.resize(static_cast<std::size_t>(200.0 * (params_.max_range_m + 1.0)) + 1);
+}
+
+StaircaseModel StaircaseDetector::detect(const cv::Mat& disparity16, const cv::Rect& roi,
+                                         int min_valid_disparity16, const Mount& floor) {
+  std::fill(cells_.begin(), cells_.end(), Cell{});
+  // Every pixel in the floor's frame, as the obstacle detector takes it: Z (n . r) below the
+  // camera, Z (f . r) ahead and Z (l . r) to the right, for the ray r = (x, y, 1).
+  const cv::Vec3d down = floor_down(floor);
+  const cv::Vec3d forward = cv::normalize(cv::Vec3d(0.0, 0.0, 1.0) - down[2] * down);
+  const cv::Vec3d lateral = down.cross(forward);
+  const double depth_k = geometry_.fx_px * geometry_.baseline_m * 16.0;
+  const double area_k = 1.0 / (geometry_.fx_px * geometry_.fx_px);
+  const double h_cam = floor.camera_height_m;
+  const int min_d16 = std::max(1, min_valid_disparity16);
+  const cv::Rect area = roi & cv::Rect(0, 0, cols_ * cell_px_, rows_ * cell_px_);
+  for (int v = area.y; v < area.y + area.height; ++v) {
+    const double y = (v - geometry_.cy_px) / geometry_.fy_px;
+    const double n_row = down[1] * y + down[2], f_row = forward[1] * y + forward[2],
+                 l_row = lateral[1] * y + lateral[2];
+    const auto* row = disparity16.ptr<std::int16_t>(v);
+    Cell* cell_row = &cells_[static_cast<std::size_t>((v / cell_px_) * cols_)];
+    // Cell by cell, so that no pixel pays a division (the Cortex-A8 has no divider).
+    for (int c = area.x / cell_px_; c * cell_px_ < area.x + area.width; ++c) {
+      Cell& cell = cell_row[c];
+      const int to = std::min((c + 1) * cell_px_, area.x + area.width);
+      for (int u = std::max(c * cell_px_, area.x); u < to; ++u) {
+        const int d16 = row[u];
+        if (d16 < min_d16) {
+          continue;
+        }
+        const double z = depth_k / d16;
+        const double x = column_x_[static_cast<std::size_t>(u)];
+        const double h = h_cam - z * (down[0] * x + n_row);
+        const double f = z * (forward[0] * x + f_row);
+        const double l = z * (lateral[0] * x + l_row);
+        cell.n += 1.0;
+        cell.f += f;
+        cell.l += l;
+        cell.h += h;
+        cell.ff += f * f;
+        cell.fl += f * l;
+        cell.ll += l * l;
+        cell.fh += f * h;
+        cell.lh += l * h;
+        cell.hh += h * h;
+        // The footprint on a horizontal surface: a pixel covers (Z / f)^2 facing the
+        // camera, and 1 / (n . r) times that on a tread seen obliquely (a far tread seen at
+        // a grazing angle is larger than its pixels suggest).
+        const double below = std::max(h_cam - h, 0.05);
+        cell.area_m2 += static_cast<float>(z * z * area_k * z / below);
+      }
+    }
+  }
+  disparity16_ = &disparity16;
+  area_ = area;
+  min_d16_ = min_d16;
+  down_ = down;
+  forward_ = forward;
+  lateral_ = lateral;
+  camera_height_m_ = h_cam;
+  fit_cells(floor);
+  grow_regions();
+  form_levels();
+  const StaircaseModel up = model_chain(+1);
+  const StaircaseModel down_model = model_chain(-1);
+  // One staircase is told: the one with more steps in view, the nearer on a tie.
+  if (down_model.steps > up.steps || (down_model.steps == up.steps && down_model.steps > 0 &&
+                                      down_model.distance_m < up.distance_m)) {
+    return down_model;
+  }
+  return up;
+}
+
+void StaircaseDetector::fit_cells(const Mount& /*floor*/) {
+  const double max_slope = std::tan(params_.horizontal_deg / kDegrees);
+  const double min_points = 0.5 * cell_px_ * cell_px_;
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    const Cell& c = cells_[i];
+    horizontal_[i] = 0;
+    if (c.n < min_points) {
+      continue;
+    }
+    // The cell's plane h = a f + b l + e by least squares about its centroid: its normal
+    // is (-a, -b, 1); horizontal when the slope is under horizontal_deg.
+    const double mf = c.f / c.n, ml = c.l / c.n, mh = c.h / c.n;
+    const double cff = c.ff / c.n - mf * mf, cfl = c.fl / c.n - mf * ml, cll = c.ll / c.n - ml * ml;
+    const double cfh = c.fh / c.n - mf * mh, clh = c.lh / c.n - ml * mh;
+    const double chh = c.hh / c.n - mh * mh;
+    const double det = cff * cll - cfl * cfl;
+    cell_h_[i] = mh;
+    cell_f_[i] = mf;
+    cell_l_[i] = ml;
+    if (det <= 1e-12 || std::hypot(mf, ml) > params_.max_range_m) {
+      continue;  // points on a line (a riser seen edge on), or too far to model
+    }
+    const double a = (cll * cfh - cfl * clh) / det;
+    const double b = (cff * clh - cfl * cfh) / det;
+    const double residual = chh - (a * cfh + b * clh);
+    horizontal_[i] = a * a + b * b <= max_slope * max_slope &&
+                     residual <= params_.level_tolerance_m * params_.level_tolerance_m / 4.0;
+  }
+}
+
+void StaircaseDetector::grow_regions() {
+  // Region growing over the grid (section 4): from each unlabelled horizontal cell, its
+  // 4-neighbours of about its height join, and theirs, while they stay within
+  // level_tolerance_m of the seed.
+  std::fill(label_.begin(), label_.end(), -1);
+  regions_.clear();
+  const double step = params_.level_tolerance_m / 2.0;
+  for (int seed = 0; seed < rows_ * cols_; ++seed) {
+    if (!horizontal_[static_cast<std::size_t>(seed)] ||
+        label_[static_cast<std::size_t>(seed)] >= 0) {
+      continue;
+    }
+    const auto id = static_cast<std::int32_t>(regions_.size());
+    const double seed_h = cell_h_[static_cast<std::size_t>(seed)];
+    Region region;
+    stack_.clear();
+    stack_.push_back(seed);
+    label_[static_cast<std::size_t>(seed)] = id;
+    while (!stack_.empty()) {
+      const int i = stack_.back();
+      stack_.pop_back();
+      const auto ui = static_cast<std::size_t>(i);
+      const Cell& c = cells_[ui];
+      region.w += c.n;
+      region.f += c.f;
+      region.l += c.l;
+      region.h += c.h;
+      region.hh += c.hh;
+      region.ff += c.ff;
+      region.fl += c.fl;
+      region.ll += c.ll;
+      region.area_m2 += static_cast<double>(c.area_m2);
+      const int r = i / cols_, col = i % cols_;
+      const int neighbours[4] = {r > 0 ? i - cols_ : -1, r + 1 < rows_ ? i + cols_ : -1,
+                                 col > 0 ? i - 1 : -1, col + 1 < cols_ ? i + 1 : -1};
+      for (const int j : neighbours) {
+        if (j < 0) {
+          continue;
+        }
+        const auto uj = static_cast<std::size_t>(j);
+        if (horizontal_[uj] && label_[uj] < 0 && std::abs(cell_h_[uj] - cell_h_[ui]) <= step &&
+            std::abs(cell_h_[uj] - seed_h) <= params_.level_tolerance_m) {
+          label_[uj] = id;
+          stack_.push_back(j);
+        }
+      }
+    }
+    regions_.push_back(region);
+  }
+}
+
+void StaircaseDetector::form_levels() {
+  // Planar regions of one height (within level_tolerance_m) are one level: a tread split by
+  // an occlusion (a person on the stairs) is still one step. The floor is the level at 0.
+  levels_.clear();
+  region_level_.assign(regions_.size(), -1);
+  for (std::size_t r = 0; r < regions_.size(); ++r) {
+    const Region& region = regions_[r];
+    if (region.area_m2 < params_.min_level_area_m2 / 4.0) {
+      continue;
+    }
+    const double h = region.h / region.w;
+    const double spread = std::sqrt(std::max(0.0, region.hh / region.w - h * h));
+    if (spread > params_.level_tolerance_m) {
+      continue;  // the planar test: a curved or sloping surface, not a tread
+    }
+    int level = -1;
+    for (std::size_t k = 0; k < levels_.size(); ++k) {
+      if (std::abs(levels_[k].height_m - h) <= params_.level_tolerance_m) {
+        level = static_cast<int>(k);
+        break;
+      }
+    }
+    if (level < 0) {
+      level = static_cast<int>(levels_.size());
+      levels_.push_back(Level{});
+    }
+    Level& l = levels_[static_cast<std::size_t>(level)];
+    const double w = l.sum_w + region.w;
+    l.height_m = (l.height_m * l.sum_w + region.h) / w;
+    l.forward_m = (l.forward_m * l.sum_w + region.f) / w;
+    l.lateral_m = (l.lateral_m * l.sum_w + region.l) / w;
+    l.ff += region.ff;
+    l.fl += region.fl;
+    l.ll += region.ll;
+    l.sum_w = w;
+    l.area_m2 += region.area_m2;
+    region_level_[r] = level;
+  }
+}
+
+double StaircaseDetector::quantile(int level, double a_f, double a_l, double share, double b_f,
+                                   double b_l, double b_lo, double b_hi) const {
+  projections_.clear();
+  for (std::size_t i = 0; i < label_.size(); ++i) {
+    const int region = label_[i];
+    const double b = cell_f_[i] * b_f + cell_l_[i] * b_l;
+    if (region >= 0 && region_level_[static_cast<std::size_t>(region)] == level && b >= b_lo &&
+        b <= b_hi) {
+      projections_.push_back(static_cast<float>(cell_f_[i] * a_f + cell_l_[i] * a_l));
+    }
+  }
+  if (projections_.empty()) {
+    return 0.0;
+  }
+  const auto k = static_cast<std::size_t>(share * static_cast<double>(projections_.size() - 1));
+  std::nth_element(projections_.begin(), projections_.begin() + static_cast<std::ptrdiff_t>(k),
+                   projections_.end());
+  return static_cast<double>(projections_[k]);
+}
+
+double StaircaseDetector::pixel_quantile(int level, double a_f, double a_l, double share,
+                                         double b_f, double b_l, double b_lo, double b_hi) const {
+  // Projections from -(max_range_m + 1) to +(max_range_m + 1) m in 1 cm bins.
+  std::fill(histogram_.begin(), histogram_.end(), 0U);
+  const double offset = 0.5 * static_cast<double>(histogram_.size() - 1) / 100.0;
+  const double depth_k = geometry_.fx_px * geometry_.baseline_m * 16.0;
+  std::uint64_t total = 0;
+  for (int r = 0; r < rows_; ++r) {
+    for (int c = 0; c < cols_; ++c) {
+      const int region = label_[static_cast<std::size_t>(r * cols_ + c)];
+      if (region < 0 || region_level_[static_cast<std::size_t>(region)] != level) {
+        continue;
+      }
+      const cv::Rect cell = cv::Rect(c * cell_px_, r * cell_px_, cell_px_, cell_px_) & area_;
+      for (int v = cell.y; v < cell.y + cell.height; ++v) {
+        const double y = (v - geometry_.cy_px) / geometry_.fy_px;
+        const auto* row = disparity16_->ptr<std::int16_t>(v);
+        for (int u = cell.x; u < cell.x + cell.width; ++u) {
+          if (row[u] < min_d16_) {
+            continue;
+          }
+          const double z = depth_k / row[u];
+          const double x = column_x_[static_cast<std::size_t>(u)];
+          const double f = z * (forward_[0] * x + forward_[1] * y + forward_[2]);
+          const double l = z * (lateral_[0] * x + lateral_[1] * y + lateral_[2]);
+          const double b = f * b_f + l * b_l;
+          if (b < b_lo || b > b_hi) {
+            continue;
+          }
+          const double bin = std::round((f * a_f + l * a_l + offset) * 100.0);
+          if (bin >= 0.0 && bin < static_cast<double>(histogram_.size())) {
+            ++histogram_[static_cast<std::size_t>(bin)];
+            ++total;
+          }
+        }
+      }
+    }
+  }
+  if (total == 0) {
+    return 0.0;
+  }
+  const auto wanted = static_cast<std::uint64_t>(share * static_cast<double>(total - 1));
+  std::uint64_t seen = 0;
+  for (std::size_t i = 0; i < histogram_.size(); ++i) {
+    if (seen + histogram_[i] > wanted) {
+      // Linear within the bin, which spans bin centre +-0.5 cm.
+      const double within = (static_cast<double>(wanted - seen) + 0.5) / histogram_[i];
+      return (static_cast<double>(i) - 0.5 + within) / 100.0 - offset;
+    }
+    seen += histogram_[i];
+  }
+  return static_cast<double>(histogram_.size() - 1) / 100.0 - offset;
+}
+
+StaircaseModel StaircaseDetector::model_chain(int sign) const {
+  StaircaseModel model;
+  // The floor: the level nearest height 0 (the tracked floor), if seen.
+  double floor_h = 0.0;
+  int floor_level = -1;
+  for (std::size_t k = 0; k < levels_.size(); ++k) {
+    const Level& l = levels_[k];
+    if (std::abs(l.height_m) <= params_.level_tolerance_m &&
+        l.area_m2 >= params_.min_level_area_m2 &&
+        (floor_level < 0 || l.area_m2 > levels_[static_cast<std::size_t>(floor_level)].area_m2)) {
+      floor_h = l.height_m;
+      floor_level = static_cast<int>(k);
+    }
+  }
+  // Chain levels from the floor by risers within the code's band (section 5.1).
+  const double lo = params_.riser_min_m - params_.riser_tolerance_m / 2.0;
+  const double hi = params_.riser_max_m + params_.riser_tolerance_m / 2.0;
+  int chain[16];
+  int n = 0;
+  double previous_h = floor_h;
+  double previous_f = 0.0, previous_l = 0.0;
+  bool first = true;
+  for (;;) {
+    // Of the levels a riser away, the largest: a tread, rather than a strip of a riser or
+    // of noise that happens to lie at a height between two.
+    int best = -1;
+    for (std::size_t k = 0; k < levels_.size(); ++k) {
+      const Level& l = levels_[k];
+      const double rise = sign * (l.height_m - previous_h);
+      if (rise < lo || rise > hi || l.area_m2 < params_.min_level_area_m2) {
+        continue;
+      }
+      // Connected: a step is within a metre of the one before (a table top is not).
+      if (!first && std::hypot(l.forward_m - previous_f, l.lateral_m - previous_l) > 1.0) {
+        continue;
+      }
+      if (best < 0 || l.area_m2 > levels_[static_cast<std::size_t>(best)].area_m2) {
+        best = static_cast<int>(k);
+      }
+    }
+    if (best < 0 || n == 16) {
+      break;
+    }
+    chain[n++] = best;
+    const Level& l = levels_[static_cast<std::size_t>(best)];
+    previous_h = l.height_m;
+    previous_f = l.forward_m;
+    previous_l = l.lateral_m;
+    first = false;
+  }
+  if (n == 0) {
+    return model;
+  }
+  // The PCA of each level's footprint (section 5.2): the widest gives the width and the
+  // stairs' direction, its second component, pointing away from the user.
+  double best_width = 0.0;
+  double dir_f = 1.0, dir_l = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Level& l = levels_[static_cast<std::size_t>(chain[i])];
+    const double cff = l.ff / l.sum_w - l.forward_m * l.forward_m;
+    const double cfl = l.fl / l.sum_w - l.forward_m * l.lateral_m;
+    const double cll = l.ll / l.sum_w - l.lateral_m * l.lateral_m;
+    const Axes2 axes = principal_axes(cff, cfl, cll);
+    const double width = quantile(chain[i], axes.e1_f, axes.e1_l, 0.97) -
+                         quantile(chain[i], axes.e1_f, axes.e1_l, 0.03);
+    if (width > best_width) {
+      best_width = width;
+      dir_f = -axes.e1_l;  // the second component: e1 turned a quarter
+      dir_l = axes.e1_f;
+    }
+  }
+  const Level& first_level = levels_[static_cast<std::size_t>(chain[0])];
+  if (dir_f * first_level.forward_m + dir_l * first_level.lateral_m < 0.0) {
+    dir_f = -dir_f;
+    dir_l = -dir_l;
+  }
+  if (best_width < params_.min_step_width_m) {
+    return model;  // a box top, or a strip of noise
+  }
+  // Risers: the least-squares slope of height over level number through the floor.
+  double kh = 0.0, kk = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double k = i + 1;
+    kh += k * sign * (levels_[static_cast<std::size_t>(chain[i])].height_m - floor_h);
+    kk += k * k;
+  }
+  // Step edges along the direction: near edges going up, far edges going down. Each pair
+  // of consecutive steps is compared over the stretch of width both show, so that a step
+  // cut off by the image's border (stairs seen side-on) does not move its edge.
+  const double edge_share = sign > 0 ? 0.03 : 0.97;
+  const double across_f = -dir_l, across_l = dir_f;
+  // Pairs are weighted by the pixels of their smaller step: a tread seen at a grazing
+  // angle near the top of the view spans a few rows, which the matcher's window smears
+  // into the risers around it.
+  double tread_sum = 0.0, tread_weight = 0.0;
+  for (int i = 0; i + 1 < n; ++i) {
+    const double weight = std::min(levels_[static_cast<std::size_t>(chain[i])].sum_w,
+                                   levels_[static_cast<std::size_t>(chain[i + 1])].sum_w);
+    const double w_lo = std::max(quantile(chain[i], across_f, across_l, 0.03),
+                                 quantile(chain[i + 1], across_f, across_l, 0.03));
+    const double w_hi = std::min(quantile(chain[i], across_f, across_l, 0.97),
+                                 quantile(chain[i + 1], across_f, across_l, 0.97));
+    tread_sum +=
+        weight *
+        (pixel_quantile(chain[i + 1], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi) -
+         pixel_quantile(chain[i], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi));
+    tread_weight += weight;
+  }
+  model.direction = sign > 0 ? StairDirection::kUp : StairDirection::kDown;
+  model.steps = n;
+  model.riser_m = kh / kk;
+  model.tread_m = tread_weight > 0.0 ? tread_sum / tread_weight : 0.0;
+  model.width_m = best_width;
+  // The first step's edge: its riser's foot going up; going down, the floor's end (the
+  // first tread's visible strip begins further on, behind the edge that hides its start).
+  model.distance_m = pixel_quantile(chain[0], dir_f, dir_l, 0.03, 0.0, 0.0, -1.0, 1.0);
+  if (sign < 0 && floor_level >= 0) {
+    const double w_lo = quantile(chain[0], across_f, across_l, 0.03);
+    const double w_hi = quantile(chain[0], across_f, across_l, 0.97);
+    model.distance_m =
+        pixel_quantile(floor_level, dir_f, dir_l, 0.97, across_f, across_l, w_lo, w_hi);
+  }
+  model.bearing_deg = std::atan2(first_level.lateral_m, first_level.forward_m) * kDegrees;
+  model.yaw_deg = std::atan2(dir_l, dir_f) * kDegrees;
+  return model;
+}
+
+}  // namespace stepguard

@@ -1,0 +1,95 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "pipeline/mount.h"
+#include "pipeline/rectified_geometry.h"
+#include "pipeline/staircase_model.h"
+#include "pipeline/staircase_params.h"
+
+namespace stepguard {
+
+// Staircases up and down (staircase-detection-modelling-rgbd.txt, sections 4-5) on the
+// organised depth image, no kd-tree: the image is cut into cells of cell_px, each cell's
+// points are taken into the tracked floor's frame and fitted with a plane (its normal),
+// horizontal cells are grown into regions of one height (region growing over the grid's
+// neighbours), a region whose heights scatter is not planar, and planar regions are
+// classified against the floor: the floor itself, or step candidates from
+// H_min - H_tol/2 above or below it. Candidates of one height form a level; levels chained
+// from the floor by risers within the code's band make the staircase, and the PCA of each
+// level's footprint gives the width and the stairs' direction (section 5.2). Risers are
+// the least-squares slope of level height over level number, treads the mean distance
+// between consecutive step edges along that direction: near edges going up (a riser's
+// foot is seen), far edges going down (a nosing is seen, the tread's back is hidden by
+// the step above). A single step must be min_step_width_m wide, so a box top is not one.
+// Buffers are sized at construction: detect() allocates nothing.
+class StaircaseDetector {
+ public:
+  StaircaseDetector(const StaircaseParams& params, const RectifiedGeometry& geometry);
+
+  StaircaseModel detect(const cv::Mat& disparity16, const cv::Rect& roi, int min_valid_disparity16,
+                        const Mount& floor);
+
+  // Levels found in the last detect() (for tests and evaluation): height above the floor
+  // and footprint centroid, floor level first.
+  struct Level {
+    double height_m = 0.0;
+    double area_m2 = 0.0;
+    double forward_m = 0.0, lateral_m = 0.0;  // centroid
+    double sum_w = 0.0;                       // cell weight (points)
+    double ff = 0.0, fl = 0.0, ll = 0.0;      // weighted second moments of the footprint
+  };
+  const std::vector<Level>& levels() const { return levels_; }
+
+ private:
+  struct Cell {
+    double n = 0, f = 0, l = 0, h = 0, ff = 0, fl = 0, ll = 0, fh = 0, lh = 0, hh = 0;
+    float area_m2 = 0.0F;
+  };
+  struct Region {
+    double w = 0, f = 0, l = 0, h = 0, hh = 0, ff = 0, fl = 0, ll = 0;
+    double area_m2 = 0.0;
+  };
+
+  void fit_cells(const Mount& floor);
+  void grow_regions();
+  void form_levels();
+  StaircaseModel model_chain(int sign) const;
+  // The share-quantile of a level's cells projected on (a_f, a_l), of those whose
+  // projection on (b_f, b_l) lies in [b_lo, b_hi].
+  double quantile(int level, double a_f, double a_l, double share, double b_f = 0.0,
+                  double b_l = 0.0, double b_lo = -1e9, double b_hi = 1e9) const;
+
+  // The share-quantile, pixel by pixel (1 cm bins), of a level's points projected on
+  // (a_f, a_l), of those whose projection on (b_f, b_l) lies in [b_lo, b_hi]: a step's edge
+  // to well under a cell (a cell of a tread seen at a grazing angle is 10 cm long).
+  double pixel_quantile(int level, double a_f, double a_l, double share, double b_f, double b_l,
+                        double b_lo, double b_hi) const;
+
+  StaircaseParams params_;
+  RectifiedGeometry geometry_;
+  int cell_px_ = 4;
+  int cols_ = 0, rows_ = 0;
+  std::vector<float> column_x_;  // (u - cx) / fx
+  std::vector<Cell> cells_;
+  std::vector<std::uint8_t> horizontal_;
+  std::vector<double> cell_h_, cell_f_, cell_l_;  // per cell: mean height, forward, lateral
+  std::vector<std::int32_t> label_;               // per cell: region, -1 none
+  std::vector<std::int32_t> stack_;
+  std::vector<Region> regions_;
+  std::vector<std::int32_t> region_level_;  // per region: level, -1 none
+  std::vector<Level> levels_;
+  mutable std::vector<float> projections_;        // quantile work
+  mutable std::vector<std::uint32_t> histogram_;  // pixel_quantile work, 1 cm bins
+  // The frame being modelled, for pixel_quantile.
+  const cv::Mat* disparity16_ = nullptr;
+  cv::Rect area_;
+  int min_d16_ = 1;
+  cv::Vec3d down_, forward_, lateral_;
+  double camera_height_m_ = 0.0;
+};
+
+}  // namespace stepguard

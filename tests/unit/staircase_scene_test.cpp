@@ -1,0 +1,128 @@
+// Staircases rendered by the scene generator and modelled through the real stages (matcher,
+// ground tracking, staircase detection) at 320x240, from a rollator mount looking 20
+// degrees down: the model against the generator's true geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "daemon/service.h"
+#include "pipeline/stereo_stages.h"
+#include "rig_calibration.h"
+#include "tools/scenegen/render.h"
+
+namespace stepguard {
+namespace {
+
+struct Seen {
+  StaircaseModel model;  // of the last frame
+  int frames_with_stairs = 0;
+  int frames = 0;
+};
+
+// Frames from z = 0 (standing, the tracker settles), each with its own pixel noise.
+Seen look(const std::vector<scenegen::Edge>& edges, const std::vector<scenegen::Box>& boxes,
+          double tilt_deg = 20.0, int frames = 6) {
+  scenegen::Scene scene;
+  scene.rig.tilt_deg = tilt_deg;
+  scene.edges = edges;
+  scene.boxes = boxes;
+  scene.render.noise_sigma = 1.0;
+  scenegen::set_resolution(scene, 320, 240);
+  const scenegen::Renderer renderer(scene);
+  Config config;
+  config.rectifier = {320, 240};
+  config.mount.camera_height_m = scene.rig.camera_height_m;
+  config.mount.tilt_deg = scene.rig.tilt_deg;
+  if (tilt_deg < 30.0) {
+    // The drop-off bands and the ground fit where this mount sees the floor.
+    config.dropoff.danger_distance_m = 1.6;
+    config.dropoff.warning_distance_m = 2.4;
+    config.ground_fit.region_distance_m = 2.0;
+  } else {
+    config.ground_fit.region_distance_m = 0.75;  // the floor before the stairs
+  }
+  config.staircase.every_n_frames = 1;
+  StereoStages stages(pipeline_params(config, testing::rig_calibration(scene.rig)));
+  StereoFrame frame;
+  DisparityFrame disparity;
+  HazardReport report;
+  Seen seen;
+  for (int i = 0; i < frames; ++i) {
+    const scenegen::StereoPair pair =
+        renderer.render(renderer.pose_at(0.0, 0.0), static_cast<std::uint64_t>(i));
+    frame.left = pair.left;
+    frame.right = pair.right;
+    frame.index = static_cast<std::uint64_t>(i);
+    frame.t_ns = frame.t_mono_ns = i * 50'000'000LL;
+    stages.match(frame, disparity);
+    stages.perceive(disparity, report);
+    if (i >= 2) {
+      ++seen.frames;
+      seen.frames_with_stairs += report.staircase.direction != StairDirection::kNone;
+    }
+  }
+  seen.model = report.staircase;
+  const StaircaseModel& m = seen.model;
+  std::printf(
+      "  %s, %d steps, riser %.3f m, tread %.3f m, width %.2f m, at %.2f m, bearing %.1f, "
+      "yaw %.1f deg; %d of %d frames\n",
+      std::string(to_string(m.direction)).c_str(), m.steps, m.riser_m, m.tread_m, m.width_m,
+      m.distance_m, m.bearing_deg, m.yaw_deg, seen.frames_with_stairs, seen.frames);
+  return seen;
+}
+
+TEST(StaircaseScene, AscendingStairsAheadAreModelledWithinOnePointFiveCentimetres) {
+  // From 1.4-1.6 m the first three treads are in view (the fourth, 0.68 m up, is seen
+  // edge on).
+  for (const double at_m : {1.4, 1.5, 1.6}) {
+    SCOPED_TRACE(at_m);
+    const Seen s = look({scenegen::stairs_up(at_m, 0.17, 0.30, 5)}, {});
+    ASSERT_EQ(s.model.direction, StairDirection::kUp);
+    EXPECT_EQ(s.model.steps, 3);
+    EXPECT_NEAR(s.model.riser_m, 0.17, 0.015);
+    EXPECT_NEAR(s.model.tread_m, 0.30, 0.015);
+    EXPECT_NEAR(s.model.distance_m, at_m, 0.05 * at_m);
+    EXPECT_NEAR(s.model.yaw_deg, 0.0, 5.0);
+    EXPECT_EQ(s.frames_with_stairs, s.frames);
+  }
+}
+
+TEST(StaircaseScene, SideOnStairsKeepTheirGeometry) {
+  for (const double yaw : {30.0, -50.0, 70.0}) {
+    SCOPED_TRACE(yaw);
+    const Seen s = look({scenegen::stairs_up(2.2, 0.17, 0.30, 5, yaw)}, {});
+    ASSERT_EQ(s.model.direction, StairDirection::kUp);
+    EXPECT_NEAR(s.model.riser_m, 0.17, 0.015);
+    if (s.model.steps > 1) {
+      EXPECT_NEAR(s.model.tread_m, 0.30, 0.015);
+    }
+  }
+}
+
+// From 0.78 m a descending flight hides its treads behind their nosings until the user is
+// near its top: seen from the seed mount (38 degrees) at 0.8 m, each tread shows a strip
+// ending at its nosing.
+TEST(StaircaseScene, DescendingStairsAreModelledFromNearTheirTop) {
+  const Seen s = look({scenegen::stairs(0.8, 0.17, 0.28, 6)}, {}, 38.0);
+  ASSERT_EQ(s.model.direction, StairDirection::kDown);
+  EXPECT_NEAR(s.model.riser_m, 0.17, 0.015);
+  if (s.model.steps > 1) {
+    EXPECT_NEAR(s.model.tread_m, 0.28, 0.015);
+  }
+  EXPECT_NEAR(s.model.distance_m, 0.8, 0.15);
+}
+
+TEST(StaircaseScene, NoStaircaseOnFloorsWallsAndBoxes) {
+  EXPECT_EQ(look({}, {}).frames_with_stairs, 0) << "flat floor";
+  EXPECT_EQ(look({}, {{-3.0, 3.0, 2.5, 2.7, 2.0}}).frames_with_stairs, 0) << "wall";
+  EXPECT_EQ(look({}, {{-0.2, 0.2, 1.8, 2.2, 0.15}, {0.4, 0.8, 2.4, 2.8, 0.32}}).frames_with_stairs,
+            0)
+      << "boxes the height of a step and of two";
+  EXPECT_EQ(look({}, {{-0.3, 0.3, 2.0, 2.4, 0.5}}).frames_with_stairs, 0) << "a table-high box";
+}
+
+}  // namespace
+}  // namespace stepguard
