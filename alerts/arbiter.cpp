@@ -16,20 +16,34 @@ int urgency(Cue cue) {
       return 0;
     case Cue::kObstacle:
       return 1;
-    case Cue::kWarning:
+    case Cue::kStairs:
       return 2;
-    case Cue::kFault:
+    case Cue::kWarning:
       return 3;
-    case Cue::kDanger:
+    case Cue::kFault:
       return 4;
+    case Cue::kDanger:
+      return 5;
   }
   return 0;
 }
 
-// The hazard a cue tells: the obstacle's for kObstacle, the drop edge's otherwise.
+// The side of a bearing: the middle 12 degrees are ahead (the obstacle sectors' default).
+Side side_of(double bearing_deg) {
+  return bearing_deg < -6.0 ? Side::kLeft : bearing_deg > 6.0 ? Side::kRight : Side::kCentre;
+}
+
+// The hazard a cue tells: the obstacle's for kObstacle, the first step's for kStairs, the
+// drop edge's otherwise.
 NearestObstacle hazard_of(Cue cue, const HazardReport& report, double reach_m) {
   if (cue == Cue::kObstacle) {
     return nearest_obstacle(report.obstacles, reach_m);
+  }
+  if (cue == Cue::kStairs) {
+    return report.staircase.direction == StairDirection::kNone
+               ? NearestObstacle{}
+               : NearestObstacle{report.staircase.distance_m,
+                                 side_of(report.staircase.bearing_deg)};
   }
   return {report.dropoff.distance_m, report.dropoff.side};
 }
@@ -70,6 +84,8 @@ std::string_view to_string(Cue cue) {
       return "none";
     case Cue::kObstacle:
       return "obstacle";
+    case Cue::kStairs:
+      return "stairs";
     case Cue::kWarning:
       return "warning";
     case Cue::kDanger:
@@ -98,14 +114,19 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   // An obstacle is seen in a dark frame no better than an edge.
   const bool obstacle =
       !dark && nearest_obstacle(report.obstacles, params_.obstacle_distance_m).distance_m >= 0.0;
+  const bool stairs = !dark && report.staircase.direction != StairDirection::kNone &&
+                      report.staircase.distance_m <= params_.stairs_distance_m;
   window_[frames_seen_ % n] = state;
   dark_[frames_seen_ % n] = dark;
   obstacle_[frames_seen_ % n] = obstacle;
+  stairs_[frames_seen_ % n] = stairs;
   ++frames_seen_;
 
-  int danger = 0, warning_or_worse = 0, readable = 0, dark_unreadable = 0, obstacles = 0;
+  int danger = 0, warning_or_worse = 0, readable = 0, dark_unreadable = 0, obstacles = 0,
+      staircases = 0;
   for (std::size_t i = 0; i < std::min(frames_seen_, n); ++i) {
     obstacles += obstacle_[i];
+    staircases += stairs_[i];
     danger += window_[i] == DropOffState::kDanger;
     warning_or_worse += window_[i] == DropOffState::kDanger || window_[i] == DropOffState::kWarning;
     readable += window_[i] != DropOffState::kUnknown;
@@ -131,9 +152,10 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   // unless it sees an obstacle.
   const Cue frame_calls = state == DropOffState::kDanger    ? Cue::kDanger
                           : state == DropOffState::kWarning ? Cue::kWarning
+                          : stairs                          ? Cue::kStairs
                           : obstacle                        ? Cue::kObstacle
                                                             : Cue::kNone;
-  const bool calls_for_less = (state != DropOffState::kUnknown || obstacle) &&
+  const bool calls_for_less = (state != DropOffState::kUnknown || obstacle || stairs) &&
                               (cue_ == Cue::kFault || urgency(frame_calls) < urgency(cue_));
   clean_run_ = calls_for_less ? clean_run_ + 1 : 0;
 
@@ -144,9 +166,11 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   } else if (confirmed(warning_or_worse)) {
     wanted = Cue::kWarning;
   } else if (readable >= k) {
-    wanted = obstacles >= k ? Cue::kObstacle : Cue::kNone;
+    wanted = staircases >= k ? Cue::kStairs : obstacles >= k ? Cue::kObstacle : Cue::kNone;
   } else if (static_cast<double>(report.t_ns - blind_since_ns_) >= params_.fault_after_s * 1e9) {
     wanted = Cue::kFault;  // what stands ahead is no news beside a floor it cannot see
+  } else if (staircases >= k) {
+    wanted = Cue::kStairs;  // the image alone may see them ("possible stairs")
   } else if (obstacles >= k) {
     wanted = Cue::kObstacle;
   } else {
@@ -172,6 +196,10 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
                          : 2 * dark_unreadable > unreadable ? FaultKind::kTooDark
                                                             : FaultKind::kCannotSee;
   return change(wanted, report, now_mono_ns, kind);
+}
+
+NearestObstacle Arbiter::hazard(const HazardReport& report) const {
+  return hazard_of(cue_, report, params_.obstacle_distance_m);
 }
 
 std::optional<CueEvent> Arbiter::frames_stopped(std::int64_t silent_ns, std::int64_t now_mono_ns) {
@@ -223,7 +251,8 @@ std::optional<CueEvent> Arbiter::follow_stillness(const HazardReport& report,
   // cue just raised is heard in full first).
   const double after_ns = params_.still_after_s * 1e9;
   const bool quiet = params_.still_after_s > 0.0 &&
-                     (cue_ == Cue::kObstacle || cue_ == Cue::kWarning || cue_ == Cue::kDanger) &&
+                     (cue_ == Cue::kObstacle || cue_ == Cue::kStairs || cue_ == Cue::kWarning ||
+                      cue_ == Cue::kDanger) &&
                      still_since_ns_ >= 0 &&
                      static_cast<double>(report.t_ns - still_since_ns_) >= after_ns &&
                      static_cast<double>(report.t_ns - cue_since_ns_) >= after_ns;
@@ -248,6 +277,10 @@ CueEvent Arbiter::change(Cue wanted, const HazardReport& report, std::int64_t no
   const NearestObstacle hazard = hazard_of(wanted, report, params_.obstacle_distance_m);
   event.distance_m = hazard.distance_m;
   event.side = hazard.side;
+  if (wanted == Cue::kStairs) {
+    event.stairs = report.staircase.direction;
+    event.steps = report.staircase.steps;
+  }
   if (wanted != cue_) {
     confirmed_ns_ = report.t_ns;
     clean_run_ = 0;

@@ -47,6 +47,8 @@ class Arbiter {
 
   Cue cue() const { return cue_; }
   double obstacle_distance_m() const { return params_.obstacle_distance_m; }
+  // The hazard the current cue tells in a report (distance -1 when it has none).
+  NearestObstacle hazard(const HazardReport& report) const;
   FaultKind fault() const { return fault_; }
   bool quiet() const { return quiet_; }
 
@@ -63,6 +65,7 @@ class Arbiter {
   std::array<DropOffState, kMaxWindow> window_{};
   std::array<bool, kMaxWindow> dark_{};      // per frame of the window: below dark_grey_level
   std::array<bool, kMaxWindow> obstacle_{};  // ... an obstacle within obstacle_distance_m
+  std::array<bool, kMaxWindow> stairs_{};    // ... a staircase within stairs_distance_m
   std::size_t frames_seen_ = 0;
   Cue cue_ = Cue::kNone;
   FaultKind fault_ = FaultKind::kNone;  // why, while cue_ is kFault

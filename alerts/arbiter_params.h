@@ -15,6 +15,9 @@ struct ArbiterParams {
   // An obstacle nearer than this is told (navigation-assistance-rgbd.txt, section 6: a
   // safety area of 2 m around the user); confirmed and released as the drop-off cues are.
   double obstacle_distance_m = 2.0;
+  // A staircase whose first step is nearer than this is told ("stairs up", "stairs down",
+  // "possible stairs"), above an obstacle (its risers are one) and below the drop-offs.
+  double stairs_distance_m = 3.0;
   // A frame whose rectified left view averages below this grey level (0..255) is not read
   // (its depth is the sensor's noise), and a window blind with such frames is told as too
   // dark rather than "cannot see". 0 reads every frame and never tells darkness.

@@ -36,6 +36,21 @@ const std::vector<std::int16_t>& CuePhrases::for_fault(FaultKind kind) const {
   return own->empty() ? fault : *own;
 }
 
+const std::vector<std::int16_t>& CuePhrases::for_stairs(StairDirection direction) const {
+  switch (direction) {
+    case StairDirection::kUp:
+      return stairs_up;
+    case StairDirection::kDown:
+      return stairs_down;
+    case StairDirection::kPossible:
+      return stairs_possible;
+    case StairDirection::kNone:
+      break;
+  }
+  static const std::vector<std::int16_t> none;
+  return none;
+}
+
 AudioCuePlayer::AudioCuePlayer(const AudioParams& params, PcmOutput& output, CuePhrases phrases,
                                DeviceReport on_device)
     : params_(params),
@@ -51,7 +66,10 @@ AudioCuePlayer::AudioCuePlayer(const AudioParams& params, PcmOutput& output, Cue
     longest_fault_phrase = std::max(longest_fault_phrase, phrases_.for_fault(kind).size());
   }
   const std::size_t fault = 2 * frames_of(kFaultToneS, rate) + longest_fault_phrase;
-  clip_.assign(2 * (std::max(danger, fault) + 1), 0);
+  const std::size_t stairs = std::max({phrases_.stairs_up.size(), phrases_.stairs_down.size(),
+                                       phrases_.stairs_possible.size()}) +
+                             2 * beep + 2;
+  clip_.assign(2 * (std::max({danger, fault, stairs}) + 1), 0);
   period_frames_ = std::max<std::size_t>(1, frames_of(params_.period_ms / 1000.0, rate));
   period_.assign(2 * period_frames_, 0);
 }
@@ -132,11 +150,17 @@ void AudioCuePlayer::start_sound(std::int64_t start_ns, bool first) {
       clip_frames_ = append_tone(0, pitch, params_.beep_s, pan);
       repeat_s = params_.warning_repeat_s;
       break;
+    case Cue::kStairs:
     case Cue::kObstacle: {
+      // A staircase is named first (once: its repeats are the beeps).
+      std::size_t at = 0;
+      if (cue_ == Cue::kStairs && first && params_.speak) {
+        at = render_phrase(phrases_.for_stairs(stairs_), params_.volume, clip);
+      }
       // The navigation paper's sound map (section 6): pitch by distance, in the ear of the
       // obstacle's side; two short beeps, so that it is not heard as a drop-off warning.
       const double short_s = params_.beep_s / 2.0;
-      clip_frames_ = append_tone(0, pitch, short_s, pan);
+      clip_frames_ = append_tone(at, pitch, short_s, pan);
       const auto gap = static_cast<std::size_t>(short_s * params_.sample_rate_hz);
       std::fill_n(
           clip_.begin() + static_cast<std::ptrdiff_t>(std::min(2 * clip_frames_, clip_.size())),
@@ -231,9 +255,12 @@ void AudioCuePlayer::run() {
         // Whatever is still queued of the old cue is not heard: the new one cuts in.
         output_.discard();
         // A fault that changes its kind (blind, then the cameras gone) is a new message.
-        const bool same_cue = event->cue == event->previous && event->fault == fault_;
+        // So is a staircase that turns out to go the other way.
+        const bool same_cue =
+            event->cue == event->previous && event->fault == fault_ && event->stairs == stairs_;
         cue_ = event->cue;
         fault_ = event->fault;
+        stairs_ = event->stairs;
         quiet_ = event->quiet;
         cue_mono_ns_ = cue_ == Cue::kNone || same_cue ? -1 : event_mono_ns;
         stream_ns_ = now;

@@ -25,15 +25,23 @@ struct CuePhrases {
   std::vector<std::int16_t> blind;  // FaultKind::kCannotSee
   std::vector<std::int16_t> dark;   // FaultKind::kTooDark
   std::vector<std::int16_t> stall;  // FaultKind::kStalled
+  std::vector<std::int16_t> stairs_up;
+  std::vector<std::int16_t> stairs_down;
+  std::vector<std::int16_t> stairs_possible;
 
   // The phrase for a fault of this kind: its own, else the camera fault's.
   const std::vector<std::int16_t>& for_fault(FaultKind kind) const;
+  // The phrase for a staircase going this way (empty for kNone).
+  const std::vector<std::int16_t>& for_stairs(StairDirection direction) const;
 };
 
 // Plays cues on a thread of its own (navigation-assistance-rgbd.txt, section 6):
 //   danger:  the danger phrase (unless said less than phrase_cooldown_s ago), then a beep
 //            every danger_repeat_s while it lasts;
 //   warning: a beep every warning_repeat_s;
+//   stairs:  "stairs up", "stairs down" or "possible stairs", then the obstacle's double
+//            beeps; a staircase that turns out to go the other way is told anew;
+//   obstacle: two short beeps every obstacle_repeat_s;
 //   fault:   a falling two-tone and the phrase of its kind ("camera fault", "cannot see",
 //            "too dark", "system fault"), again every fault_repeat_s until it clears, so a
 //            device that cannot see never sounds like a quiet, safe floor; a fault that
@@ -92,9 +100,10 @@ class AudioCuePlayer : public CueOutput {
 
   // Player thread only.
   Cue cue_ = Cue::kNone;
-  FaultKind fault_ = FaultKind::kNone;  // why, while cue_ is kFault
-  bool quiet_ = false;                  // the cue is held quietly: the user stands still before it
-  std::vector<std::int16_t> clip_;      // the sound being played, allocated once
+  FaultKind fault_ = FaultKind::kNone;             // why, while cue_ is kFault
+  StairDirection stairs_ = StairDirection::kNone;  // which way, while cue_ is kStairs
+  bool quiet_ = false;              // the cue is held quietly: the user stands still before it
+  std::vector<std::int16_t> clip_;  // the sound being played, allocated once
   std::size_t clip_frames_ = 0;
   std::size_t clip_at_ = 0;           // next frame of clip_ to write
   std::vector<std::int16_t> period_;  // one period of output

@@ -30,6 +30,9 @@ struct AudioParams {
   std::string blind_phrase = "cannot see";    // no readable depth (kCannotSee)
   std::string dark_phrase = "too dark";       // no readable depth, dark frames (kTooDark)
   std::string stall_phrase = "system fault";  // frames stopped reaching the arbiter (kStalled)
+  std::string stairs_up_phrase = "stairs up";
+  std::string stairs_down_phrase = "stairs down";
+  std::string possible_stairs_phrase = "possible stairs";  // seen in the image, not in depth
 };
 
 }  // namespace stepguard

@@ -8,9 +8,10 @@
 namespace stepguard {
 
 // What the user is being told, in rising urgency. kObstacle is something standing within
-// the safety distance (arbiter.obstacle_distance_m); kWarning and kDanger are drop-offs;
+// the safety distance (arbiter.obstacle_distance_m); kStairs a staircase within
+// arbiter.stairs_distance_m (up, down, or possible); kWarning and kDanger are drop-offs;
 // kFault is a device that cannot see: it must never feel like a safe floor.
-enum class Cue : std::uint8_t { kNone, kObstacle, kWarning, kDanger, kFault };
+enum class Cue : std::uint8_t { kNone, kObstacle, kStairs, kWarning, kDanger, kFault };
 
 // Why a fault was raised, which decides what the user is told: each has its own phrase, so
 // the user knows whether to wait, move to light, or stop and get help.
@@ -44,8 +45,10 @@ struct CueEvent {
   std::uint64_t frame_index = 0;
   std::int64_t t_ns = 0;        // sensor timestamp of the deciding frame
   std::int64_t latency_ns = 0;  // from that frame's capture to the decision
-  double distance_m = -1.0;     // of the drop edge (of the obstacle for kObstacle), when known
+  double distance_m = -1.0;     // of the drop edge (the obstacle's, the first step's), when known
   Side side = Side::kNone;
+  StairDirection stairs = StairDirection::kNone;  // for kStairs: which way
+  int steps = 0;                                  // ... and how many steps were seen
 };
 
 }  // namespace stepguard

@@ -63,7 +63,8 @@ MotorState motor_state(const HapticParams& params, const PulseRange& range, std:
       return {0, kNever};
     case Cue::kDanger:
       return {motors_for(command.side, fitted), kNever};
-    case Cue::kObstacle: {
+    case Cue::kObstacle:
+    case Cue::kStairs: {
       // A double tap each period: tap, gap, tap, each half a warning pulse (at least 30 ms,
       // what a coin motor needs to spin up and be felt), the rest of the period off.
       const auto period = std::max<std::int64_t>(

@@ -46,7 +46,8 @@ std::uint8_t motors_for(Side side, std::uint8_t fitted);
 double warning_period_s(const HapticParams& params, const PulseRange& range, double distance_m);
 // The obstacle's, the same over range.obstacle_near_m .. obstacle_far_m. Its pulses are
 // half a warning's long and come in pairs (a double tap), so an obstacle never feels like
-// an edge.
+// an edge. A staircase is felt the same way: for a rollator it is in the way; what kind,
+// the audio says.
 double obstacle_period_s(const HapticParams& params, const PulseRange& range, double distance_m);
 
 // The pattern of a command at t_ns (pure: the player thread asks it for every edge).

@@ -579,6 +579,9 @@ constexpr std::array kParameters{
     real<&Config::arbiter, &ArbiterParams::obstacle_distance_m>(
         "arbiter.obstacle_distance_m", "m", 0.3, 10.0,
         "An obstacle nearer than this is told (the paper's 2 m safety area)"),
+    real<&Config::arbiter, &ArbiterParams::stairs_distance_m>(
+        "arbiter.stairs_distance_m", "m", 0.3, 10.0,
+        "A staircase whose first step is nearer than this is told"),
     real<&Config::arbiter, &ArbiterParams::dark_grey_level>(
         "arbiter.dark_grey_level", "grey level", 0.0, 255.0,
         "Frames darker than this on average are not read, and told as too dark; 0 = never"),
@@ -631,6 +634,13 @@ constexpr std::array kParameters{
         "audio.dark_phrase", "Said when no depth can be read and the frames are dark"),
     text<&Config::audio, &AudioParams::stall_phrase>(
         "audio.stall_phrase", "Said when frames stop reaching the arbiter (a stage stuck)"),
+    text<&Config::audio, &AudioParams::stairs_up_phrase>("audio.stairs_up_phrase",
+                                                         "Said when a staircase up is near"),
+    text<&Config::audio, &AudioParams::stairs_down_phrase>("audio.stairs_down_phrase",
+                                                           "Said when a staircase down is near"),
+    text<&Config::audio, &AudioParams::possible_stairs_phrase>(
+        "audio.possible_stairs_phrase",
+        "Said when the image shows stair edges the depth cannot confirm"),
 
     boolean<&Config::haptics, &HapticParams::enabled>(
         "haptics.enabled", "Drive the motors (stepguard replay only with --haptics)"),

@@ -300,6 +300,8 @@ arbiter:
   fault_after_s: 1.0
   # An obstacle nearer than this is told (the paper's 2 m safety area) [m, 0.3 .. 10]
   obstacle_distance_m: 2.0
+  # A staircase whose first step is nearer than this is told [m, 0.3 .. 10]
+  stairs_distance_m: 3.0
   # Frames darker than this on average are not read, and told as too dark; 0 = never [grey level, 0 .. 255]
   dark_grey_level: 20.0
   # Standing still this long before a told hazard holds its cue quietly; 0 = never [s, 0 .. 600]
@@ -351,6 +353,12 @@ audio:
   dark_phrase: "too dark"
   # Said when frames stop reaching the arbiter (a stage stuck) [text]
   stall_phrase: "system fault"
+  # Said when a staircase up is near [text]
+  stairs_up_phrase: "stairs up"
+  # Said when a staircase down is near [text]
+  stairs_down_phrase: "stairs down"
+  # Said when the image shows stair edges the depth cannot confirm [text]
+  possible_stairs_phrase: "possible stairs"
 
 # Vibration motors on GPIO lines: which lines, and the pulse rates.
 haptics:

@@ -16,6 +16,10 @@ const char* cue_phrase(const CueEvent& event) {
       return "clear       floor ahead is safe";
     case Cue::kObstacle:
       return "OBSTACLE    something in the way";
+    case Cue::kStairs:
+      return event.stairs == StairDirection::kUp     ? "STAIRS      stairs up"
+             : event.stairs == StairDirection::kDown ? "STAIRS      stairs down"
+                                                     : "STAIRS      possible stairs";
     case Cue::kWarning:
       return "WARNING     drop-off ahead";
     case Cue::kDanger:
@@ -67,10 +71,7 @@ void AlertStage::on_report(const HazardReport& report) {
   const std::optional<CueEvent> event = arbiter_.update(report, now);
   // Beeps and pulses follow the hazard the cue tells: the obstacle's while it is an
   // obstacle, the drop edge's otherwise.
-  const NearestObstacle hazard =
-      arbiter_.cue() == Cue::kObstacle
-          ? nearest_obstacle(report.obstacles, arbiter_.obstacle_distance_m())
-          : NearestObstacle{report.dropoff.distance_m, report.dropoff.side};
+  const NearestObstacle hazard = arbiter_.hazard(report);
   if (hazard.distance_m >= 0.0) {
     for (CueOutput* output : outputs_) {
       output->on_hazard(hazard.distance_m, hazard.side);
@@ -150,8 +151,8 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
   const double t_s = first_t_ns_ < 0 ? 0.0 : static_cast<double>(event.t_ns - first_t_ns_) / 1e9;
   const double latency_ms = static_cast<double>(event.latency_ns) / 1e6;
   char distance[32] = "";
-  if (event.distance_m >= 0.0 &&
-      (event.cue == Cue::kObstacle || event.cue == Cue::kWarning || event.cue == Cue::kDanger)) {
+  if (event.distance_m >= 0.0 && (event.cue == Cue::kObstacle || event.cue == Cue::kStairs ||
+                                  event.cue == Cue::kWarning || event.cue == Cue::kDanger)) {
     std::snprintf(distance, sizeof distance, " at %.2f m", event.distance_m);
   }
   // The same cue again is a change of quiet, except a fault that changed its kind.
@@ -184,7 +185,11 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
       std::string("cue ") + std::string(to_string(event.cue)) +
           (quiet_change ? (event.quiet ? " quiet (standing still)" : " again (moving)") : "") +
           (event.cue == Cue::kFault ? " (" + std::string(to_string(event.fault)) + ")" : ""),
-      {{"HAZARD", event.cue == Cue::kObstacle ? "obstacle" : "dropoff"},
+      {{"HAZARD", event.cue == Cue::kObstacle ? "obstacle"
+                  : event.cue == Cue::kStairs ? "stairs"
+                                              : "dropoff"},
+       {"STAIRS", std::string(to_string(event.stairs))},
+       {"STEPS", std::to_string(event.steps)},
        {"CUE", std::string(to_string(event.cue))},
        {"PREVIOUS_CUE", std::string(to_string(event.previous))},
        {"FAULT_KIND", std::string(to_string(event.fault))},

@@ -77,7 +77,10 @@ AudioPath make_audio(const AudioParams& params, Logger& logger) {
                              std::pair{&params.fault_phrase, &phrases.fault},
                              std::pair{&params.blind_phrase, &phrases.blind},
                              std::pair{&params.dark_phrase, &phrases.dark},
-                             std::pair{&params.stall_phrase, &phrases.stall}}) {
+                             std::pair{&params.stall_phrase, &phrases.stall},
+                             std::pair{&params.stairs_up_phrase, &phrases.stairs_up},
+                             std::pair{&params.stairs_down_phrase, &phrases.stairs_down},
+                             std::pair{&params.possible_stairs_phrase, &phrases.stairs_possible}}) {
       try {
         *out = synthesise_phrase(*text, params.language, params.sample_rate_hz);
       } catch (const AudioError& e) {

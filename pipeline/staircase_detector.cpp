@@ -42,6 +42,8 @@ std::string_view to_string(StairDirection direction) {
       return "up";
     case StairDirection::kDown:
       return "down";
+    case StairDirection::kPossible:
+      return "possible";
   }
   return "none";
 }

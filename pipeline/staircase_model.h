@@ -5,8 +5,9 @@
 
 namespace stepguard {
 
-// Which way a staircase goes from the user's floor.
-enum class StairDirection : std::uint8_t { kNone, kUp, kDown };
+// Which way a staircase goes from the user's floor; kPossible: the left image shows a
+// staircase's edges where the depth is too sparse to model one (robotic-sensing section 5).
+enum class StairDirection : std::uint8_t { kNone, kUp, kDown, kPossible };
 
 std::string_view to_string(StairDirection direction);
 

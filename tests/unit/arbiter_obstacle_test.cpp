@@ -16,6 +16,7 @@ struct Frame {
   DropOffState state = DropOffState::kSafe;
   double obstacle_m = -1.0;
   int sector = 1;
+  StairDirection stairs = StairDirection::kNone;  // a staircase 1.5 m ahead, 3 steps
 };
 
 HazardReport report_of(const Frame& f, std::int64_t t_ns) {
@@ -27,6 +28,12 @@ HazardReport report_of(const Frame& f, std::int64_t t_ns) {
     r.obstacles.nearest = f.sector;
     r.obstacles.sector[static_cast<std::size_t>(f.sector)].distance_m = f.obstacle_m;
     r.obstacles.clusters = 1;
+  }
+  if (f.stairs != StairDirection::kNone) {
+    r.staircase.direction = f.stairs;
+    r.staircase.steps = 3;
+    r.staircase.distance_m = 1.5;
+    r.staircase.bearing_deg = -12.0;
   }
   return r;
 }
@@ -141,6 +148,49 @@ TEST(ArbiterObstacle, StandingStillBeforeAnObstacleIsToldQuietly) {
   }
   EXPECT_EQ(arbiter.cue(), Cue::kObstacle);
   EXPECT_TRUE(quiet);
+}
+
+TEST(ArbiterStairs, AStaircaseIsToldAboveItsRisersAsObstaclesAndBelowADropOff) {
+  ArbiterParams params;
+  params.hold_s = 0.0;
+  Arbiter arbiter(params);
+  std::int64_t t = 0;
+  const auto up = StairDirection::kUp;
+  drive(arbiter, repeat({S, 1.4, 1}, 5), &t);
+  ASSERT_EQ(arbiter.cue(), Cue::kObstacle);
+  std::optional<CueEvent> event;
+  drive(arbiter, repeat({S, 1.4, 1, up}, 3), &t, &event);
+  EXPECT_EQ(arbiter.cue(), Cue::kStairs);
+  ASSERT_TRUE(event);
+  EXPECT_EQ(event->stairs, up);
+  EXPECT_EQ(event->steps, 3);
+  EXPECT_DOUBLE_EQ(event->distance_m, 1.5);
+  EXPECT_EQ(event->side, Side::kLeft);
+  drive(arbiter, repeat({W, 1.4, 1, up}, 3), &t);
+  EXPECT_EQ(arbiter.cue(), Cue::kWarning);
+  // Beyond stairs_distance_m a staircase is not news yet.
+  Arbiter far(params);
+  HazardReport r = report_of({S, -1.0, 1, up}, 0);
+  r.staircase.distance_m = 3.5;
+  for (int i = 0; i < 5; ++i) {
+    r.t_ns = r.t_mono_ns = i * kFrameNs;
+    far.update(r, r.t_ns);
+  }
+  EXPECT_EQ(far.cue(), Cue::kNone);
+}
+
+TEST(ArbiterStairs, PossibleStairsSeenOnlyInTheImageAreToldWhileTheFloorIsUnreadable) {
+  // The matcher cannot read the floor (low texture), the image shows stair edges: the user
+  // hears "possible stairs" before the window's blindness becomes a fault, never "safe".
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  std::optional<CueEvent> event;
+  const auto cues = drive(arbiter, repeat({U, -1.0, 1, StairDirection::kPossible}, 30), &t, &event);
+  EXPECT_EQ(cues[2], Cue::kStairs);
+  EXPECT_EQ(cues.back(), Cue::kFault);
+  for (std::size_t i = 2; i < cues.size(); ++i) {
+    EXPECT_NE(cues[i], Cue::kNone) << "frame " << i << ": told as nothing ahead";
+  }
 }
 
 TEST(ArbiterObstacle, SectorsMapToTheSidesByThirds) {

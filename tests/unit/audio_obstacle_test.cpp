@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
+#include <numbers>
 #include <thread>
 
 #include "alerts/audio_cue_player.h"
@@ -57,6 +59,63 @@ TEST_F(AlsaFile, AnObstacleIsADoubleBeepAtItsPitchInTheEarOfItsSide) {
   }
   // A nearer obstacle sounds higher (the pitch is the same map as the drop-offs').
   EXPECT_GT(beep_pitch_hz(params, 0.6), beep_pitch_hz(params, 1.2));
+}
+
+// A staircase is named ("stairs up"), then guided by the obstacle's double beeps; one that
+// turns out to go down is named anew. Phrases here are tones of their own pitch, so the
+// capture tells which was said.
+TEST_F(AlsaFile, AStaircaseIsNamedThenBeepedAndNamedAgainWhenItsDirectionChanges) {
+  AudioParams params;
+  params.obstacle_repeat_s = 0.4;
+  const auto tone_of = [](double hz) {
+    std::vector<std::int16_t> phrase(static_cast<std::size_t>(0.3 * kRate));
+    for (std::size_t i = 0; i < phrase.size(); ++i) {
+      phrase[i] = static_cast<std::int16_t>(
+          12000.0 * std::sin(2.0 * std::numbers::pi * hz * static_cast<double>(i) / kRate));
+    }
+    return phrase;
+  };
+  CuePhrases phrases;
+  phrases.stairs_up = tone_of(300.0);
+  phrases.stairs_down = tone_of(2500.0);
+  {
+    AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    player.start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    CueEvent up = cue(Cue::kStairs, 1.5, Side::kCentre);
+    up.stairs = StairDirection::kUp;
+    player.on_cue(up, monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    CueEvent down = up;
+    down.previous = Cue::kStairs;
+    down.stairs = StairDirection::kDown;
+    player.on_cue(down, monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    player.stop();
+  }
+  const std::vector<std::int16_t> samples = played();
+  const auto runs = sounds(samples, 200, 20);
+  ASSERT_GE(runs.size(), 4u);
+  const auto length_s = [&](std::size_t k) {
+    return static_cast<double>(runs[k].second - runs[k].first) / kRate;
+  };
+  // The phrase runs into the first beep of the pair (no gap between them).
+  EXPECT_GT(length_s(0), 0.3);
+  EXPECT_NEAR(frequency_hz(samples, runs[0].first, runs[0].first + kRate / 5, 0), 300.0, 15.0);
+  // Then beeps only, until the staircase turns out to go down: that phrase, at its pitch.
+  std::size_t named_again = 0;
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    if (length_s(k) > 0.3) {
+      named_again = k;
+      break;
+    }
+    EXPECT_LT(length_s(k), 0.06) << "beep " << k;
+  }
+  ASSERT_GT(named_again, 1u);
+  EXPECT_NEAR(
+      frequency_hz(samples, runs[named_again].first, runs[named_again].first + kRate / 5, 0),
+      2500.0, 60.0);
 }
 
 }  // namespace

@@ -100,6 +100,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(arbiter, confirm_k), STEPGUARD_FIELD(arbiter, confirm_n),
       STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, release_m),
       STEPGUARD_FIELD(arbiter, fault_after_s), STEPGUARD_FIELD(arbiter, obstacle_distance_m),
+      STEPGUARD_FIELD(arbiter, stairs_distance_m),
       STEPGUARD_FIELD(arbiter, dark_grey_level),
       STEPGUARD_FIELD(arbiter, still_after_s), STEPGUARD_FIELD(arbiter, still_distance_m),
       STEPGUARD_FIELD(audio, enabled), STEPGUARD_FIELD(audio, device),
@@ -113,7 +114,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(audio, language),
       STEPGUARD_FIELD(audio, danger_phrase), STEPGUARD_FIELD(audio, fault_phrase),
       STEPGUARD_FIELD(audio, blind_phrase), STEPGUARD_FIELD(audio, dark_phrase),
-      STEPGUARD_FIELD(audio, stall_phrase),
+      STEPGUARD_FIELD(audio, stall_phrase), STEPGUARD_FIELD(audio, stairs_up_phrase),
+      STEPGUARD_FIELD(audio, stairs_down_phrase), STEPGUARD_FIELD(audio, possible_stairs_phrase),
       STEPGUARD_FIELD(haptics, enabled), STEPGUARD_FIELD(haptics, chip),
       STEPGUARD_FIELD(haptics, left_line), STEPGUARD_FIELD(haptics, centre_line),
       STEPGUARD_FIELD(haptics, right_line), STEPGUARD_FIELD(haptics, active_low),
@@ -473,7 +475,7 @@ gait: {window_s: 5.0, min_frequency_hz: 0.5, max_frequency_hz: 1.6, frequency_st
        pitch_harmonic: 1, min_explained_share: 0.6, still_amplitude_deg: 0.5,
        fit_interval_s: 0.1, max_rate_hz: 400.0}
 arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, release_m: 5, fault_after_s: 2.5,
-          obstacle_distance_m: 1.5, dark_grey_level: 12.5, still_after_s: 5.0, still_distance_m: 0.2}
+          obstacle_distance_m: 1.5, stairs_distance_m: 2.5, dark_grey_level: 12.5, still_after_s: 5.0, still_distance_m: 0.2}
 audio:
   enabled: false
   device: "plughw:1,0"
@@ -496,6 +498,9 @@ audio:
   blind_phrase: "Keine Sicht"
   dark_phrase: zu dunkel
   stall_phrase: Systemfehler
+  stairs_up_phrase: "Treppe hoch"
+  stairs_down_phrase: "Treppe runter"
+  possible_stairs_phrase: "vielleicht Treppe"
 haptics:
   enabled: false
   chip: /dev/gpiochip2
@@ -560,7 +565,8 @@ log: {level: debug}
                    .frequency_step_hz = 0.01, .pitch_harmonic = 1, .min_explained_share = 0.6,
                    .still_amplitude_deg = 0.5, .fit_interval_s = 0.1, .max_rate_hz = 400.0};
   expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .release_m = 5,
-                      .fault_after_s = 2.5, .obstacle_distance_m = 1.5, .dark_grey_level = 12.5, .still_after_s = 5.0,
+                      .fault_after_s = 2.5, .obstacle_distance_m = 1.5, .stairs_distance_m = 2.5,
+                      .dark_grey_level = 12.5, .still_after_s = 5.0,
                       .still_distance_m = 0.2};
   expected.audio = {.enabled = false, .device = "plughw:1,0", .sample_rate_hz = 48000,
                     .period_ms = 5, .volume = 0.4, .safety_distance_m = 3.0,
@@ -569,7 +575,9 @@ log: {level: debug}
                     .fault_repeat_s = 6.0,
                     .speak = false, .phrase_cooldown_s = 10.0, .language = "de", .danger_phrase = "Stufe",
                     .fault_phrase = "Kamerafehler", .blind_phrase = "Keine Sicht",
-                    .dark_phrase = "zu dunkel", .stall_phrase = "Systemfehler"};
+                    .dark_phrase = "zu dunkel", .stall_phrase = "Systemfehler",
+                    .stairs_up_phrase = "Treppe hoch", .stairs_down_phrase = "Treppe runter",
+                    .possible_stairs_phrase = "vielleicht Treppe"};
   expected.haptics = {.enabled = false, .chip = "/dev/gpiochip2", .left_line = 17,
                       .centre_line = 18, .right_line = 27, .active_low = true, .pulse_s = 0.05,
                       .near_period_s = 0.2, .far_period_s = 1.0};
