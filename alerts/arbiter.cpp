@@ -114,8 +114,12 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   // An obstacle is seen in a dark frame no better than an edge.
   const bool obstacle =
       !dark && nearest_obstacle(report.obstacles, params_.obstacle_distance_m).distance_m >= 0.0;
-  const bool stairs = !dark && report.staircase.direction != StairDirection::kNone &&
-                      report.staircase.distance_m <= params_.stairs_distance_m;
+  // A single step down is a curb: a drop-off, which the classifier's warning and danger
+  // tell; a flight down takes two steps in view.
+  const StaircaseModel& model = report.staircase;
+  const bool stairs = !dark && model.direction != StairDirection::kNone &&
+                      model.distance_m <= params_.stairs_distance_m &&
+                      (model.direction != StairDirection::kDown || model.steps >= 2);
   window_[frames_seen_ % n] = state;
   dark_[frames_seen_ % n] = dark;
   obstacle_[frames_seen_ % n] = obstacle;

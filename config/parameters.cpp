@@ -448,6 +448,11 @@ constexpr std::array kParameters{
         "A level narrower than this is not a step (a box top)"),
     real<&Config::staircase, &StaircaseParams::min_level_area_m2>(
         "staircase.min_level_area_m2", "m2", 0.001, 1.0, "Levels smaller than this are noise"),
+    boolean<&Config::staircase, &StaircaseParams::image_cue>(
+        "staircase.image_cue", "Look for stair edges in the image where depth is sparse"),
+    real<&Config::staircase, &StaircaseParams::image_cue_below_share>(
+        "staircase.image_cue_below_share", "share", 0.0, 1.0,
+        "... when less than this share of the lower two thirds of the view has depth"),
 
     boolean<&Config::obstacles, &ObstacleParams::enabled>(
         "obstacles.enabled", "Find obstacles standing on the floor ahead"),

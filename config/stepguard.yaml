@@ -193,6 +193,10 @@ staircase:
   min_step_width_m: 0.5
   # Levels smaller than this are noise [m2, 0.001 .. 1]
   min_level_area_m2: 0.015
+  # Look for stair edges in the image where depth is sparse [true or false]
+  image_cue: true
+  # ... when less than this share of the lower two thirds of the view has depth [share, 0 .. 1]
+  image_cue_below_share: 0.3
 
 # What stands on the floor ahead: points above the tracked floor, clustered, the nearest per bearing sector.
 obstacles:

@@ -15,6 +15,7 @@ add_library(stepguard_pipeline STATIC
   disparity_metrics.cpp
   dropoff_classifier.cpp
   ground_geometry.cpp
+  stair_edge_cue.cpp
   staircase_detector.cpp
   accessible_section.cpp
   obstacle_detector.cpp

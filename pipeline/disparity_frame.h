@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "pipeline/gyro_interval.h"
+#include "pipeline/stair_edge_cue.h"
 
 namespace stepguard {
 
@@ -19,9 +20,10 @@ struct DisparityFrame {
   std::int64_t rectify_ns = 0;  // rectify + resize alone
   double searched_share = 1.0;  // share of the whole disparity range the matcher searched
   cv::Mat disparity16;
-  cv::Rect valid_roi;       // where disparity could be measured (the matcher's window margin)
-  GyroInterval gyro;        // the frame's, passed on to ground tracking
-  double mean_grey = -1.0;  // of the rectified left view, 0..255; -1 for a depth camera
+  cv::Rect valid_roi;            // where disparity could be measured (the matcher's window margin)
+  GyroInterval gyro;             // the frame's, passed on to ground tracking
+  double mean_grey = -1.0;       // of the rectified left view, 0..255; -1 for a depth camera
+  StairEdgeResult image_stairs;  // stair edges in the left view, where its depth was sparse
 };
 
 }  // namespace stepguard

@@ -17,6 +17,11 @@ struct StaircaseParams {
   double riser_tolerance_m = 0.06;  // H_tol: levels differ by H_min - H_tol/2 .. H_max + H_tol/2
   double min_step_width_m = 0.50;   // a level narrower than this is not a step (a box top)
   double min_level_area_m2 = 0.015;  // levels smaller than this are noise
+  // The image cue (robotic-sensing-partially-sighted.txt, section 5): where less than this
+  // share of the lower two thirds of the view has depth (low texture, glare), the left image
+  // is searched for stair edges, and what it finds is told as "possible stairs".
+  bool image_cue = true;
+  double image_cue_below_share = 0.30;
 };
 
 }  // namespace stepguard

@@ -1,6 +1,8 @@
 #include "pipeline/stereo_stages.h"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include "pipeline/clock.h"
 
@@ -19,6 +21,10 @@ StereoStages::StereoStages(const PipelineParams& p)
       staircase_(p.staircase.enabled
                      ? std::make_unique<StaircaseDetector>(p.staircase, rectifier_->geometry())
                      : nullptr),
+      edge_cue_(p.staircase.enabled && p.staircase.image_cue
+                    ? std::make_unique<StairEdgeCue>(StairEdgeParams{})
+                    : nullptr),
+      edge_cue_below_share_(p.staircase.image_cue_below_share),
       staircase_every_(std::max(1, p.staircase.every_n_frames)),
       fitter_(std::make_unique<GroundPlaneFitter>(p.ground_fit, rectifier_->geometry(), p.mount)),
       tracker_(std::make_unique<GroundTracker>(p.ground, p.gait, p.mount,
@@ -61,6 +67,23 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   } else {
     // OpenCV's StereoBM, or the ground lost: the whole range.
     matcher_->compute(rectified_left_, rectified_right_, out.disparity16);
+  }
+  out.image_stairs = StairEdgeResult{};
+  if (edge_cue_) {
+    // Where the matcher read little of the floor, the image may still show stair edges.
+    const cv::Rect& roi = out.valid_roi;
+    const int min_d16 = matcher_->range().min_disparity_px * 16;
+    int valid = 0, read = 0;
+    for (int v = roi.y + roi.height / 3; v < roi.y + roi.height; v += 2) {
+      const auto* row = out.disparity16.ptr<std::int16_t>(v);
+      for (int u = roi.x; u < roi.x + roi.width; u += 2) {
+        valid += row[u] >= min_d16;
+        ++read;
+      }
+    }
+    if (read > 0 && valid < edge_cue_below_share_ * read) {
+      out.image_stairs = edge_cue_->detect(rectified_left_);
+    }
   }
   out.match_ns = monotonic_ns() - start;
 }
@@ -133,6 +156,17 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
   }
   ++perceived_;
   out.staircase = staircase_model_;
+  if (out.staircase.direction == StairDirection::kNone && in.image_stairs.possible) {
+    // No steps in the depth, but their edges in the image: possible stairs, distance unknown.
+    out.staircase = StaircaseModel{};
+    out.staircase.direction = StairDirection::kPossible;
+    out.staircase.steps = in.image_stairs.lines;
+    out.staircase.distance_m = -1.0;
+    const RectifiedGeometry& g = rectifier_->geometry();
+    out.staircase.bearing_deg =
+        std::atan((in.image_stairs.centre_u_px - g.cx_px) / g.fx_px) * 180.0 / std::numbers::pi;
+    out.staircase.t_ns = in.t_ns;
+  }
   out.frame_index = in.index;
   out.mean_grey = in.mean_grey;
   out.t_ns = in.t_ns;

@@ -67,8 +67,10 @@ class StereoStages {
   std::unique_ptr<ObstacleDetector> obstacles_;    // null when off
   std::unique_ptr<AccessibleSection> accessible_;  // null when off
   std::unique_ptr<StaircaseDetector> staircase_;   // null when off
+  std::unique_ptr<StairEdgeCue> edge_cue_;         // null when off
+  double edge_cue_below_share_ = 0.0;
   int staircase_every_ = 1;
-  std::uint64_t perceived_ = 0;  // frames perceived, for the staircase's rate
+  std::uint64_t perceived_ = 0;     // frames perceived, for the staircase's rate
   StaircaseModel staircase_model_;  // the last one
   std::unique_ptr<GroundPlaneFitter> fitter_;
   std::unique_ptr<GroundTracker> tracker_;

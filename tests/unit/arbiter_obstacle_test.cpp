@@ -179,6 +179,26 @@ TEST(ArbiterStairs, AStaircaseIsToldAboveItsRisersAsObstaclesAndBelowADropOff) {
   EXPECT_EQ(far.cue(), Cue::kNone);
 }
 
+TEST(ArbiterStairs, ASingleStepDownIsLeftToTheDropOffCues) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  HazardReport r = report_of({S, -1.0, 1, StairDirection::kDown}, 0);
+  r.staircase.steps = 1;  // a curb
+  for (int i = 0; i < 6; ++i) {
+    r.t_ns = r.t_mono_ns = t;
+    arbiter.update(r, t);
+    t += kFrameNs;
+  }
+  EXPECT_EQ(arbiter.cue(), Cue::kNone);
+  r.staircase.steps = 2;  // a flight
+  for (int i = 0; i < 3; ++i) {
+    r.t_ns = r.t_mono_ns = t;
+    arbiter.update(r, t);
+    t += kFrameNs;
+  }
+  EXPECT_EQ(arbiter.cue(), Cue::kStairs);
+}
+
 TEST(ArbiterStairs, PossibleStairsSeenOnlyInTheImageAreToldWhileTheFloorIsUnreadable) {
   // The matcher cannot read the floor (low texture), the image shows stair edges: the user
   // hears "possible stairs" before the window's blindness becomes a fault, never "safe".

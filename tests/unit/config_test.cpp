@@ -72,7 +72,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(staircase, horizontal_deg), STEPGUARD_FIELD(staircase, level_tolerance_m),
       STEPGUARD_FIELD(staircase, riser_min_m), STEPGUARD_FIELD(staircase, riser_max_m),
       STEPGUARD_FIELD(staircase, riser_tolerance_m), STEPGUARD_FIELD(staircase, min_step_width_m),
-      STEPGUARD_FIELD(staircase, min_level_area_m2),
+      STEPGUARD_FIELD(staircase, min_level_area_m2), STEPGUARD_FIELD(staircase, image_cue),
+      STEPGUARD_FIELD(staircase, image_cue_below_share),
       STEPGUARD_FIELD(obstacles, enabled), STEPGUARD_FIELD(obstacles, min_height_m),
       STEPGUARD_FIELD(obstacles, max_height_m), STEPGUARD_FIELD(obstacles, max_range_m),
       STEPGUARD_FIELD(obstacles, sectors), STEPGUARD_FIELD(obstacles, field_deg),
@@ -437,6 +438,8 @@ staircase:
   riser_tolerance_m: 0.05
   min_step_width_m: 0.6
   min_level_area_m2: 0.02
+  image_cue: false
+  image_cue_below_share: 0.2
 obstacles:
   enabled: false
   min_height_m: 0.15
@@ -548,7 +551,8 @@ log: {level: debug}
   expected.staircase = {.enabled = false, .every_n_frames = 3, .cell_px = 6, .max_range_m = 3.5,
                         .horizontal_deg = 10.0, .level_tolerance_m = 0.03, .riser_min_m = 0.12,
                         .riser_max_m = 0.2, .riser_tolerance_m = 0.05, .min_step_width_m = 0.6,
-                        .min_level_area_m2 = 0.02};
+                        .min_level_area_m2 = 0.02, .image_cue = false,
+                        .image_cue_below_share = 0.2};
   expected.obstacles = {.enabled = false, .min_height_m = 0.15, .max_height_m = 1.8,
                         .max_range_m = 4.0, .sectors = 5, .field_deg = 50.0,
                         .min_area_m2 = 0.02};

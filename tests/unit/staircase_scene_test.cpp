@@ -19,17 +19,20 @@ namespace {
 struct Seen {
   StaircaseModel model;  // of the last frame
   int frames_with_stairs = 0;
+  int frames_possible = 0;  // ... of which only the image cue saw them
   int frames = 0;
+  double valid_depth_share = 0.0;  // of the last frame
 };
 
 // Frames from z = 0 (standing, the tracker settles), each with its own pixel noise.
 Seen look(const std::vector<scenegen::Edge>& edges, const std::vector<scenegen::Box>& boxes,
-          double tilt_deg = 20.0, int frames = 6) {
+          double tilt_deg = 20.0, double texture_contrast = 1.0, int frames = 6) {
   scenegen::Scene scene;
   scene.rig.tilt_deg = tilt_deg;
   scene.edges = edges;
   scene.boxes = boxes;
   scene.render.noise_sigma = 1.0;
+  scene.render.texture_contrast = texture_contrast;
   scenegen::set_resolution(scene, 320, 240);
   const scenegen::Renderer renderer(scene);
   Config config;
@@ -62,9 +65,11 @@ Seen look(const std::vector<scenegen::Edge>& edges, const std::vector<scenegen::
     if (i >= 2) {
       ++seen.frames;
       seen.frames_with_stairs += report.staircase.direction != StairDirection::kNone;
+      seen.frames_possible += report.staircase.direction == StairDirection::kPossible;
     }
   }
   seen.model = report.staircase;
+  seen.valid_depth_share = report.valid_depth_share;
   const StaircaseModel& m = seen.model;
   std::printf(
       "  %s, %d steps, riser %.3f m, tread %.3f m, width %.2f m, at %.2f m, bearing %.1f, "
@@ -122,6 +127,22 @@ TEST(StaircaseScene, NoStaircaseOnFloorsWallsAndBoxes) {
             0)
       << "boxes the height of a step and of two";
   EXPECT_EQ(look({}, {{-0.3, 0.3, 2.0, 2.4, 0.5}}).frames_with_stairs, 0) << "a table-high box";
+}
+
+// Where the matcher cannot read the floor (no texture: painted concrete, glare), the left
+// image still shows the stairs' edges, shade against shade: "possible stairs", so the user
+// is not told "safe" on a staircase; the same untextured floor without stairs shows none.
+TEST(StaircaseScene, StairEdgesInTheImageArePossibleStairsWhereDepthFails) {
+  const Seen stairs = look({scenegen::stairs_up(1.5, 0.17, 0.30, 5)}, {}, 20.0, 0.0);
+  std::printf("  untextured stairs: valid depth share %.2f, possible in %d of %d frames\n",
+              stairs.valid_depth_share, stairs.frames_possible, stairs.frames);
+  EXPECT_LT(stairs.valid_depth_share, 0.3) << "the matcher must be unable to read them";
+  // Enough for the arbiter's 3 of 5.
+  EXPECT_GE(4 * stairs.frames_possible, 3 * stairs.frames);
+  const Seen floor = look({}, {}, 20.0, 0.0);
+  EXPECT_EQ(floor.frames_with_stairs, 0);
+  // Textured stairs are modelled from depth, not merely possible.
+  EXPECT_EQ(look({scenegen::stairs_up(1.5, 0.17, 0.30, 5)}, {}).frames_possible, 0);
 }
 
 }  // namespace
