@@ -126,8 +126,7 @@ double f_beta(const BinaryCounts& counts, double beta) {
 }
 
 BinaryCounts mask_counts(const cv::Mat& truth, const cv::Mat& predicted) {
-  CV_Assert(truth.size() == predicted.size() && truth.type() == CV_8U &&
-            predicted.type() == CV_8U);
+  CV_Assert(truth.size() == predicted.size() && truth.type() == CV_8U && predicted.type() == CV_8U);
   BinaryCounts counts;
   for (int v = 0; v < truth.rows; ++v) {
     const auto* t = truth.ptr<std::uint8_t>(v);
