@@ -71,11 +71,8 @@ NearestObstacle nearest_obstacle(const ObstacleReport& obstacles, double reach_m
   if (nearest == nullptr || nearest->distance_m > reach_m) {
     return {};
   }
-  static constexpr Side kThirds[] = {Side::kLeft, Side::kCentre, Side::kRight};
-  const Side side = obstacles.sectors <= 1
-                        ? Side::kCentre
-                        : kThirds[std::clamp(obstacles.nearest * 3 / obstacles.sectors, 0, 2)];
-  return {nearest->distance_m, side};
+  return {nearest->distance_m,
+          side_of(0.5 * (nearest->bearing_min_deg + nearest->bearing_max_deg))};
 }
 
 std::string_view to_string(Cue cue) {
@@ -116,21 +113,33 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
       !dark && nearest_obstacle(report.obstacles, params_.obstacle_distance_m).distance_m >= 0.0;
   // A single step down is a curb: a drop-off, which the classifier's warning and danger
   // tell; a flight down takes two steps in view.
+  // The model runs every n-th frame and the frames between carry it: only fresh models
+  // vote, in a window of their own (k of the last n models), so one detection carried over
+  // the frames after it is one vote, whatever the model's rate.
   const StaircaseModel& model = report.staircase;
-  const bool stairs = !dark && model.direction != StairDirection::kNone &&
+  const bool fresh = model.t_ns == report.t_ns;
+  const bool stairs = fresh && !dark && model.direction != StairDirection::kNone &&
                       model.distance_m <= params_.stairs_distance_m &&
                       (model.direction != StairDirection::kDown || model.steps >= 2);
+  if (fresh) {
+    stairs_[models_seen_ % n] = stairs;
+    ++models_seen_;
+    if (stairs) {
+      stairs_seen_ = model;  // what a stairs cue tells, whichever frame decides it
+    }
+  }
   window_[frames_seen_ % n] = state;
   dark_[frames_seen_ % n] = dark;
   obstacle_[frames_seen_ % n] = obstacle;
-  stairs_[frames_seen_ % n] = stairs;
   ++frames_seen_;
 
   int danger = 0, warning_or_worse = 0, readable = 0, dark_unreadable = 0, obstacles = 0,
       staircases = 0;
+  for (std::size_t i = 0; i < std::min(models_seen_, n); ++i) {
+    staircases += stairs_[i];
+  }
   for (std::size_t i = 0; i < std::min(frames_seen_, n); ++i) {
     obstacles += obstacle_[i];
-    staircases += stairs_[i];
     danger += window_[i] == DropOffState::kDanger;
     warning_or_worse += window_[i] == DropOffState::kDanger || window_[i] == DropOffState::kWarning;
     readable += window_[i] != DropOffState::kUnknown;
@@ -151,15 +160,15 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
     blind_since_ns_ = report.t_ns;
   }
 
-  // Frames in a row that could be read and call for less than the current cue.
-  // What this frame alone calls for; an unreadable one calls for nothing (it does not vote)
-  // unless it sees an obstacle.
+  // Frames in a row that could be read and call for less than the current cue. A frame
+  // whose floor cannot be read never does, whatever stands on it: it cannot tell that an
+  // edge told before has gone.
   const Cue frame_calls = state == DropOffState::kDanger    ? Cue::kDanger
                           : state == DropOffState::kWarning ? Cue::kWarning
                           : stairs                          ? Cue::kStairs
                           : obstacle                        ? Cue::kObstacle
                                                             : Cue::kNone;
-  const bool calls_for_less = (state != DropOffState::kUnknown || obstacle || stairs) &&
+  const bool calls_for_less = state != DropOffState::kUnknown &&
                               (cue_ == Cue::kFault || urgency(frame_calls) < urgency(cue_));
   clean_run_ = calls_for_less ? clean_run_ + 1 : 0;
 
@@ -173,10 +182,10 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
     wanted = staircases >= k ? Cue::kStairs : obstacles >= k ? Cue::kObstacle : Cue::kNone;
   } else if (static_cast<double>(report.t_ns - blind_since_ns_) >= params_.fault_after_s * 1e9) {
     wanted = Cue::kFault;  // what stands ahead is no news beside a floor it cannot see
-  } else if (staircases >= k) {
+  } else if (staircases >= k && urgency(Cue::kStairs) > urgency(cue_)) {
     wanted = Cue::kStairs;  // the image alone may see them ("possible stairs")
-  } else if (obstacles >= k) {
-    wanted = Cue::kObstacle;
+  } else if (obstacles >= k && urgency(Cue::kObstacle) > urgency(cue_)) {
+    wanted = Cue::kObstacle;  // raised only: a blind window never lowers a drop-off
   } else {
     evidence = false;  // too few readable frames to say anything yet: keep the cue
   }
@@ -184,6 +193,12 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   if (wanted == cue_) {
     if (evidence) {
       confirmed_ns_ = report.t_ns;
+    }
+    // A staircase that turns out to go the other way is a new message.
+    if (cue_ == Cue::kStairs && fresh && stairs && stairs_seen_.direction != stairs_told_) {
+      CueEvent event = change(cue_, report, now_mono_ns, fault_);
+      event.retold = true;
+      return event;
     }
     return follow_stillness(report, now_mono_ns);
   }
@@ -226,6 +241,7 @@ CueEvent Arbiter::stall_fault(std::int64_t silent_ns, std::int64_t now_mono_ns, 
   // Nothing to see is never a safe floor. What came before the silence no longer counts:
   // recovery needs a fresh window, and nothing holds the fault once it is read.
   frames_seen_ = 0;
+  models_seen_ = 0;
   blind_since_ns_ = -1;
   released_ = true;
   HazardReport none;
@@ -282,8 +298,11 @@ CueEvent Arbiter::change(Cue wanted, const HazardReport& report, std::int64_t no
   event.distance_m = hazard.distance_m;
   event.side = hazard.side;
   if (wanted == Cue::kStairs) {
-    event.stairs = report.staircase.direction;
-    event.steps = report.staircase.steps;
+    event.stairs = stairs_seen_.direction;
+    event.steps = stairs_seen_.steps;
+    event.distance_m = stairs_seen_.distance_m;
+    event.side = side_of(stairs_seen_.bearing_deg);
+    stairs_told_ = stairs_seen_.direction;
   }
   if (wanted != cue_) {
     confirmed_ns_ = report.t_ns;

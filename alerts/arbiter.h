@@ -23,10 +23,10 @@ namespace stepguard {
 // does a pipeline that stops delivering frames; a fault clears once confirm_k readable frames say
 // what lies ahead. Each fault says why (FaultKind): a blind window whose frames were mostly
 // dark is "too dark", otherwise "cannot see"; cameras the source reports gone, and frames
-// that stop, have kinds of their own. A user standing still before a warning or a danger already
-// told (the gait model says still, and the edge stays within still_distance_m for still_after_s) is
-// not told it again and again: the cue turns quiet until they move or it changes. A fault
-// is never quiet.
+// that stop, have kinds of their own. A user standing still before an obstacle, stairs, a warning
+// or a danger already told (the gait model says still, and the edge stays within still_distance_m
+// for still_after_s) is not told it again and again: the cue turns quiet until they move or it
+// changes. A fault is never quiet.
 //
 // Pure logic over the time passed in: tests drive the clock.
 class Arbiter {
@@ -65,7 +65,10 @@ class Arbiter {
   std::array<DropOffState, kMaxWindow> window_{};
   std::array<bool, kMaxWindow> dark_{};      // per frame of the window: below dark_grey_level
   std::array<bool, kMaxWindow> obstacle_{};  // ... an obstacle within obstacle_distance_m
-  std::array<bool, kMaxWindow> stairs_{};    // ... a staircase within stairs_distance_m
+  std::array<bool, kMaxWindow> stairs_{};    // per fresh staircase model: stairs within reach
+  std::size_t models_seen_ = 0;              // fresh staircase models seen
+  StaircaseModel stairs_seen_;               // the last model that voted for stairs
+  StairDirection stairs_told_ = StairDirection::kNone;  // what the stairs cue last said
   std::size_t frames_seen_ = 0;
   Cue cue_ = Cue::kNone;
   FaultKind fault_ = FaultKind::kNone;  // why, while cue_ is kFault

@@ -13,7 +13,8 @@ struct ArbiterParams {
   int release_m = 3;           // readable frames in a row calling for less, to lower a cue
   double fault_after_s = 1.0;  // unknown depth for this long becomes a "cannot see" fault
   // An obstacle nearer than this is told (navigation-assistance-rgbd.txt, section 6: a
-  // safety area of 2 m around the user); confirmed and released as the drop-off cues are.
+  // safety area of 2 m around the user); confirmed by k of n as the drop-off cues are, and
+  // able to raise a cue from a window whose floor is unreadable, never to lower one.
   double obstacle_distance_m = 2.0;
   // A staircase whose first step is nearer than this is told ("stairs up", "stairs down",
   // "possible stairs"), above an obstacle (its risers are one) and below the drop-offs.

@@ -24,7 +24,7 @@ enum class FaultKind : std::uint8_t { kNone, kCannotSee, kTooDark, kCamera, kSta
 std::string_view to_string(Cue cue);
 
 // The nearest obstacle of a report within reach_m, as the cue tells it: its distance and
-// the side of its sector (thirds of the sectors, left to right); distance -1 when none.
+// the side of its sector's middle (the middle 12 degrees ahead); distance -1 when none.
 struct NearestObstacle {
   double distance_m = -1.0;
   Side side = Side::kNone;
@@ -49,6 +49,9 @@ struct CueEvent {
   Side side = Side::kNone;
   StairDirection stairs = StairDirection::kNone;  // for kStairs: which way
   int steps = 0;                                  // ... and how many steps were seen
+  // The same cue told anew (a staircase that turns out to go the other way): not a change
+  // of quiet.
+  bool retold = false;
 };
 
 }  // namespace stepguard

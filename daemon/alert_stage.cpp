@@ -156,7 +156,8 @@ void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {
     std::snprintf(distance, sizeof distance, " at %.2f m", event.distance_m);
   }
   // The same cue again is a change of quiet, except a fault that changed its kind.
-  const bool kind_change = event.cue == Cue::kFault && event.previous == Cue::kFault;
+  const bool kind_change =
+      (event.cue == Cue::kFault && event.previous == Cue::kFault) || event.retold;
   const bool quiet_change = event.cue == event.previous && !kind_change;
   const char* phrase = cue_phrase(event);
   if (console_ != nullptr && quiet_change) {

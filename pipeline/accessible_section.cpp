@@ -254,7 +254,9 @@ FreePath AccessibleSection::compute(const cv::Mat& disparity16, const cv::Rect& 
   // Width: the run of accessible blocks through the free path's column, in the block row
   // width_at_m ahead (or the furthest row it reaches, if nearer).
   const double v_width = row_for_floor_distance(params_.width_at_m, geometry_, floor);
-  const int r_width = std::clamp(static_cast<int>(v_width / fine_px_), top_row, rows_ - 1);
+  const double r_width_real = std::isfinite(v_width) ? v_width / fine_px_ : rows_ - 1.0;
+  const int r_width =
+      static_cast<int>(std::clamp(r_width_real, static_cast<double>(top_row), rows_ - 1.0));
   if (score_.at<float>(r_width, best_col) <= 1.0F) {
     int left = best_col, right = best_col;
     while (left > 0 && score_.at<float>(r_width, left - 1) <= 1.0F) {

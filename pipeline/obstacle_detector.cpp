@@ -123,8 +123,9 @@ ObstacleReport ObstacleDetector::detect(const cv::Mat& disparity16, const cv::Re
 void ObstacleDetector::cluster(ObstacleReport& report) {
   std::fill(label_.begin(), label_.end(), -1);
   // A cell holding an eighth of the smallest obstacle's surface is occupied: stray
-  // matches spread thin over many cells, a surface fills its cells (a 5 cm ring of a
-  // vertical face 10 cm tall already holds 0.005 m^2 at every range).
+  // matches spread thin over many cells, a surface fills its cells (a face in a 5 cm ring
+  // holds its height times the column's width, 1.5 degrees of range: a 10 cm face 0.0026 r
+  // m^2, an eighth of the default min_area_m2 from half a metre on).
   const double cell_area = params_.min_area_m2 / 8.0;
   const auto occupied = [&](int index) {
     return static_cast<double>(cells_[static_cast<std::size_t>(index)].area_m2) >= cell_area;

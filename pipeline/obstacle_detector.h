@@ -22,8 +22,10 @@ namespace stepguard {
 // instead of a kd-tree), and a cluster covering min_area_m2 of surface is an obstacle.
 // Each sector reports its nearest.
 //
-// Heights, ranges and bearings are linear in the pixel's ray times its depth, so a pixel
-// costs a few multiplies; the grid is sized at construction and detect() allocates nothing.
+// Heights, ranges and bearings are linear in the pixel's ray times its depth: a pixel costs
+// a reciprocal for its depth and a few multiplies, and one that stands on the floor a
+// division, a square root and a search of its column; the grid is sized at construction
+// and detect() allocates nothing.
 class ObstacleDetector {
  public:
   ObstacleDetector(const ObstacleParams& params, const RectifiedGeometry& geometry);

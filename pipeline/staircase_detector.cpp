@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "pipeline/ground_geometry.h"
@@ -94,7 +95,8 @@ StaircaseModel StaircaseDetector::detect(const cv::Mat& disparity16, const cv::R
                  l_row = lateral[1] * y + lateral[2];
     const auto* row = disparity16.ptr<std::int16_t>(v);
     Cell* cell_row = &cells_[static_cast<std::size_t>((v / cell_px_) * cols_)];
-    // Cell by cell, so that no pixel pays a division (the Cortex-A8 has no divider).
+    // Cell by cell, so that no pixel pays an integer division for its cell (the Cortex-A8
+    // has no integer divider; the depth's floating-point reciprocal remains).
     for (int c = area.x / cell_px_; c * cell_px_ < area.x + area.width; ++c) {
       Cell& cell = cell_row[c];
       const int to = std::min((c + 1) * cell_px_, area.x + area.width);
@@ -279,7 +281,7 @@ double StaircaseDetector::quantile(int level, double a_f, double a_l, double sha
     }
   }
   if (projections_.empty()) {
-    return 0.0;
+    return std::numeric_limits<double>::quiet_NaN();  // no cell: no coordinate
   }
   const auto k = static_cast<std::size_t>(share * static_cast<double>(projections_.size() - 1));
   std::nth_element(projections_.begin(), projections_.begin() + static_cast<std::ptrdiff_t>(k),
@@ -326,7 +328,7 @@ double StaircaseDetector::pixel_quantile(int level, double a_f, double a_l, doub
     }
   }
   if (total == 0) {
-    return 0.0;
+    return std::numeric_limits<double>::quiet_NaN();  // no pixel in the window
   }
   const auto wanted = static_cast<std::uint64_t>(share * static_cast<double>(total - 1));
   std::uint64_t seen = 0;
@@ -443,10 +445,16 @@ StaircaseModel StaircaseDetector::model_chain(int sign) const {
                                  quantile(chain[i + 1], across_f, across_l, 0.03));
     const double w_hi = std::min(quantile(chain[i], across_f, across_l, 0.97),
                                  quantile(chain[i + 1], across_f, across_l, 0.97));
-    tread_sum +=
-        weight *
-        (pixel_quantile(chain[i + 1], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi) -
-         pixel_quantile(chain[i], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi));
+    if (!(w_lo < w_hi)) {
+      continue;  // the two steps show no width in common: no edge to compare (NaN too)
+    }
+    const double tread =
+        pixel_quantile(chain[i + 1], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi) -
+        pixel_quantile(chain[i], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi);
+    if (!std::isfinite(tread)) {
+      continue;
+    }
+    tread_sum += weight * tread;
     tread_weight += weight;
   }
   model.direction = sign > 0 ? StairDirection::kUp : StairDirection::kDown;
@@ -457,11 +465,17 @@ StaircaseModel StaircaseDetector::model_chain(int sign) const {
   // The first step's edge: its riser's foot going up; going down, the floor's end (the
   // first tread's visible strip begins further on, behind the edge that hides its start).
   model.distance_m = pixel_quantile(chain[0], dir_f, dir_l, 0.03, 0.0, 0.0, -1.0, 1.0);
+  if (!std::isfinite(model.distance_m)) {
+    return StaircaseModel{};  // a level without pixels cannot be a step
+  }
   if (sign < 0 && floor_level >= 0) {
     const double w_lo = quantile(chain[0], across_f, across_l, 0.03);
     const double w_hi = quantile(chain[0], across_f, across_l, 0.97);
-    model.distance_m =
+    const double floor_end =
         pixel_quantile(floor_level, dir_f, dir_l, 0.97, across_f, across_l, w_lo, w_hi);
+    if (std::isfinite(floor_end)) {
+      model.distance_m = floor_end;  // else no floor beside the flight: its first strip
+    }
   }
   model.bearing_deg = std::atan2(first_level.lateral_m, first_level.forward_m) * kDegrees;
   model.yaw_deg = std::atan2(dir_l, dir_f) * kDegrees;

@@ -44,6 +44,7 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   out.t_mono_ns = in.t_mono_ns;
   out.gyro = in.gyro;
   out.mean_grey = -1.0;  // a depth camera sees in the dark: darkness does not explain it
+  out.image_stairs = StairEdgeResult{};  // (a depth camera's frames skip the image cue)
   if (!in.depth.empty()) {
     convert_depth(in, out);
     out.match_ns = monotonic_ns() - start;

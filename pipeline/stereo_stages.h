@@ -28,8 +28,9 @@ namespace stepguard {
 
 // The algorithms of one frame, in order, without threads: match (rectify, reduce to the
 // working resolution, disparity, searched around the last tracked floor when the matcher
-// is guided) and perceive (ground fit and tracking, then drop-off classification and
-// obstacle detection against the tracked floor). The threaded
+// is guided; where its depth is sparse, the image cue for stairs) and perceive (ground fit
+// and tracking, then, against the tracked floor, drop-off classification, obstacles, the
+// accessible section and, every staircase.every_n_frames, the staircase model). The threaded
 // runtime calls match() and perceive() on two stage threads; evaluation calls them in one.
 // A depth camera's frame skips the matcher: its depth becomes the same disparity
 // (DepthToDisparity) and the stages after it cannot tell the two apart.

@@ -24,11 +24,16 @@ HazardReport report_of(const Frame& f, std::int64_t t_ns) {
   r.t_ns = r.t_mono_ns = t_ns;
   r.dropoff.state = f.state;
   r.obstacles.sectors = 3;
+  for (int s = 0; s < 3; ++s) {  // the default 36 degrees
+    r.obstacles.sector[static_cast<std::size_t>(s)].bearing_min_deg = -18.0 + 12.0 * s;
+    r.obstacles.sector[static_cast<std::size_t>(s)].bearing_max_deg = -6.0 + 12.0 * s;
+  }
   if (f.obstacle_m >= 0.0) {
     r.obstacles.nearest = f.sector;
     r.obstacles.sector[static_cast<std::size_t>(f.sector)].distance_m = f.obstacle_m;
     r.obstacles.clusters = 1;
   }
+  r.staircase.t_ns = t_ns;  // a fresh model each frame
   if (f.stairs != StairDirection::kNone) {
     r.staircase.direction = f.stairs;
     r.staircase.steps = 3;
@@ -59,6 +64,7 @@ std::vector<Frame> repeat(const Frame& f, int n) {
 constexpr auto S = DropOffState::kSafe;
 constexpr auto W = DropOffState::kWarning;
 constexpr auto U = DropOffState::kUnknown;
+constexpr auto D = DropOffState::kDanger;
 
 TEST(ArbiterObstacle, AnObstacleInsideTheSafetyDistanceIsToldWithItsDistanceAndSide) {
   Arbiter arbiter(ArbiterParams{});  // 3 of 5, 2 m
@@ -173,10 +179,31 @@ TEST(ArbiterStairs, AStaircaseIsToldAboveItsRisersAsObstaclesAndBelowADropOff) {
   HazardReport r = report_of({S, -1.0, 1, up}, 0);
   r.staircase.distance_m = 3.5;
   for (int i = 0; i < 5; ++i) {
-    r.t_ns = r.t_mono_ns = i * kFrameNs;
+    r.t_ns = r.t_mono_ns = r.staircase.t_ns = i * kFrameNs;
     far.update(r, r.t_ns);
   }
   EXPECT_EQ(far.cue(), Cue::kNone);
+}
+
+TEST(ArbiterStairs, AStaircaseModelledEveryOtherFrameIsConfirmedByThreeModels) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  StaircaseModel up;
+  up.direction = StairDirection::kUp;
+  up.steps = 3;
+  up.distance_m = 1.5;
+  int confirmed_at = -1;
+  for (int i = 0; i < 10 && confirmed_at < 0; ++i) {
+    HazardReport r = report_of({S}, t);
+    r.staircase = up;
+    r.staircase.t_ns = (i / 2) * 2 * kFrameNs;  // modelled on even frames, carried on odd
+    arbiter.update(r, t);
+    if (arbiter.cue() == Cue::kStairs) {
+      confirmed_at = i;
+    }
+    t += kFrameNs;
+  }
+  EXPECT_EQ(confirmed_at, 4) << "the third model, on frame 4";
 }
 
 TEST(ArbiterStairs, ASingleStepDownIsLeftToTheDropOffCues) {
@@ -185,14 +212,14 @@ TEST(ArbiterStairs, ASingleStepDownIsLeftToTheDropOffCues) {
   HazardReport r = report_of({S, -1.0, 1, StairDirection::kDown}, 0);
   r.staircase.steps = 1;  // a curb
   for (int i = 0; i < 6; ++i) {
-    r.t_ns = r.t_mono_ns = t;
+    r.t_ns = r.t_mono_ns = r.staircase.t_ns = t;
     arbiter.update(r, t);
     t += kFrameNs;
   }
   EXPECT_EQ(arbiter.cue(), Cue::kNone);
   r.staircase.steps = 2;  // a flight
   for (int i = 0; i < 3; ++i) {
-    r.t_ns = r.t_mono_ns = t;
+    r.t_ns = r.t_mono_ns = r.staircase.t_ns = t;
     arbiter.update(r, t);
     t += kFrameNs;
   }
@@ -213,22 +240,86 @@ TEST(ArbiterStairs, PossibleStairsSeenOnlyInTheImageAreToldWhileTheFloorIsUnread
   }
 }
 
-TEST(ArbiterObstacle, SectorsMapToTheSidesByThirds) {
-  ObstacleReport five;
-  five.sectors = 5;
+TEST(ArbiterObstacle, AnUnreadableFloorWithAnObstacleNeverLowersADanger) {
+  // Depth of the floor gone after a danger, a box and stair edges still seen: the danger
+  // is held (it outranks the fault: it is evidence of a real edge), never told as less.
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  drive(arbiter, repeat({D}, 5), &t);
+  ASSERT_EQ(arbiter.cue(), Cue::kDanger);
+  const auto cues = drive(arbiter, repeat({U, 1.0, 1, StairDirection::kPossible}, 30), &t);
+  for (const Cue c : cues) {
+    EXPECT_EQ(c, Cue::kDanger) << to_string(c);
+  }
+}
+
+TEST(ArbiterObstacle, SectorsMapToTheSidesByTheirMiddle) {
+  // The middle 12 degrees are ahead.
+  const auto sectors = [](int n, double field_deg) {
+    ObstacleReport r;
+    r.sectors = n;
+    for (int s = 0; s < n; ++s) {
+      auto& sector = r.sector[static_cast<std::size_t>(s)];
+      sector.bearing_min_deg = -field_deg / 2 + s * field_deg / n;
+      sector.bearing_max_deg = sector.bearing_min_deg + field_deg / n;
+      sector.distance_m = 1.0;
+    }
+    return r;
+  };
+  ObstacleReport five = sectors(5, 50.0);  // middles -20, -10, 0, 10, 20
   for (const auto& [sector, side] :
        {std::pair{0, Side::kLeft}, std::pair{1, Side::kLeft}, std::pair{2, Side::kCentre},
-        std::pair{3, Side::kCentre}, std::pair{4, Side::kRight}}) {
+        std::pair{3, Side::kRight}, std::pair{4, Side::kRight}}) {
     five.nearest = sector;
-    five.sector[static_cast<std::size_t>(sector)].distance_m = 1.0;
     EXPECT_EQ(nearest_obstacle(five, 2.0).side, side) << sector;
   }
-  ObstacleReport one;
-  one.sectors = 1;
+  ObstacleReport two = sectors(2, 36.0);  // no middle sector: left and right
+  two.nearest = 1;
+  EXPECT_EQ(nearest_obstacle(two, 2.0).side, Side::kRight);
+  ObstacleReport one = sectors(1, 36.0);
   one.nearest = 0;
   one.sector[0].distance_m = 1.5;
   EXPECT_EQ(nearest_obstacle(one, 2.0).side, Side::kCentre);
   EXPECT_LT(nearest_obstacle(one, 1.0).distance_m, 0.0);
+}
+
+TEST(ArbiterStairs, AStaircaseThatTurnsOutToGoTheOtherWayIsToldAnew) {
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  drive(arbiter, repeat({S, -1.0, 1, StairDirection::kPossible}, 4), &t);
+  ASSERT_EQ(arbiter.cue(), Cue::kStairs);
+  std::optional<CueEvent> event;
+  drive(arbiter, repeat({S, -1.0, 1, StairDirection::kUp}, 1), &t, &event);
+  ASSERT_TRUE(event);
+  EXPECT_TRUE(event->retold);
+  EXPECT_EQ(event->stairs, StairDirection::kUp);
+  event.reset();
+  drive(arbiter, repeat({S, -1.0, 1, StairDirection::kUp}, 5), &t, &event);
+  EXPECT_FALSE(event) << "told once";
+}
+
+TEST(ArbiterStairs, AModelCarriedOverSkippedFramesVotesOnce) {
+  // The staircase model runs every 4th frame; one spurious detection carried over the
+  // frames after it must not confirm a cue by itself.
+  Arbiter arbiter(ArbiterParams{});
+  std::int64_t t = 0;
+  StaircaseModel once;
+  once.direction = StairDirection::kUp;
+  once.steps = 2;
+  once.distance_m = 1.5;
+  once.t_ns = 0;
+  for (int i = 0; i < 12; ++i) {
+    HazardReport r = report_of({S}, t);
+    if (i < 4) {
+      r.staircase = once;  // detected at frame 0, carried to frame 3
+    } else {
+      r.staircase = StaircaseModel{};  // none from frame 4 on, carried likewise
+      r.staircase.t_ns = (i / 4) * 4 * kFrameNs;
+    }
+    arbiter.update(r, t);
+    EXPECT_NE(arbiter.cue(), Cue::kStairs) << "frame " << i;
+    t += kFrameNs;
+  }
 }
 
 }  // namespace

@@ -101,9 +101,8 @@ TEST(StaircaseScene, SideOnStairsKeepTheirGeometry) {
     const Seen s = look({scenegen::stairs_up(2.2, 0.17, 0.30, 5, yaw)}, {});
     ASSERT_EQ(s.model.direction, StairDirection::kUp);
     EXPECT_NEAR(s.model.riser_m, 0.17, 0.015);
-    if (s.model.steps > 1) {
-      EXPECT_NEAR(s.model.tread_m, 0.30, 0.015);
-    }
+    ASSERT_GE(s.model.steps, 2) << "a tread needs two steps";
+    EXPECT_NEAR(s.model.tread_m, 0.30, 0.015);
   }
 }
 
