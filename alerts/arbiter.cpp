@@ -116,8 +116,11 @@ std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t
   // The model runs every n-th frame and the frames between carry it: only fresh models
   // vote, in a window of their own (k of the last n models), so one detection carried over
   // the frames after it is one vote, whatever the model's rate.
+  // (The threaded runtime models a frame after its report has gone, so the next report
+  // carries it: a model is new when its frame's time is.)
   const StaircaseModel& model = report.staircase;
-  const bool fresh = model.t_ns == report.t_ns;
+  const bool fresh = model.t_ns != 0 && model.t_ns != last_model_t_ns_;
+  last_model_t_ns_ = model.t_ns;
   const bool stairs = fresh && !dark && model.direction != StairDirection::kNone &&
                       model.distance_m <= params_.stairs_distance_m &&
                       (model.direction != StairDirection::kDown || model.steps >= 2);

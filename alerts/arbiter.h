@@ -67,6 +67,7 @@ class Arbiter {
   std::array<bool, kMaxWindow> obstacle_{};  // ... an obstacle within obstacle_distance_m
   std::array<bool, kMaxWindow> stairs_{};    // per fresh staircase model: stairs within reach
   std::size_t models_seen_ = 0;              // fresh staircase models seen
+  std::int64_t last_model_t_ns_ = 0;         // frame time of the last staircase model seen
   StaircaseModel stairs_seen_;               // the last model that voted for stairs
   StairDirection stairs_told_ = StairDirection::kNone;  // what the stairs cue last said
   std::size_t frames_seen_ = 0;

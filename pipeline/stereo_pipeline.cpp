@@ -151,13 +151,13 @@ void StereoPipeline::perceive_loop() {
     heartbeat.begin(monotonic_ns());
     HazardReport* report = reported_.acquire();
     if (report) {
-      stages_.perceive(*frame, *report);
+      stages_.perceive(*frame, *report, /*defer_staircase=*/true);
       perceive_latency_.record(report->perceive_ns);
-    }
-    matched_.release(frame);
-    if (report) {
       reported_.publish(report);
     }
+    // The staircase model after the report has gone: it never delays a drop-off warning.
+    stages_.model_staircase(*frame);
+    matched_.release(frame);
     heartbeat.end();
   }
   reported_.close();

@@ -108,7 +108,22 @@ void StereoStages::convert_depth(const StereoFrame& in, DisparityFrame& out) {
   out.valid_roi = cv::Rect(cv::Point(0, 0), rectifier_->geometry().size);
 }
 
-void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
+std::int64_t StereoStages::model_staircase(const DisparityFrame& in) {
+  // The staircase model may run at a lower rate than the drop-off classifier; the frames it
+  // skips carry the last model (with the time of the frame it was made on).
+  const bool due = staircase_ && perceived_ % static_cast<std::uint64_t>(staircase_every_) == 0;
+  ++perceived_;
+  if (!due) {
+    return 0;
+  }
+  const std::int64_t start = monotonic_ns();
+  staircase_model_ = staircase_->detect(in.disparity16, in.valid_roi,
+                                        matcher_->range().min_disparity_px * 16, staircase_floor_);
+  staircase_model_.t_ns = in.t_ns;
+  return monotonic_ns() - start;
+}
+
+void StereoStages::perceive(const DisparityFrame& in, HazardReport& out, bool defer_staircase) {
   const std::int64_t start = monotonic_ns();
   const int min_d16 = matcher_->range().min_disparity_px * 16;
   if (track_ground_) {
@@ -146,16 +161,8 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out) {
     out.free_path = FreePath{};
     out.free_path_ns = 0;
   }
-  // The staircase model may run at a lower rate than the drop-off classifier; the frames it
-  // skips carry the last model (with the time of the frame it was made on).
-  out.staircase_ns = 0;
-  if (staircase_ && perceived_ % static_cast<std::uint64_t>(staircase_every_) == 0) {
-    const std::int64_t staircase_start = monotonic_ns();
-    staircase_model_ = staircase_->detect(in.disparity16, in.valid_roi, min_d16, out.ground.mount);
-    staircase_model_.t_ns = in.t_ns;
-    out.staircase_ns = monotonic_ns() - staircase_start;
-  }
-  ++perceived_;
+  staircase_floor_ = out.ground.mount;
+  out.staircase_ns = defer_staircase ? 0 : model_staircase(in);
   out.staircase = staircase_model_;
   if (out.staircase.direction == StairDirection::kNone && in.image_stairs.possible) {
     // No steps in the depth, but their edges in the image: possible stairs, distance unknown.

@@ -41,7 +41,13 @@ class StereoStages {
   explicit StereoStages(const PipelineParams& params);
 
   void match(const StereoFrame& in, DisparityFrame& out);
-  void perceive(const DisparityFrame& in, HazardReport& out);
+  // With defer_staircase, the staircase model is left for model_staircase(), which the
+  // threaded runtime calls once the report has gone to the alert stage: the model then never
+  // delays a drop-off warning, and the next report carries it (with its frame's time).
+  void perceive(const DisparityFrame& in, HazardReport& out, bool defer_staircase = false);
+  // Models staircases on `in` if this frame is due (every staircase.every_n_frames), against
+  // the floor its perceive() tracked. Returns the time it took (0 when not due).
+  std::int64_t model_staircase(const DisparityFrame& in);
 
   const RectifiedGeometry& geometry() const { return rectifier_->geometry(); }
   const StereoMatcher& matcher() const { return *matcher_; }
@@ -73,6 +79,7 @@ class StereoStages {
   int staircase_every_ = 1;
   std::uint64_t perceived_ = 0;     // frames perceived, for the staircase's rate
   StaircaseModel staircase_model_;  // the last one
+  Mount staircase_floor_;           // the floor of the last perceive(), for model_staircase
   std::unique_ptr<GroundPlaneFitter> fitter_;
   std::unique_ptr<GroundTracker> tracker_;
   std::unique_ptr<DepthToDisparity> depth_;  // built on the first depth frame

@@ -9,6 +9,8 @@ namespace stepguard {
 namespace {
 
 constexpr std::int64_t kFrameNs = 50'000'000;  // 20 Hz
+// Frame times start here: a staircase model at time 0 is one never made.
+constexpr std::int64_t kStartNs = 1'000'000'000;
 
 // One frame: a drop-off state, and an obstacle at distance_m in sector `sector` of three
 // (none when distance_m < 0).
@@ -68,7 +70,7 @@ constexpr auto D = DropOffState::kDanger;
 
 TEST(ArbiterObstacle, AnObstacleInsideTheSafetyDistanceIsToldWithItsDistanceAndSide) {
   Arbiter arbiter(ArbiterParams{});  // 3 of 5, 2 m
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   std::optional<CueEvent> event;
   const auto cues = drive(arbiter, repeat({S, 1.6, 0}, 3), &t, &event);
   EXPECT_EQ(cues[1], Cue::kNone);
@@ -81,7 +83,7 @@ TEST(ArbiterObstacle, AnObstacleInsideTheSafetyDistanceIsToldWithItsDistanceAndS
 
 TEST(ArbiterObstacle, BeyondTheSafetyDistanceIsNotTold) {
   Arbiter arbiter(ArbiterParams{});
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   for (const Cue c : drive(arbiter, repeat({S, 2.4, 1}, 10), &t)) {
     EXPECT_EQ(c, Cue::kNone);
   }
@@ -95,7 +97,7 @@ TEST(ArbiterObstacle, OneFrameOfAnObstacleRaisesNothingAndOneMissingFrameDropsNo
   ArbiterParams params;
   params.hold_s = 0.3;
   Arbiter arbiter(params);
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   for (const Cue c : drive(arbiter, {{S}, {S, 1.0}, {S}, {S}, {S, 1.0}, {S}, {S}}, &t)) {
     EXPECT_EQ(c, Cue::kNone);
   }
@@ -113,7 +115,7 @@ TEST(ArbiterObstacle, ADropOffIsToldAboveAnObstacleAndTheObstacleAfterIt) {
   ArbiterParams params;
   params.hold_s = 0.0;
   Arbiter arbiter(params);
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   drive(arbiter, repeat({S, 1.2, 2}, 5), &t);
   ASSERT_EQ(arbiter.cue(), Cue::kObstacle);
   std::optional<CueEvent> event;
@@ -131,7 +133,7 @@ TEST(ArbiterObstacle, AWallFillingTheViewIsAnObstacleBeforeTheWindowGoesBlind) {
   // obstacle, and once the floor has been unseen for fault_after_s, as a fault (the
   // device cannot see whether the floor drops beside the wall).
   Arbiter arbiter(ArbiterParams{});
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   const auto cues = drive(arbiter, repeat({U, 0.8, 1}, 30), &t);
   EXPECT_EQ(cues[2], Cue::kObstacle);
   EXPECT_EQ(cues[15], Cue::kObstacle);
@@ -142,7 +144,7 @@ TEST(ArbiterObstacle, StandingStillBeforeAnObstacleIsToldQuietly) {
   ArbiterParams params;
   params.still_after_s = 1.0;
   Arbiter arbiter(params);
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   bool quiet = false;
   for (int i = 0; i < 40; ++i) {
     HazardReport r = report_of({S, 1.0, 1}, t);
@@ -160,7 +162,7 @@ TEST(ArbiterStairs, AStaircaseIsToldAboveItsRisersAsObstaclesAndBelowADropOff) {
   ArbiterParams params;
   params.hold_s = 0.0;
   Arbiter arbiter(params);
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   const auto up = StairDirection::kUp;
   drive(arbiter, repeat({S, 1.4, 1}, 5), &t);
   ASSERT_EQ(arbiter.cue(), Cue::kObstacle);
@@ -179,7 +181,7 @@ TEST(ArbiterStairs, AStaircaseIsToldAboveItsRisersAsObstaclesAndBelowADropOff) {
   HazardReport r = report_of({S, -1.0, 1, up}, 0);
   r.staircase.distance_m = 3.5;
   for (int i = 0; i < 5; ++i) {
-    r.t_ns = r.t_mono_ns = r.staircase.t_ns = i * kFrameNs;
+    r.t_ns = r.t_mono_ns = r.staircase.t_ns = kStartNs + i * kFrameNs;
     far.update(r, r.t_ns);
   }
   EXPECT_EQ(far.cue(), Cue::kNone);
@@ -187,7 +189,7 @@ TEST(ArbiterStairs, AStaircaseIsToldAboveItsRisersAsObstaclesAndBelowADropOff) {
 
 TEST(ArbiterStairs, AStaircaseModelledEveryOtherFrameIsConfirmedByThreeModels) {
   Arbiter arbiter(ArbiterParams{});
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   StaircaseModel up;
   up.direction = StairDirection::kUp;
   up.steps = 3;
@@ -196,7 +198,8 @@ TEST(ArbiterStairs, AStaircaseModelledEveryOtherFrameIsConfirmedByThreeModels) {
   for (int i = 0; i < 10 && confirmed_at < 0; ++i) {
     HazardReport r = report_of({S}, t);
     r.staircase = up;
-    r.staircase.t_ns = (i / 2) * 2 * kFrameNs;  // modelled on even frames, carried on odd
+    r.staircase.t_ns =
+        kStartNs + (i / 2) * 2 * kFrameNs;  // modelled on even frames, carried on odd
     arbiter.update(r, t);
     if (arbiter.cue() == Cue::kStairs) {
       confirmed_at = i;
@@ -208,7 +211,7 @@ TEST(ArbiterStairs, AStaircaseModelledEveryOtherFrameIsConfirmedByThreeModels) {
 
 TEST(ArbiterStairs, ASingleStepDownIsLeftToTheDropOffCues) {
   Arbiter arbiter(ArbiterParams{});
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   HazardReport r = report_of({S, -1.0, 1, StairDirection::kDown}, 0);
   r.staircase.steps = 1;  // a curb
   for (int i = 0; i < 6; ++i) {
@@ -230,7 +233,7 @@ TEST(ArbiterStairs, PossibleStairsSeenOnlyInTheImageAreToldWhileTheFloorIsUnread
   // The matcher cannot read the floor (low texture), the image shows stair edges: the user
   // hears "possible stairs" before the window's blindness becomes a fault, never "safe".
   Arbiter arbiter(ArbiterParams{});
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   std::optional<CueEvent> event;
   const auto cues = drive(arbiter, repeat({U, -1.0, 1, StairDirection::kPossible}, 30), &t, &event);
   EXPECT_EQ(cues[2], Cue::kStairs);
@@ -244,7 +247,7 @@ TEST(ArbiterObstacle, AnUnreadableFloorWithAnObstacleNeverLowersADanger) {
   // Depth of the floor gone after a danger, a box and stair edges still seen: the danger
   // is held (it outranks the fault: it is evidence of a real edge), never told as less.
   Arbiter arbiter(ArbiterParams{});
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   drive(arbiter, repeat({D}, 5), &t);
   ASSERT_EQ(arbiter.cue(), Cue::kDanger);
   const auto cues = drive(arbiter, repeat({U, 1.0, 1, StairDirection::kPossible}, 30), &t);
@@ -285,7 +288,7 @@ TEST(ArbiterObstacle, SectorsMapToTheSidesByTheirMiddle) {
 
 TEST(ArbiterStairs, AStaircaseThatTurnsOutToGoTheOtherWayIsToldAnew) {
   Arbiter arbiter(ArbiterParams{});
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   drive(arbiter, repeat({S, -1.0, 1, StairDirection::kPossible}, 4), &t);
   ASSERT_EQ(arbiter.cue(), Cue::kStairs);
   std::optional<CueEvent> event;
@@ -302,19 +305,19 @@ TEST(ArbiterStairs, AModelCarriedOverSkippedFramesVotesOnce) {
   // The staircase model runs every 4th frame; one spurious detection carried over the
   // frames after it must not confirm a cue by itself.
   Arbiter arbiter(ArbiterParams{});
-  std::int64_t t = 0;
+  std::int64_t t = kStartNs;
   StaircaseModel once;
   once.direction = StairDirection::kUp;
   once.steps = 2;
   once.distance_m = 1.5;
-  once.t_ns = 0;
+  once.t_ns = kStartNs;
   for (int i = 0; i < 12; ++i) {
     HazardReport r = report_of({S}, t);
     if (i < 4) {
       r.staircase = once;  // detected at frame 0, carried to frame 3
     } else {
       r.staircase = StaircaseModel{};  // none from frame 4 on, carried likewise
-      r.staircase.t_ns = (i / 4) * 4 * kFrameNs;
+      r.staircase.t_ns = kStartNs + (i / 4) * 4 * kFrameNs;
     }
     arbiter.update(r, t);
     EXPECT_NE(arbiter.cue(), Cue::kStairs) << "frame " << i;
