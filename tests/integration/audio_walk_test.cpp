@@ -50,17 +50,7 @@ double zero_crossing_hz(const std::vector<std::int16_t>& stereo, const SoundRun&
 
 TEST(AudioWalk, SoundsFollowTheLabelsOfACurbWalk) {
   const fs::path walk = generated_walk("curb-12cm", 640, 480);
-  const fs::path dir = fs::path(::testing::TempDir()) / "stepguard-audio-walk";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path raw = dir / "played.raw";
-  {
-    std::ofstream conf(dir / "asound.conf");
-    conf << "pcm.walk_capture {\n  type file\n  slave.pcm { type null }\n  file \"" << raw.string()
-         << "\"\n  format \"raw\"\n}\n";
-  }
-  setenv("ALSA_CONFIG_PATH", (dir / "asound.conf").c_str(), 1);
-
+  AlsaFileCapture capture("stepguard-audio-walk", "walk_capture");
   Config config;
   config.source.path = walk.string();
   config.source.realtime = true;
@@ -70,12 +60,7 @@ TEST(AudioWalk, SoundsFollowTheLabelsOfACurbWalk) {
   Logger logger(LogLevel::kWarning);
   block_stop_signals();
   run_service(config, outputs, logger);
-  unsetenv("ALSA_CONFIG_PATH");
-
-  std::ifstream in(raw, std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::int16_t> stereo(bytes.size() / 2);
-  std::memcpy(stereo.data(), bytes.data(), stereo.size() * 2);
+  const std::vector<std::int16_t> stereo = capture.played();
   const int rate = config.audio.sample_rate_hz;
   const auto runs = sound_runs(stereo, rate);
   ASSERT_GE(runs.size(), 3u);

@@ -82,16 +82,7 @@ TEST(ObstacleWalk, TheBoxIsFoundAtItsDistanceInTheCentreSector) {
 TEST(ObstacleWalk, TheServiceDoubleBeepsOnceTheBoxIsNear) {
   const scenegen::Scene scene = box_walk();
   const fs::path walk = generated_scene(scene, "box-walk-v1-320x240");
-  const fs::path dir = fs::path(::testing::TempDir()) / "stepguard-obstacle-walk";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path raw = dir / "played.raw";
-  {
-    std::ofstream conf(dir / "asound.conf");
-    conf << "pcm.walk_capture {\n  type file\n  slave.pcm { type null }\n  file \"" << raw.string()
-         << "\"\n  format \"raw\"\n}\n";
-  }
-  setenv("ALSA_CONFIG_PATH", (dir / "asound.conf").c_str(), 1);
+  AlsaFileCapture capture("stepguard-obstacle-walk", "walk_capture");
   Config config;
   config.source.path = walk.string();
   config.source.realtime = true;
@@ -101,12 +92,7 @@ TEST(ObstacleWalk, TheServiceDoubleBeepsOnceTheBoxIsNear) {
   Logger logger(LogLevel::kWarning);
   block_stop_signals();
   run_service(config, outputs, logger);
-  unsetenv("ALSA_CONFIG_PATH");
-
-  std::ifstream in(raw, std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::int16_t> stereo(bytes.size() / 2);
-  std::memcpy(stereo.data(), bytes.data(), stereo.size() * 2);
+  const std::vector<std::int16_t> stereo = capture.played();
   const int rate = config.audio.sample_rate_hz;
   // Beeps: runs of sound split at 10 ms of silence (the double beep's gap is 40 ms).
   std::vector<std::pair<std::size_t, std::size_t>> beeps;

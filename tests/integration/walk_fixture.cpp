@@ -1,6 +1,11 @@
 #include "walk_fixture.h"
 
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -97,6 +102,29 @@ std::vector<HazardReport> replay_depth_walk(const fs::path& walk, const std::str
   pipeline.start();
   pipeline.wait();
   return sink.reports;
+}
+
+AlsaFileCapture::AlsaFileCapture(const std::string& name, const std::string& pcm)
+    : dir_(fs::path(::testing::TempDir()) / name), raw_(dir_ / "played.raw") {
+  fs::remove_all(dir_);
+  fs::create_directories(dir_);
+  std::ofstream conf(dir_ / "asound.conf");
+  conf << "pcm." << pcm << " {\n  type file\n  slave.pcm { type null }\n  file \"" << raw_.string()
+       << "\"\n  format \"raw\"\n}\n";
+  conf.close();
+  setenv("ALSA_CONFIG_PATH", (dir_ / "asound.conf").c_str(), 1);
+}
+
+AlsaFileCapture::~AlsaFileCapture() {
+  unsetenv("ALSA_CONFIG_PATH");
+}
+
+std::vector<std::int16_t> AlsaFileCapture::played() const {
+  std::ifstream in(raw_, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::int16_t> samples(bytes.size() / 2);
+  std::memcpy(samples.data(), bytes.data(), samples.size() * 2);
+  return samples;
 }
 
 }  // namespace stepguard::testing

@@ -26,6 +26,24 @@ std::filesystem::path generated_scene(const scenegen::Scene& scene, const std::s
 // Reads labels.csv of a generated walk.
 std::vector<Label> read_labels(const std::filesystem::path& walk);
 
+// Points ALSA at a configuration holding one "file" PCM named `pcm` (over the "null" PCM)
+// that writes the raw samples it is given into a folder of the test's own, until the
+// object goes; played() reads them back (interleaved S16).
+class AlsaFileCapture {
+ public:
+  AlsaFileCapture(const std::string& name, const std::string& pcm);
+  ~AlsaFileCapture();
+
+  AlsaFileCapture(const AlsaFileCapture&) = delete;
+  AlsaFileCapture& operator=(const AlsaFileCapture&) = delete;
+
+  std::vector<std::int16_t> played() const;
+
+ private:
+  std::filesystem::path dir_;
+  std::filesystem::path raw_;
+};
+
 // Keeps every report, for scoring after the run.
 class CollectingSink : public ReportSink {
  public:

@@ -10,12 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "daemon/service.h"
 #include "pipeline/classification_metrics.h"
 #include "pipeline/operating_curve.h"
-#include "pipeline/stereo_stages.h"
-#include "rig_calibration.h"
-#include "tools/scenegen/render.h"
+#include "rendered_stages.h"
 #include "tools/scenegen/truth_masks.h"
 
 namespace stepguard {
@@ -71,7 +68,7 @@ SceneScores evaluate(const SceneCase& c) {
   scene.boxes = c.boxes;
   scene.render.noise_sigma = 1.0;
   scenegen::set_resolution(scene, 320, 240);
-  const scenegen::Renderer renderer(scene);
+
   Config config;
   config.rectifier = {320, 240};
   config.mount.camera_height_m = scene.rig.camera_height_m;
@@ -82,26 +79,19 @@ SceneScores evaluate(const SceneCase& c) {
     config.dropoff.warning_distance_m = 2.4;
     config.ground_fit.region_distance_m = 2.4;
   }
-  StereoStages stages(pipeline_params(config, testing::rig_calibration(scene.rig)));
+  testing::RenderedStages rendered(scene, config);
+  const scenegen::Renderer& renderer = rendered.renderer();
+  const StereoStages& stages = rendered.stages();
   std::vector<OperatingPoint> points(thresholds().size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     points[i].threshold = thresholds()[i];
   }
   std::vector<OperatingPoint> readable = points;
   const cv::Rect roi = stages.matcher().valid_roi();
-  StereoFrame frame;
-  DisparityFrame disparity;
-  HazardReport report;
   cv::Mat predicted;
   for (int i = 0; i < 6; ++i) {
     const scenegen::CameraPose pose = renderer.pose_at(0.0, 0.1 * i);
-    const scenegen::StereoPair pair = renderer.render(pose, static_cast<std::uint64_t>(i));
-    frame.left = pair.left;
-    frame.right = pair.right;
-    frame.index = static_cast<std::uint64_t>(i);
-    frame.t_ns = frame.t_mono_ns = i * 50'000'000LL;
-    stages.match(frame, disparity);
-    stages.perceive(disparity, report);
+    rendered.look(pose);
     if (i < 2) {
       continue;  // the tracker settles on the floor
     }

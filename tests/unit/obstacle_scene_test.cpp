@@ -2,10 +2,7 @@
 
 #include <cstdio>
 
-#include "daemon/service.h"
-#include "pipeline/stereo_stages.h"
-#include "rig_calibration.h"
-#include "tools/scenegen/render.h"
+#include "rendered_stages.h"
 
 namespace stepguard {
 namespace {
@@ -32,20 +29,10 @@ class ObstacleScene : public ::testing::Test {
   // floor over the first ones), each with its own pixel noise.
   HazardReport look(const std::vector<scenegen::Box>& boxes, int frames = 4) {
     scene_.boxes = boxes;
-    const scenegen::Renderer renderer(scene_);
-    StereoStages stages(pipeline_params(config_, testing::rig_calibration(scene_.rig)));
-    StereoFrame frame;
-    DisparityFrame disparity;
+    testing::RenderedStages rendered(scene_, config_);
     HazardReport report;
     for (int i = 0; i < frames; ++i) {
-      const scenegen::StereoPair pair =
-          renderer.render(renderer.pose_at(0.0, 0.0), static_cast<std::uint64_t>(i));
-      frame.left = pair.left;
-      frame.right = pair.right;
-      frame.index = static_cast<std::uint64_t>(i);
-      frame.t_ns = frame.t_mono_ns = i * 50'000'000LL;
-      stages.match(frame, disparity);
-      stages.perceive(disparity, report);
+      report = rendered.look(rendered.renderer().pose_at(0.0, 0.0));
     }
     return report;
   }
@@ -94,22 +81,11 @@ TEST_F(ObstacleScene, PolesToEachSideAreInTheirSectors) {
 TEST_F(ObstacleScene, FlatTexturedFloorHasNoObstacleInAnyFrameOfAWalk) {
   scene_.render.noise_sigma = 2.0;
   scene_.boxes.clear();
-  const scenegen::Renderer renderer(scene_);
-  StereoStages stages(pipeline_params(config_, testing::rig_calibration(scene_.rig)));
-  StereoFrame frame;
-  DisparityFrame disparity;
-  HazardReport report;
+  testing::RenderedStages rendered(scene_, config_);
   int frames_with_obstacles = 0;
   for (int i = 0; i < 30; ++i) {
-    const scenegen::StereoPair pair =
-        renderer.render(renderer.pose_at(0.0, 0.1 * i), static_cast<std::uint64_t>(i));
-    frame.left = pair.left;
-    frame.right = pair.right;
-    frame.index = static_cast<std::uint64_t>(i);
-    frame.t_ns = frame.t_mono_ns = i * 50'000'000LL;
-    stages.match(frame, disparity);
-    stages.perceive(disparity, report);
-    frames_with_obstacles += report.obstacles.clusters > 0;
+    frames_with_obstacles +=
+        rendered.look(rendered.renderer().pose_at(0.0, 0.1 * i)).obstacles.clusters > 0;
   }
   EXPECT_EQ(frames_with_obstacles, 0);
 }

@@ -8,10 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/service.h"
-#include "pipeline/stereo_stages.h"
-#include "rig_calibration.h"
-#include "tools/scenegen/render.h"
+#include "rendered_stages.h"
 
 namespace stepguard {
 namespace {
@@ -34,7 +31,6 @@ Seen look(const std::vector<scenegen::Edge>& edges, const std::vector<scenegen::
   scene.render.noise_sigma = 1.0;
   scene.render.texture_contrast = texture_contrast;
   scenegen::set_resolution(scene, 320, 240);
-  const scenegen::Renderer renderer(scene);
   Config config;
   config.rectifier = {320, 240};
   config.mount.camera_height_m = scene.rig.camera_height_m;
@@ -48,20 +44,11 @@ Seen look(const std::vector<scenegen::Edge>& edges, const std::vector<scenegen::
     config.ground_fit.region_distance_m = 0.75;  // the floor before the stairs
   }
   config.staircase.every_n_frames = 1;
-  StereoStages stages(pipeline_params(config, testing::rig_calibration(scene.rig)));
-  StereoFrame frame;
-  DisparityFrame disparity;
+  testing::RenderedStages rendered(scene, config);
   HazardReport report;
   Seen seen;
   for (int i = 0; i < frames; ++i) {
-    const scenegen::StereoPair pair =
-        renderer.render(renderer.pose_at(0.0, 0.0), static_cast<std::uint64_t>(i));
-    frame.left = pair.left;
-    frame.right = pair.right;
-    frame.index = static_cast<std::uint64_t>(i);
-    frame.t_ns = frame.t_mono_ns = i * 50'000'000LL;
-    stages.match(frame, disparity);
-    stages.perceive(disparity, report);
+    report = rendered.look(rendered.renderer().pose_at(0.0, 0.0));
     if (i >= 2) {
       ++seen.frames;
       seen.frames_with_stairs += report.staircase.direction != StairDirection::kNone;
