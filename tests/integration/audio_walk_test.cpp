@@ -50,17 +50,9 @@ double zero_crossing_hz(const std::vector<std::int16_t>& stereo, const SoundRun&
 
 TEST(AudioWalk, SoundsFollowTheLabelsOfACurbWalk) {
   const fs::path walk = generated_walk("curb-12cm", 640, 480);
-  AlsaFileCapture capture("stepguard-audio-walk", "walk_capture");
   Config config;
   config.source.path = walk.string();
-  config.source.realtime = true;
-  config.audio.device = "walk_capture";
-  RunOutputs outputs;
-  outputs.audio = true;
-  Logger logger(LogLevel::kWarning);
-  block_stop_signals();
-  run_service(config, outputs, logger);
-  const std::vector<std::int16_t> stereo = capture.played();
+  const std::vector<std::int16_t> stereo = played_by_service(config, "stepguard-audio-walk");
   const int rate = config.audio.sample_rate_hz;
   const auto runs = sound_runs(stereo, rate);
   ASSERT_GE(runs.size(), 3u);

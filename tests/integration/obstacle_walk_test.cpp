@@ -82,17 +82,9 @@ TEST(ObstacleWalk, TheBoxIsFoundAtItsDistanceInTheCentreSector) {
 TEST(ObstacleWalk, TheServiceDoubleBeepsOnceTheBoxIsNear) {
   const scenegen::Scene scene = box_walk();
   const fs::path walk = generated_scene(scene, "box-walk-v1-320x240");
-  AlsaFileCapture capture("stepguard-obstacle-walk", "walk_capture");
   Config config;
   config.source.path = walk.string();
-  config.source.realtime = true;
-  config.audio.device = "walk_capture";
-  RunOutputs outputs;
-  outputs.audio = true;
-  Logger logger(LogLevel::kWarning);
-  block_stop_signals();
-  run_service(config, outputs, logger);
-  const std::vector<std::int16_t> stereo = capture.played();
+  const std::vector<std::int16_t> stereo = played_by_service(config, "stepguard-obstacle-walk");
   const int rate = config.audio.sample_rate_hz;
   // Beeps: runs of sound split at 10 ms of silence (the double beep's gap is 40 ms).
   std::vector<std::pair<std::size_t, std::size_t>> beeps;

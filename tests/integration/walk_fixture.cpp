@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "daemon/configured_source.h"
+#include "daemon/logger.h"
 #include "daemon/service.h"
 #include "drivers/replay_source.h"
 #include "drivers/tum_rgbd_source.h"
@@ -125,6 +126,18 @@ std::vector<std::int16_t> AlsaFileCapture::played() const {
   std::vector<std::int16_t> samples(bytes.size() / 2);
   std::memcpy(samples.data(), bytes.data(), samples.size() * 2);
   return samples;
+}
+
+std::vector<std::int16_t> played_by_service(Config config, const std::string& name) {
+  AlsaFileCapture capture(name, "walk_capture");
+  config.source.realtime = true;
+  config.audio.device = "walk_capture";
+  RunOutputs outputs;
+  outputs.audio = true;
+  Logger logger(LogLevel::kWarning);
+  block_stop_signals();
+  run_service(config, outputs, logger);
+  return capture.played();
 }
 
 }  // namespace stepguard::testing

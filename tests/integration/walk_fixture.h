@@ -44,6 +44,10 @@ class AlsaFileCapture {
   std::filesystem::path raw_;
 };
 
+// Runs the service paced over config's source with audio on (and the device pointed at an
+// AlsaFileCapture named `name`) until the source ends; returns what it played.
+std::vector<std::int16_t> played_by_service(Config config, const std::string& name);
+
 // Keeps every report, for scoring after the run.
 class CollectingSink : public ReportSink {
  public:
