@@ -4,6 +4,7 @@
 add_library(stepguard_alerts STATIC
   arbiter.cpp
   audio_cue_player.cpp
+  device_notices.cpp
   haptic_pattern.cpp
   haptic_player.cpp
   tone.cpp

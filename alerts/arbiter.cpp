@@ -66,6 +66,18 @@ std::string_view to_string(FaultKind kind) {
   return "none";
 }
 
+std::string_view to_string(Notice notice) {
+  switch (notice) {
+    case Notice::kNone:
+      return "none";
+    case Notice::kImuLost:
+      return "imu-lost";
+    case Notice::kAudioLost:
+      return "audio-lost";
+  }
+  return "none";
+}
+
 NearestObstacle nearest_obstacle(const ObstacleReport& obstacles, double reach_m) {
   const ObstacleSector* nearest = obstacles.nearest_sector();
   if (nearest == nullptr || nearest->distance_m > reach_m) {

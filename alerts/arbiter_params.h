@@ -28,6 +28,9 @@ struct ArbiterParams {
   // (no repeats) until the user moves or the cue changes. 0 turns the quiet mode off.
   double still_after_s = 3.0;
   double still_distance_m = 0.10;
+  // A device lost while the cameras still see (the IMU, the audio) is told at once, then
+  // again this often until it returns. 0 tells it once.
+  double notice_repeat_s = 60.0;
 };
 
 }  // namespace stepguard

@@ -69,7 +69,8 @@ AudioCuePlayer::AudioCuePlayer(const AudioParams& params, PcmOutput& output, Cue
   const std::size_t stairs = std::max({phrases_.stairs_up.size(), phrases_.stairs_down.size(),
                                        phrases_.stairs_possible.size()}) +
                              2 * beep + 2;
-  clip_.assign(2 * (std::max({danger, fault, stairs}) + 1), 0);
+  const std::size_t notice = 2 * frames_of(kFaultToneS, rate) + phrases_.imu_lost.size();
+  clip_.assign(2 * (std::max({danger, fault, stairs, notice}) + 1), 0);
   period_frames_ = std::max<std::size_t>(1, frames_of(params_.period_ms / 1000.0, rate));
   period_.assign(2 * period_frames_, 0);
 }
@@ -107,6 +108,17 @@ void AudioCuePlayer::on_cue(const CueEvent& event, std::int64_t now_mono_ns) {
     pending_mono_ns_ = now_mono_ns;
   }
   on_hazard(event.distance_m, event.side);
+  wake_.notify_all();
+}
+
+void AudioCuePlayer::on_notice(Notice notice, std::int64_t /*now_mono_ns*/) {
+  if (notice != Notice::kImuLost) {
+    return;  // the audio lost: the motors tell it
+  }
+  {
+    std::lock_guard lock(mutex_);
+    imu_notice_pending_ = true;
+  }
   wake_.notify_all();
 }
 
@@ -193,6 +205,23 @@ void AudioCuePlayer::start_sound(std::int64_t start_ns, bool first) {
                        : start_ns + std::max(repeat_ns, sound_ns);
 }
 
+void AudioCuePlayer::start_notice(std::int64_t start_ns) {
+  // Rising, where the fault's two-tone falls: the device still sees.
+  clip_at_ = 0;
+  clip_frames_ = append_tone(0, kFaultLowHz, kFaultToneS, 0.0);
+  clip_frames_ = append_tone(clip_frames_, kFaultHighHz, kFaultToneS, 0.0);
+  if (params_.speak) {
+    clip_frames_ += render_phrase(
+        phrases_.imu_lost, params_.volume,
+        std::span<std::int16_t>(clip_).subspan(std::min(2 * clip_frames_, clip_.size())));
+  }
+  notice_playing_ = true;
+  imu_notice_waiting_ = false;
+  const auto sound_ns =
+      static_cast<std::int64_t>(1e9 * static_cast<double>(clip_frames_) / params_.sample_rate_hz);
+  next_sound_ns_ = std::max(next_sound_ns_, start_ns + sound_ns);
+}
+
 void AudioCuePlayer::play_period(std::int64_t now_ns) {
   const std::size_t from_clip = std::min(period_frames_, clip_frames_ - clip_at_);
   std::copy_n(clip_.begin() + static_cast<std::ptrdiff_t>(2 * clip_at_), 2 * from_clip,
@@ -248,12 +277,23 @@ void AudioCuePlayer::run() {
     std::int64_t event_mono_ns = 0;
     event.swap(pending_);
     event_mono_ns = pending_mono_ns_;
+    imu_notice_waiting_ = imu_notice_waiting_ || imu_notice_pending_;
+    imu_notice_pending_ = false;
     lock.unlock();
     try {
       std::int64_t now = monotonic_ns();
+      if (notice_playing_ && clip_at_ >= clip_frames_) {
+        notice_playing_ = false;
+        notices_told_.fetch_add(1, std::memory_order_relaxed);
+      }
       if (event) {
-        // Whatever is still queued of the old cue is not heard: the new one cuts in.
+        // Whatever is still queued of the old cue is not heard: the new one cuts in. A
+        // notice cut off is told again in full later.
         output_.discard();
+        if (notice_playing_) {
+          notice_playing_ = false;
+          imu_notice_waiting_ = true;
+        }
         // A fault that changes its kind (blind, then the cameras gone) is a new message.
         // So is a staircase that turns out to go the other way.
         const bool same_cue =
@@ -270,6 +310,9 @@ void AudioCuePlayer::run() {
           // held cue's beep at once, without its phrase.
           start_sound(stream_ns_, !same_cue);
         }
+      } else if (clip_at_ >= clip_frames_ && imu_notice_waiting_ && cue_ != Cue::kWarning &&
+                 cue_ != Cue::kDanger && cue_ != Cue::kFault) {
+        start_notice(std::max(stream_ns_, now));
       } else if (clip_at_ >= clip_frames_ && cue_ != Cue::kNone && !quiet_ &&
                  stream_ns_ >= next_sound_ns_) {
         start_sound(stream_ns_, false);
@@ -282,6 +325,10 @@ void AudioCuePlayer::run() {
       on_device_(e.what(), false);
       wait_for_device();
       clip_at_ = clip_frames_;  // what was playing is lost; the cue sounds again when due
+      if (notice_playing_) {
+        notice_playing_ = false;
+        imu_notice_waiting_ = true;
+      }
       stream_ns_ = monotonic_ns();
       next_sound_ns_ = stream_ns_;
     }

@@ -28,6 +28,7 @@ struct CuePhrases {
   std::vector<std::int16_t> stairs_up;
   std::vector<std::int16_t> stairs_down;
   std::vector<std::int16_t> stairs_possible;
+  std::vector<std::int16_t> imu_lost;  // Notice::kImuLost
 
   // The phrase for a fault of this kind: its own, else the camera fault's.
   const std::vector<std::int16_t>& for_fault(FaultKind kind) const;
@@ -47,6 +48,9 @@ struct CuePhrases {
 //            device that cannot see never sounds like a quiet, safe floor; a fault that
 //            changes its kind is told anew at once;
 //   none:    silence.
+// A notice (alerts/cue.h) of the IMU lost is a rising two-tone and its phrase ("motion
+// sensor lost"), played when nothing else sounds and no warning, fault or danger is on;
+// the cue's next beep waits for its end. (A notice of the audio lost is for the motors.)
 // Beep pitch follows the hazard's distance and the beep sits in the ear of its side. A new
 // cue discards whatever the device still holds of the old one, so a danger cuts off a
 // phrase at once. The stream runs continuously (silence between sounds), paced by the
@@ -72,16 +76,20 @@ class AudioCuePlayer : public CueOutput {
   void on_cue(const CueEvent& event, std::int64_t now_mono_ns) override;
   // The current hazard's distance and side, each frame: later beeps follow them.
   void on_hazard(double distance_m, Side side) override;
+  void on_notice(Notice notice, std::int64_t now_mono_ns) override;
 
   // From a cue change to its first sample leaving the device (write time plus what was
   // queued ahead of it). Read after stop().
   LatencySummary latency() const { return latency_.summarise(); }
   std::uint64_t sounds_started() const { return sounds_started_; }
+  // Notices played to their end.
+  std::uint64_t notices_told() const { return notices_told_.load(std::memory_order_relaxed); }
 
  private:
   void run();
   void play_period(std::int64_t now_ns);
   void start_sound(std::int64_t now_ns, bool first);
+  void start_notice(std::int64_t now_ns);
   std::size_t append_tone(std::size_t at, double frequency_hz, double duration_s, double pan);
   void wait_for_device();
 
@@ -94,7 +102,8 @@ class AudioCuePlayer : public CueOutput {
   std::condition_variable wake_;
   std::optional<CueEvent> pending_;  // guarded by mutex_
   std::int64_t pending_mono_ns_ = 0;
-  bool running_ = false;  // guarded by mutex_
+  bool imu_notice_pending_ = false;  // guarded by mutex_
+  bool running_ = false;             // guarded by mutex_
   std::atomic<double> distance_m_{-1.0};
   std::atomic<Side> side_{Side::kNone};
 
@@ -102,7 +111,10 @@ class AudioCuePlayer : public CueOutput {
   Cue cue_ = Cue::kNone;
   FaultKind fault_ = FaultKind::kNone;             // why, while cue_ is kFault
   StairDirection stairs_ = StairDirection::kNone;  // which way, while cue_ is kStairs
-  bool quiet_ = false;              // the cue is held quietly: the user stands still before it
+  bool quiet_ = false;               // the cue is held quietly: the user stands still before it
+  bool imu_notice_waiting_ = false;  // the IMU notice is still to be told
+  bool notice_playing_ = false;      // clip_ is the notice
+  std::atomic<std::uint64_t> notices_told_{0};
   std::vector<std::int16_t> clip_;  // the sound being played, allocated once
   std::size_t clip_frames_ = 0;
   std::size_t clip_at_ = 0;           // next frame of clip_ to write

@@ -33,6 +33,7 @@ struct AudioParams {
   std::string stairs_up_phrase = "stairs up";
   std::string stairs_down_phrase = "stairs down";
   std::string possible_stairs_phrase = "possible stairs";  // seen in the image, not in depth
+  std::string imu_lost_phrase = "motion sensor lost";      // the IMU is gone (a notice)
 };
 
 }  // namespace stepguard

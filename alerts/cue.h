@@ -23,6 +23,14 @@ enum class FaultKind : std::uint8_t { kNone, kCannotSee, kTooDark, kCamera, kSta
 
 std::string_view to_string(Cue cue);
 
+// A device lost while the cameras still see: the IMU (the floor is then tracked by vision
+// alone) or the audio (the motors alone tell the cues). It is not a cue: what lies ahead
+// is told as before, and a notice never takes the place of a warning, a fault or a danger
+// (it waits until they are over). alerts/device_notices.h decides when it is told.
+enum class Notice : std::uint8_t { kNone, kImuLost, kAudioLost };
+
+std::string_view to_string(Notice notice);
+
 // The nearest obstacle of a report within reach_m, as the cue tells it: its distance and
 // the side of its sector's middle (the middle 12 degrees ahead); distance -1 when none.
 struct NearestObstacle {

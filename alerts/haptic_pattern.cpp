@@ -1,6 +1,7 @@
 #include "alerts/haptic_pattern.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -53,6 +54,55 @@ double warning_period_s(const HapticParams& params, const PulseRange& range, dou
 
 double obstacle_period_s(const HapticParams& params, const PulseRange& range, double distance_m) {
   return period_between(params, range.obstacle_near_m, range.obstacle_far_m, distance_m);
+}
+
+namespace {
+
+// A notice's pauses and buzzes in turn, starting with the lead pause; the closing gap
+// follows.
+struct NoticeRhythm {
+  std::array<std::int64_t, 4> segments_ns{};
+};
+
+NoticeRhythm rhythm_of(Notice notice) {
+  switch (notice) {
+    case Notice::kImuLost:
+      return {{kNoticeLeadNs, kNoticeLongNs, kNoticePauseNs, kNoticeShortNs}};
+    case Notice::kAudioLost:
+      return {{kNoticeLeadNs, kNoticeLongNs, kNoticePauseNs, kNoticeLongNs}};
+    case Notice::kNone:
+      break;
+  }
+  return {};
+}
+
+}  // namespace
+
+std::int64_t notice_length_ns(Notice notice) {
+  if (notice == Notice::kNone) {
+    return 0;
+  }
+  const NoticeRhythm rhythm = rhythm_of(notice);
+  std::int64_t length = kNoticeGapNs;
+  for (const std::int64_t segment : rhythm.segments_ns) {
+    length += segment;
+  }
+  return length;
+}
+
+MotorState notice_state(Notice notice, std::uint8_t fitted, std::int64_t start_ns,
+                        std::int64_t t_ns) {
+  const std::int64_t since = std::max<std::int64_t>(0, t_ns - start_ns);
+  const NoticeRhythm rhythm = rhythm_of(notice);
+  std::int64_t segment_end = start_ns;
+  for (std::size_t i = 0; i < rhythm.segments_ns.size(); ++i) {
+    segment_end += rhythm.segments_ns[i];
+    if (start_ns + since < segment_end) {
+      return {i % 2 == 1 ? fitted : std::uint8_t{0}, segment_end};
+    }
+  }
+  const std::int64_t end = start_ns + notice_length_ns(notice);
+  return {0, t_ns < end ? end : kNever};
 }
 
 MotorState motor_state(const HapticParams& params, const PulseRange& range, std::uint8_t fitted,

@@ -38,6 +38,23 @@ struct PulseRange {
 inline constexpr std::int64_t kFaultBuzzNs = 80'000'000;
 inline constexpr std::int64_t kFaultPauseNs = 700'000'000;
 
+// A notice's rhythm (alerts/cue.h), once on every motor, of buzzes longer than any cue's:
+// the IMU lost is a long buzz and a short one, the audio lost two long ones. The motors are
+// off kNoticeLeadNs before it and kNoticeGapNs after it, so that it is felt apart from the
+// cues around it (a danger's continuous buzz running into it would feel longer, not new).
+inline constexpr std::int64_t kNoticeLeadNs = 300'000'000;
+inline constexpr std::int64_t kNoticeLongNs = 400'000'000;
+inline constexpr std::int64_t kNoticeShortNs = 80'000'000;
+inline constexpr std::int64_t kNoticePauseNs = 200'000'000;
+inline constexpr std::int64_t kNoticeGapNs = 500'000'000;
+
+// The length of a notice's rhythm, its lead and closing gap included (0 for kNone).
+std::int64_t notice_length_ns(Notice notice);
+// The motors at t_ns for a notice begun at start_ns (all off, next change INT64_MAX, once it
+// is over).
+MotorState notice_state(Notice notice, std::uint8_t fitted, std::int64_t start_ns,
+                        std::int64_t t_ns);
+
 // Which motors a hazard on `side` drives, of the `fitted` ones.
 std::uint8_t motors_for(Side side, std::uint8_t fitted);
 

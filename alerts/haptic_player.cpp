@@ -50,6 +50,18 @@ void HapticPlayer::on_cue(const CueEvent& event, std::int64_t now_mono_ns) {
   wake_.notify_all();
 }
 
+void HapticPlayer::on_notice(Notice notice, std::int64_t /*now_mono_ns*/) {
+  if (notice == Notice::kNone) {
+    return;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    pending_notices_ |= static_cast<std::uint8_t>(1u << static_cast<unsigned>(notice));
+    ++notice_requests_;
+  }
+  wake_.notify_all();
+}
+
 void HapticPlayer::on_hazard(double distance_m, Side side) {
   distance_m_.store(distance_m, std::memory_order_relaxed);
   side_.store(side, std::memory_order_relaxed);
@@ -76,6 +88,7 @@ void HapticPlayer::run() {
 
   HapticCommand command;
   std::int64_t cue_mono_ns = -1;  // a change whose first edge is still due
+  std::uint64_t notice_requests_seen = 0;
   std::unique_lock lock(mutex_);
   while (running_) {
     if (pending_) {
@@ -87,21 +100,51 @@ void HapticPlayer::run() {
           command.cue == Cue::kNone || pending_->cue == pending_->previous ? -1 : pending_mono_ns_;
       pending_.reset();
     }
-    lock.unlock();
+    notice_requests_seen = notice_requests_;
     const std::int64_t now = monotonic_ns();
+    // A notice waits for the drop-off cues and faults to end, and one they cut off is felt
+    // again in full: half a rhythm says nothing.
+    const bool urgent =
+        command.cue == Cue::kWarning || command.cue == Cue::kDanger || command.cue == Cue::kFault;
+    if (notice_ != Notice::kNone && urgent) {
+      pending_notices_ |= static_cast<std::uint8_t>(1u << static_cast<unsigned>(notice_));
+      notice_ = Notice::kNone;
+    }
+    if (notice_ == Notice::kNone && !urgent && pending_notices_ != 0) {
+      for (const Notice notice : {Notice::kAudioLost, Notice::kImuLost}) {
+        const auto bit = static_cast<std::uint8_t>(1u << static_cast<unsigned>(notice));
+        if ((pending_notices_ & bit) != 0) {
+          pending_notices_ = static_cast<std::uint8_t>(pending_notices_ & ~bit);
+          notice_ = notice;
+          notice_start_ns_ = now;
+          break;
+        }
+      }
+    }
+    lock.unlock();
+    if (notice_ != Notice::kNone && now >= notice_start_ns_ + notice_length_ns(notice_)) {
+      notice_ = Notice::kNone;
+      notices_felt_.fetch_add(1, std::memory_order_relaxed);
+      command.start_ns = now;  // the cue's pattern starts afresh after the notice
+    }
     command.side = side_.load(std::memory_order_relaxed);
     command.distance_m = distance_m_.load(std::memory_order_relaxed);
-    const MotorState state = motor_state(params_, range_, lines_.fitted(), command, now);
+    const MotorState state = notice_ != Notice::kNone
+                                 ? notice_state(notice_, lines_.fitted(), notice_start_ns_, now)
+                                 : motor_state(params_, range_, lines_.fitted(), command, now);
     if (state.on != driven_ || failing_) {
       drive(state.on);
     }
     // Felt once the motors run for it (they may already have been running).
-    if (cue_mono_ns >= 0 && state.on != 0 && !failing_) {
+    if (cue_mono_ns >= 0 && state.on != 0 && !failing_ && notice_ == Notice::kNone) {
       latency_.record(monotonic_ns() - cue_mono_ns);
       cue_mono_ns = -1;
     }
     lock.lock();
-    const auto woken = [this] { return !running_ || pending_.has_value(); };
+    // A notice waiting for an urgent cue to end wakes nobody; a new one does.
+    const auto woken = [this, notice_requests_seen] {
+      return !running_ || pending_.has_value() || notice_requests_ != notice_requests_seen;
+    };
     if (state.next_change_ns == std::numeric_limits<std::int64_t>::max() && !failing_) {
       wake_.wait(lock, woken);
     } else {

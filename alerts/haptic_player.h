@@ -41,6 +41,12 @@ class HapticPlayer : public CueOutput {
   void on_cue(const CueEvent& event, std::int64_t now_mono_ns) override;
   // The current hazard's distance and side, each frame: a warning's pulse rate follows.
   void on_hazard(double distance_m, Side side) override;
+  // A notice's rhythm (alerts/haptic_pattern.h) on every motor, once, as soon as no
+  // warning, fault or danger is on; one cut off by one of those is felt again in full after.
+  void on_notice(Notice notice, std::int64_t now_mono_ns) override;
+
+  // Notices felt in full.
+  std::uint64_t notices_felt() const { return notices_felt_.load(std::memory_order_relaxed); }
 
   // From a cue change to the motors' first edge for it. Read after stop().
   LatencySummary latency() const { return latency_.summarise(); }
@@ -61,6 +67,8 @@ class HapticPlayer : public CueOutput {
   std::condition_variable wake_;
   std::optional<CueEvent> pending_;  // guarded by mutex_
   std::int64_t pending_mono_ns_ = 0;
+  std::uint8_t pending_notices_ = 0;   // bit (1 << Notice) per notice waiting; guarded by mutex_
+  std::uint64_t notice_requests_ = 0;  // on_notice calls; guarded by mutex_
   bool running_ = false;
   std::atomic<double> distance_m_{-1.0};
   std::atomic<Side> side_{Side::kNone};
@@ -68,6 +76,9 @@ class HapticPlayer : public CueOutput {
   // Player thread only.
   std::uint8_t driven_ = 0;
   bool failing_ = false;
+  Notice notice_ = Notice::kNone;  // the notice being felt
+  std::int64_t notice_start_ns_ = 0;
+  std::atomic<std::uint64_t> notices_felt_{0};
   std::atomic<bool> realtime_{false};
   LatencyRecorder latency_{1024};
   std::thread thread_;

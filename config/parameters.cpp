@@ -596,6 +596,9 @@ constexpr std::array kParameters{
     real<&Config::arbiter, &ArbiterParams::still_distance_m>(
         "arbiter.still_distance_m", "m", 0.01, 2.0,
         "The edge moving more than this ends standing still"),
+    real<&Config::arbiter, &ArbiterParams::notice_repeat_s>(
+        "arbiter.notice_repeat_s", "s", 0.0, 3600.0,
+        "A device lost while the cameras see (IMU, audio) is told again this often; 0 = once"),
 
     boolean<&Config::audio, &AudioParams::enabled>(
         "audio.enabled", "Play cues through ALSA (stepguard replay only with --audio)"),
@@ -646,6 +649,8 @@ constexpr std::array kParameters{
     text<&Config::audio, &AudioParams::possible_stairs_phrase>(
         "audio.possible_stairs_phrase",
         "Said when the image shows stair edges the depth cannot confirm"),
+    text<&Config::audio, &AudioParams::imu_lost_phrase>(
+        "audio.imu_lost_phrase", "Said when the IMU is lost (the cameras still see)"),
 
     boolean<&Config::haptics, &HapticParams::enabled>(
         "haptics.enabled", "Drive the motors (stepguard replay only with --haptics)"),

@@ -312,6 +312,8 @@ arbiter:
   still_after_s: 3.0
   # The edge moving more than this ends standing still [m, 0.01 .. 2]
   still_distance_m: 0.1
+  # A device lost while the cameras see (IMU, audio) is told again this often; 0 = once [s, 0 .. 3600]
+  notice_repeat_s: 60.0
 
 # Cues as sound: beeps by distance and side, phrases for dangers and faults.
 audio:
@@ -363,6 +365,8 @@ audio:
   stairs_down_phrase: "stairs down"
   # Said when the image shows stair edges the depth cannot confirm [text]
   possible_stairs_phrase: "possible stairs"
+  # Said when the IMU is lost (the cameras still see) [text]
+  imu_lost_phrase: "motion sensor lost"
 
 # Vibration motors on GPIO lines: which lines, and the pulse rates.
 haptics:

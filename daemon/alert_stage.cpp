@@ -50,7 +50,36 @@ AlertStage::AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* c
       console_(console),
       json_(json),
       outputs_(std::move(outputs)),
-      last_report_mono_ns_(monotonic_ns()) {}
+      last_report_mono_ns_(monotonic_ns()),
+      notices_(params.notice_repeat_s) {}
+
+void AlertStage::set_device_lost(Notice device, bool lost) {
+  if (device == Notice::kImuLost) {
+    imu_lost_.store(lost);
+  } else if (device == Notice::kAudioLost) {
+    audio_lost_.store(lost);
+  }
+}
+
+void AlertStage::tell_notices(std::int64_t now_mono_ns) {
+  notices_.set_lost(Notice::kImuLost, imu_lost_.load(), now_mono_ns);
+  notices_.set_lost(Notice::kAudioLost, audio_lost_.load(), now_mono_ns);
+  for (Notice notice = notices_.due(now_mono_ns); notice != Notice::kNone;
+       notice = notices_.due(now_mono_ns)) {
+    for (CueOutput* output : outputs_) {
+      output->on_notice(notice, now_mono_ns);
+    }
+    const char* what = notice == Notice::kImuLost ? "IMU lost: the floor is tracked by vision alone"
+                                                  : "audio lost: the motors alone tell the cues";
+    if (console_ != nullptr) {
+      std::fprintf(console_, "NOTICE      %s\n", what);
+      std::fflush(console_);
+    }
+    logger_.log(LogLevel::kWarning, std::string("notice ") + what,
+                {{"NOTICE", std::string(to_string(notice))},
+                 {"TOLD", std::to_string(notices_.told(notice))}});
+  }
+}
 
 void AlertStage::on_idle(std::int64_t now_mono_ns) {
   const std::int64_t silent_ns = now_mono_ns - last_report_mono_ns_;
@@ -59,6 +88,7 @@ void AlertStage::on_idle(std::int64_t now_mono_ns) {
   if (event) {
     announce(*event, now_mono_ns);
   }
+  tell_notices(now_mono_ns);
 }
 
 void AlertStage::on_report(const HazardReport& report) {
@@ -80,6 +110,7 @@ void AlertStage::on_report(const HazardReport& report) {
   if (event) {
     announce(*event, now);
   }
+  tell_notices(now);
   log_ground(report);
   if (json_ != nullptr) {
     const DropOffResult& d = report.dropoff;

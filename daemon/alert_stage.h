@@ -4,9 +4,10 @@
 #include <cstdio>
 
 #include <vector>
-#include "alerts/arbiter.h"
 
+#include "alerts/arbiter.h"
 #include "alerts/cue_output.h"
+#include "alerts/device_notices.h"
 #include "daemon/logger.h"
 #include "pipeline/report_sink.h"
 
@@ -31,6 +32,10 @@ class AlertStage : public ReportSink {
   // The source's cameras are gone (true) or back (false). Called from the capture thread;
   // the alert thread raises the fault at its next wake-up, within 100 ms.
   void set_source_lost(bool lost) { source_lost_.store(lost); }
+  // A device lost (true) or back (false) while the cameras still see: Notice::kImuLost for
+  // the IMU, kAudioLost for the audio device. Any thread; the alert thread tells it at its
+  // next wake-up (alerts/device_notices.h), logged with NOTICE= and TOLD=.
+  void set_device_lost(Notice device, bool lost);
 
   const Arbiter& arbiter() const { return arbiter_; }
   std::uint64_t cue_changes() const { return cue_changes_; }
@@ -43,6 +48,7 @@ class AlertStage : public ReportSink {
  private:
   void announce(const CueEvent& event, std::int64_t now_mono_ns);
   void log_ground(const HazardReport& report);
+  void tell_notices(std::int64_t now_mono_ns);
 
   Arbiter arbiter_;
   Logger& logger_;
@@ -53,6 +59,9 @@ class AlertStage : public ReportSink {
   std::int64_t last_report_mono_ns_;  // when the last report (or the stage) came
   std::uint64_t cue_changes_ = 0;
   std::atomic<bool> source_lost_{false};
+  std::atomic<bool> imu_lost_{false};
+  std::atomic<bool> audio_lost_{false};
+  DeviceNotices notices_;
   std::atomic<std::uint64_t> reports_{0};
   std::atomic<Cue> cue_{Cue::kNone};
   bool ground_lost_ = false;

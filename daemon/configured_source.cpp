@@ -81,17 +81,21 @@ void check_source_config(const Config& config, const std::string& file) {
 }
 
 std::unique_ptr<ImuStream> open_configured_imu(const Config& config, const ConfiguredSource& frames,
-                                               Logger& logger) {
+                                               Logger& logger,
+                                               std::function<void(bool lost)> on_imu) {
   if (!config.imu.enabled || !frames.live()) {
     return nullptr;
   }
   const std::string device = config.imu.device;
   return std::make_unique<ImuStream>(
-      config.imu, [&logger, device](bool lost, const std::string& why) {
+      config.imu, [&logger, device, on_imu = std::move(on_imu)](bool lost, const std::string& why) {
         if (lost) {
           logger.error("IMU lost: " + why, {{"FAULT", "imu"}, {"DEVICE", device}});
         } else {
           logger.info("IMU back: " + why);
+        }
+        if (on_imu) {
+          on_imu(lost);
         }
       });
 }

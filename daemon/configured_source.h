@@ -62,10 +62,12 @@ ConfiguredSource open_configured_source(const Config& config, Logger& logger,
                                         std::function<void(bool lost)> on_camera = {});
 
 // The rig's IMU when imu.enabled is set and the source is live (a recording brings its
-// own), else nullptr. Its losses and returns are logged (`IMU lost`, FAULT=imu; `IMU back`).
-// A device that refuses the configuration throws.
+// own), else nullptr. Its losses and returns are logged (`IMU lost`, FAULT=imu; `IMU back`)
+// and handed to on_imu(lost), from the IMU's thread. A device that refuses the
+// configuration throws.
 std::unique_ptr<ImuStream> open_configured_imu(const Config& config, const ConfiguredSource& frames,
-                                               Logger& logger);
+                                               Logger& logger,
+                                               std::function<void(bool lost)> on_imu = {});
 
 // The calibration the configured source needs: source.calibration_file, else (recordings
 // only) the recording's sensor.yaml. Live cameras without a calibration file are an error.

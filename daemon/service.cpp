@@ -1,9 +1,11 @@
 #include "daemon/service.h"
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -70,7 +72,9 @@ struct AudioPath {
   std::unique_ptr<AudioCuePlayer> player;
 };
 
-AudioPath make_audio(const AudioParams& params, Logger& logger) {
+// on_working(working): the device failed or came back, from the player's thread.
+AudioPath make_audio(const AudioParams& params, Logger& logger,
+                     std::function<void(bool working)> on_working) {
   CuePhrases phrases;
   if (params.speak) {
     for (auto [text, out] : {std::pair{&params.danger_phrase, &phrases.danger},
@@ -80,7 +84,8 @@ AudioPath make_audio(const AudioParams& params, Logger& logger) {
                              std::pair{&params.stall_phrase, &phrases.stall},
                              std::pair{&params.stairs_up_phrase, &phrases.stairs_up},
                              std::pair{&params.stairs_down_phrase, &phrases.stairs_down},
-                             std::pair{&params.possible_stairs_phrase, &phrases.stairs_possible}}) {
+                             std::pair{&params.possible_stairs_phrase, &phrases.stairs_possible},
+                             std::pair{&params.imu_lost_phrase, &phrases.imu_lost}}) {
       try {
         *out = synthesise_phrase(*text, params.language, params.sample_rate_hz);
       } catch (const AudioError& e) {
@@ -94,12 +99,17 @@ AudioPath make_audio(const AudioParams& params, Logger& logger) {
       std::make_unique<AlsaPlayback>(params.device, params.sample_rate_hz, params.period_ms);
   path.player = std::make_unique<AudioCuePlayer>(
       params, *path.playback, std::move(phrases),
-      [&logger, device = params.device](std::string_view message, bool working) {
+      [&logger, device = params.device, on_working = std::move(on_working)](
+          std::string_view message, bool working) {
         if (working) {
           logger.info("audio device back", {{"DEVICE", device}});
         } else {
-          // The other cues keep working; the person must not trust a silent device.
+          // The other cues keep working; the person must not trust a silent device: the
+          // motors tell it (a notice).
           logger.error(message, {{"DEVICE", device}, {"FAULT", "audio"}});
+        }
+        if (on_working) {
+          on_working(working);
         }
       });
   return path;
@@ -157,14 +167,30 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   const StereoCalibration calibration = configured_calibration(config);
   // The alert stage is made after the source (it needs the outputs, which start only with
   // the pipeline); a loss at startup reaches it through streaming() below.
-  AlertStage* alerts_ready = nullptr;
+  // Device threads (capture, IMU, audio) may report before the alert stage exists: the
+  // IMU's and the audio's losses are kept until it does.
+  struct EarlyReports {
+    std::mutex mutex;
+    AlertStage* alerts = nullptr;          // guarded by mutex
+    bool lost[3] = {false, false, false};  // by Notice; guarded by mutex
+    void device(Notice notice, bool lost_now) {
+      std::lock_guard lock(mutex);
+      lost[static_cast<int>(notice)] = lost_now;
+      if (alerts != nullptr) {
+        alerts->set_device_lost(notice, lost_now);
+      }
+    }
+  } early;
+  std::atomic<AlertStage*> alerts_ready{nullptr};
   ConfiguredSource frames = open_configured_source(config, logger, [&alerts_ready](bool lost) {
-    if (alerts_ready != nullptr) {
-      alerts_ready->set_source_lost(lost);
+    if (AlertStage* alerts = alerts_ready.load()) {
+      alerts->set_source_lost(lost);
     }
   });
-  // A live rig's IMU: its gyroscope rides on each frame to the ground tracker.
-  const std::unique_ptr<ImuStream> imu = open_configured_imu(config, frames, logger);
+  // A live rig's IMU: its gyroscope rides on each frame to the ground tracker. Lost, the
+  // floor is tracked by vision alone, and the user is told (a notice).
+  const std::unique_ptr<ImuStream> imu = open_configured_imu(
+      config, frames, logger, [&early](bool lost) { early.device(Notice::kImuLost, lost); });
   std::unique_ptr<ImuFrameSource> with_imu;
   if (imu) {
     with_imu = std::make_unique<ImuFrameSource>(
@@ -183,7 +209,8 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   }
   AudioPath audio;
   if (outputs.audio && config.audio.enabled) {
-    audio = make_audio(config.audio, logger);
+    audio = make_audio(config.audio, logger,
+                       [&early](bool working) { early.device(Notice::kAudioLost, !working); });
   }
   HapticPath haptics;
   const bool motors_configured = config.haptics.left_line >= 0 || config.haptics.centre_line >= 0 ||
@@ -204,7 +231,25 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
     }
   }
   AlertStage alerts(config.arbiter, logger, outputs.console, outputs.json, cue_outputs);
-  alerts_ready = &alerts;
+  {
+    std::lock_guard lock(early.mutex);
+    for (const Notice notice : {Notice::kImuLost, Notice::kAudioLost}) {
+      alerts.set_device_lost(notice, early.lost[static_cast<int>(notice)]);
+    }
+    early.alerts = &alerts;
+  }
+  alerts_ready.store(&alerts);
+  // The device threads outlive the stage (they are made before it): they stop telling it
+  // before it goes, on every way out.
+  struct Unhook {
+    EarlyReports& early;
+    std::atomic<AlertStage*>& ready;
+    ~Unhook() {
+      ready.store(nullptr);
+      std::lock_guard lock(early.mutex);
+      early.alerts = nullptr;
+    }
+  } unhook{early, alerts_ready};
   if (frames.live() && !frames.streaming()) {
     alerts.set_source_lost(true);  // missing at startup: the user is told until they come
   }

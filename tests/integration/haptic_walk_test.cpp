@@ -1,6 +1,6 @@
 // A walk replayed paced through the service with the motors on a real GPIO chip (the
-// system-test VM's gpio_recorder, which logs each line change with its time) and the audio
-// into an ALSA file PCM: the motors must follow the labels like the sounds do. Skipped
+// device VM's gpio_recorder, which logs each line change with its time): the motors must
+// follow the labels like the sounds do, and tell an audio device that failed. Skipped
 // where there is no chip (STEPGUARD_GPIO_CHIP unset).
 #include <fcntl.h>
 #include <unistd.h>
@@ -22,14 +22,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(HapticWalk, MotorsFollowTheLabelsOfACurbWalk) {
-  const char* chip = std::getenv("STEPGUARD_GPIO_CHIP");
-  if (chip == nullptr) {
-    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_device_vm.sh)";
-  }
+// Replays the curb walk through the service with the centre motor on line 1 of `chip`;
+// returns the line's edges (seconds from the start of the run, value) from the recorder's
+// kernel log.
+std::vector<std::pair<double, int>> centre_motor_edges(const char* chip, bool audio_missing) {
   const fs::path walk = generated_walk("curb-12cm", 640, 480);
   const int kmsg = open("/dev/kmsg", O_RDONLY | O_NONBLOCK);
-  ASSERT_GE(kmsg, 0);
+  EXPECT_GE(kmsg, 0);
   lseek(kmsg, 0, SEEK_END);
 
   Config config;
@@ -37,15 +36,18 @@ TEST(HapticWalk, MotorsFollowTheLabelsOfACurbWalk) {
   config.source.realtime = true;
   config.haptics.chip = chip;
   config.haptics.centre_line = 1;  // the curb is dead ahead: the centre motor
-  config.audio.enabled = false;
+  config.audio.enabled = audio_missing;
+  config.audio.device = "stepguard_no_such_pcm";
+  config.audio.speak = false;
   RunOutputs outputs;
   outputs.haptics = true;
+  outputs.audio = audio_missing;
   Logger logger(LogLevel::kWarning);
   block_stop_signals();
   const std::int64_t start_ns = monotonic_ns();
   run_service(config, outputs, logger);
 
-  std::vector<std::pair<double, int>> edges;  // seconds from start, value
+  std::vector<std::pair<double, int>> edges;
   char record[1024];
   for (ssize_t n; (n = read(kmsg, record, sizeof record - 1)) > 0;) {
     record[n] = '\0';
@@ -63,6 +65,15 @@ TEST(HapticWalk, MotorsFollowTheLabelsOfACurbWalk) {
   for (const auto& [t, v] : edges) {
     std::printf("centre motor %s at %.2f s\n", v ? "on " : "off", t);
   }
+  return edges;
+}
+
+TEST(HapticWalk, MotorsFollowTheLabelsOfACurbWalk) {
+  const char* chip = std::getenv("STEPGUARD_GPIO_CHIP");
+  if (chip == nullptr) {
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_device_vm.sh)";
+  }
+  const std::vector<std::pair<double, int>> edges = centre_motor_edges(chip, false);
   ASSERT_GE(edges.size(), 2u);
   // The walk: safe until 2.85 s, warning until 3.55 s, danger until 6.55 s, then safe.
   // Setting up the stages happens before the replay's clock starts, and an emulated VM
@@ -76,6 +87,31 @@ TEST(HapticWalk, MotorsFollowTheLabelsOfACurbWalk) {
   // The danger holds the motor on for the seconds it lasts: a stretch of at least 2 s on.
   double longest_on = 0.0;
   for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
+    if (edges[i].second == 1 && edges[i + 1].second == 0) {
+      longest_on = std::max(longest_on, edges[i + 1].first - edges[i].first);
+    }
+  }
+  EXPECT_GT(longest_on, 2.0);
+  EXPECT_EQ(edges.back().second, 0) << "the motor stops";
+}
+
+// An audio device that cannot be opened: the person hears nothing, so the motors say so
+// (the audio notice, two 400 ms buzzes 200 ms apart) before the walk's first cue, and
+// then tell the curb as before.
+TEST(HapticWalk, TheMotorsTellAnAudioDeviceThatFailed) {
+  const char* chip = std::getenv("STEPGUARD_GPIO_CHIP");
+  if (chip == nullptr) {
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_device_vm.sh)";
+  }
+  const std::vector<std::pair<double, int>> edges = centre_motor_edges(chip, true);
+  ASSERT_GE(edges.size(), 6u);
+  EXPECT_EQ(edges[0].second, 1);
+  EXPECT_NEAR(edges[1].first - edges[0].first, 0.4, 0.1) << "a long buzz";
+  EXPECT_NEAR(edges[2].first - edges[1].first, 0.2, 0.1);
+  EXPECT_NEAR(edges[3].first - edges[2].first, 0.4, 0.1) << "and another";
+  // Then the curb: a danger's long stretch on.
+  double longest_on = 0.0;
+  for (std::size_t i = 4; i + 1 < edges.size(); ++i) {
     if (edges[i].second == 1 && edges[i + 1].second == 0) {
       longest_on = std::max(longest_on, edges[i + 1].first - edges[i].first);
     }

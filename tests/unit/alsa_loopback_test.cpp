@@ -1,7 +1,7 @@
 // Cue sounds through a real sound card: the kernel's snd-aloop, in the system-test VM
 // (tests/vm/run_device_vm.sh loads it). What the player writes to the loopback's playback
-// side is captured from its other side, so the delay from a cue change to its first sound
-// is measured on the card's own clock, buffer included. Skipped where there is no loopback
+// side is captured from its other side, so the delay from a hazard report to its first
+// sound is measured on the card's own clock, buffer included. Skipped where there is no loopback
 // card (STEPGUARD_ALSA_LOOPBACK unset).
 #include <alsa/asoundlib.h>
 
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "alerts/audio_cue_player.h"
+#include "daemon/alert_stage.h"
 #include "drivers/alsa_playback.h"
 #include "pipeline/clock.h"
 
@@ -24,7 +25,7 @@ namespace {
 
 constexpr int kRate = 22050;
 
-TEST(AlsaLoopback, CueToFirstSoundOnARealCard) {
+TEST(AlsaLoopback, ReportToFirstSoundOnARealCard) {
   const char* card = std::getenv("STEPGUARD_ALSA_LOOPBACK");
   if (card == nullptr) {
     GTEST_SKIP() << "no loopback card here: run in the system-test VM (tests/vm/run_device_vm.sh)";
@@ -87,20 +88,33 @@ TEST(AlsaLoopback, CueToFirstSoundOnARealCard) {
       failure = std::string(m);
     }
   });
+  // From the hazard report in: the alert stage decides on every report (1 of 1, no hold),
+  // so each report below changes the cue, and what is measured is the way from a report to
+  // the ear, not the confirmation the arbiter's tests cover.
+  ArbiterParams every_report;
+  every_report.confirm_k = every_report.confirm_n = every_report.release_m = 1;
+  every_report.hold_s = 0.0;
+  Logger logger(LogLevel::kError);
+  AlertStage alerts(every_report, logger, nullptr, nullptr, {&player});
   player.start();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   std::vector<std::int64_t> cues_ns;
-  CueEvent e;
-  e.distance_m = 1.5;
-  for (int i = 0; i < 20; ++i) {
-    e.cue = i % 2 == 0 ? Cue::kWarning : Cue::kNone;
+  HazardReport report;
+  report.valid_depth_share = 0.9;
+  report.dropoff.distance_m = 1.5;
+  constexpr int kReports = 80;
+  for (int i = 0; i < kReports; ++i) {
+    report.dropoff.state = i % 2 == 0 ? DropOffState::kWarning : DropOffState::kSafe;
+    ++report.frame_index;
     const std::int64_t t = monotonic_ns();
-    player.on_cue(e, t);
-    if (e.cue == Cue::kWarning) {
+    report.t_ns = report.t_mono_ns = t;
+    alerts.on_report(report);
+    if (report.dropoff.state == DropOffState::kWarning) {
       cues_ns.push_back(t);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(230 + (i * 37) % 100));
   }
+  EXPECT_EQ(alerts.cue_changes(), static_cast<std::uint64_t>(kReports));
   player.stop();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   capturing = false;
@@ -121,12 +135,13 @@ TEST(AlsaLoopback, CueToFirstSoundOnARealCard) {
     delays_ms.push_back(static_cast<double>(*onset - cue) / 1e6);
   }
   std::sort(delays_ms.begin(), delays_ms.end());
+  const std::size_t p99 = std::min(delays_ms.size() - 1, (99 * delays_ms.size() + 99) / 100 - 1);
   std::printf(
-      "cue to first sound on the card (%s, %d ms periods): median %.1f ms, max %.1f ms "
-      "over %zu cues\n",
-      playback_device.c_str(), params.period_ms, delays_ms[delays_ms.size() / 2], delays_ms.back(),
-      delays_ms.size());
-  EXPECT_EQ(delays_ms.size(), 10u);
+      "report to first sound on the card (%s, %d ms periods): median %.1f ms, p99 %.1f ms, "
+      "max %.1f ms over %zu cues\n",
+      playback_device.c_str(), params.period_ms, delays_ms[delays_ms.size() / 2], delays_ms[p99],
+      delays_ms.back(), delays_ms.size());
+  EXPECT_EQ(delays_ms.size(), static_cast<std::size_t>(kReports / 2));
   EXPECT_LT(delays_ms[delays_ms.size() / 2], 200.0);
 }
 

@@ -315,6 +315,65 @@ TEST_F(AlsaFile, ADangerBackSoonIsNotAnnouncedAgain) {
   EXPECT_EQ(phrases_heard, 1) << "the second danger, 1 s after the first, beeps only";
 }
 
+TEST_F(AlsaFile, TheImuLostIsToldWhenNothingUrgentSoundsNeverOverADanger) {
+  AudioParams params;
+  CuePhrases phrases;
+  phrases.imu_lost = tone_phrase(300.0, 0.5);  // stands in for "motion sensor lost"
+  std::int64_t t_danger_ns = 0;
+  std::int64_t t_clear_ns = 0;
+  std::int64_t t_start_ns = 0;
+  std::uint64_t told = 0;
+  {
+    AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    player.start();
+    t_start_ns = monotonic_ns();
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    player.on_notice(Notice::kImuLost, monotonic_ns());    // nothing ahead: told at once
+    player.on_notice(Notice::kAudioLost, monotonic_ns());  // for the motors: not heard
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    t_danger_ns = monotonic_ns();
+    player.on_cue(cue(Cue::kDanger, 0.8), t_danger_ns);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    player.on_notice(Notice::kImuLost, monotonic_ns());  // waits for the danger's end
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    t_clear_ns = monotonic_ns();
+    player.on_cue(cue(Cue::kNone), t_clear_ns);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    player.stop();
+    told = player.notices_told();
+  }
+  const std::vector<std::int16_t> samples = played();
+  const auto at_s = [&](std::size_t frame) { return static_cast<double>(frame) / kRate; };
+  const double danger_s = static_cast<double>(t_danger_ns - t_start_ns) / 1e9;
+  const double clear_s = static_cast<double>(t_clear_ns - t_start_ns) / 1e9;
+  // A notice: rising 440 then 880 Hz (the fault's two-tone falls), then its phrase.
+  std::vector<double> notice_starts_s;
+  for (const auto& [from, to] : sounds(samples)) {
+    const std::size_t tone = static_cast<std::size_t>(0.15 * kRate);
+    if (to - from < 2 * tone + static_cast<std::size_t>(0.4 * kRate)) {
+      continue;
+    }
+    if (std::abs(frequency_hz(samples, from + 300, from + tone - 300, 0) - 440.0) < 20.0) {
+      EXPECT_NEAR(frequency_hz(samples, from + tone + 300, from + 2 * tone - 300, 0), 880.0, 20.0);
+      EXPECT_NEAR(frequency_hz(samples, from + 2 * tone + 500, to - 500, 0), 300.0, 10.0);
+      EXPECT_NEAR(at_s(to - from), 0.8, 0.03) << "two tones and the whole phrase";
+      notice_starts_s.push_back(at_s(from));
+    }
+  }
+  ASSERT_EQ(notice_starts_s.size(), 2u);
+  EXPECT_NEAR(notice_starts_s[0], 0.2, 0.1) << "at once";
+  EXPECT_GE(notice_starts_s[1], clear_s - 0.05) << "not over the danger";
+  EXPECT_LT(notice_starts_s[1], clear_s + 0.15) << "as soon as it is over";
+  // The danger's beeps, and nothing else, between.
+  for (const auto& [from, to] : sounds(samples)) {
+    if (at_s(from) > danger_s + 0.05 && at_s(from) < clear_s - 0.05) {
+      EXPECT_LT(at_s(to - from), 0.12) << "a beep at " << at_s(from) << " s";
+    }
+  }
+  EXPECT_EQ(told, 2u);
+}
+
 TEST(Speech, EspeakSpeaksAPhraseAheadOfTime) {
   const auto phrase = synthesise_phrase("step down ahead", "en", kRate);
   const double seconds = static_cast<double>(phrase.size()) / kRate;

@@ -104,6 +104,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(arbiter, stairs_distance_m),
       STEPGUARD_FIELD(arbiter, dark_grey_level),
       STEPGUARD_FIELD(arbiter, still_after_s), STEPGUARD_FIELD(arbiter, still_distance_m),
+      STEPGUARD_FIELD(arbiter, notice_repeat_s),
       STEPGUARD_FIELD(audio, enabled), STEPGUARD_FIELD(audio, device),
       STEPGUARD_FIELD(audio, sample_rate_hz), STEPGUARD_FIELD(audio, period_ms),
       STEPGUARD_FIELD(audio, volume), STEPGUARD_FIELD(audio, safety_distance_m),
@@ -117,6 +118,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(audio, blind_phrase), STEPGUARD_FIELD(audio, dark_phrase),
       STEPGUARD_FIELD(audio, stall_phrase), STEPGUARD_FIELD(audio, stairs_up_phrase),
       STEPGUARD_FIELD(audio, stairs_down_phrase), STEPGUARD_FIELD(audio, possible_stairs_phrase),
+      STEPGUARD_FIELD(audio, imu_lost_phrase),
       STEPGUARD_FIELD(haptics, enabled), STEPGUARD_FIELD(haptics, chip),
       STEPGUARD_FIELD(haptics, left_line), STEPGUARD_FIELD(haptics, centre_line),
       STEPGUARD_FIELD(haptics, right_line), STEPGUARD_FIELD(haptics, active_low),
@@ -478,7 +480,8 @@ gait: {window_s: 5.0, min_frequency_hz: 0.5, max_frequency_hz: 1.6, frequency_st
        pitch_harmonic: 1, min_explained_share: 0.6, still_amplitude_deg: 0.5,
        fit_interval_s: 0.1, max_rate_hz: 400.0}
 arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, release_m: 5, fault_after_s: 2.5,
-          obstacle_distance_m: 1.5, stairs_distance_m: 2.5, dark_grey_level: 12.5, still_after_s: 5.0, still_distance_m: 0.2}
+          obstacle_distance_m: 1.5, stairs_distance_m: 2.5, dark_grey_level: 12.5, still_after_s: 5.0, still_distance_m: 0.2,
+          notice_repeat_s: 30}
 audio:
   enabled: false
   device: "plughw:1,0"
@@ -504,6 +507,7 @@ audio:
   stairs_up_phrase: "Treppe hoch"
   stairs_down_phrase: "Treppe runter"
   possible_stairs_phrase: "vielleicht Treppe"
+  imu_lost_phrase: "Bewegungssensor weg"
 haptics:
   enabled: false
   chip: /dev/gpiochip2
@@ -571,7 +575,7 @@ log: {level: debug}
   expected.arbiter = {.confirm_k = 2, .confirm_n = 4, .hold_s = 1.5, .release_m = 5,
                       .fault_after_s = 2.5, .obstacle_distance_m = 1.5, .stairs_distance_m = 2.5,
                       .dark_grey_level = 12.5, .still_after_s = 5.0,
-                      .still_distance_m = 0.2};
+                      .still_distance_m = 0.2, .notice_repeat_s = 30.0};
   expected.audio = {.enabled = false, .device = "plughw:1,0", .sample_rate_hz = 48000,
                     .period_ms = 5, .volume = 0.4, .safety_distance_m = 3.0,
                     .near_tone_hz = 2000.0, .far_tone_hz = 400.0, .beep_s = 0.05,
@@ -581,7 +585,8 @@ log: {level: debug}
                     .fault_phrase = "Kamerafehler", .blind_phrase = "Keine Sicht",
                     .dark_phrase = "zu dunkel", .stall_phrase = "Systemfehler",
                     .stairs_up_phrase = "Treppe hoch", .stairs_down_phrase = "Treppe runter",
-                    .possible_stairs_phrase = "vielleicht Treppe"};
+                    .possible_stairs_phrase = "vielleicht Treppe",
+                    .imu_lost_phrase = "Bewegungssensor weg"};
   expected.haptics = {.enabled = false, .chip = "/dev/gpiochip2", .left_line = 17,
                       .centre_line = 18, .right_line = 27, .active_low = true, .pulse_s = 0.05,
                       .near_period_s = 0.2, .far_period_s = 1.0};

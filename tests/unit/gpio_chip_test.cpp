@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "alerts/haptic_player.h"
+#include "daemon/alert_stage.h"
 #include "drivers/gpiod_motor_lines.h"
 #include "pipeline/clock.h"
 
@@ -161,6 +162,62 @@ TEST(GpioChip, MotorPatternsReachTheLinesOnTime) {
               static_cast<double>(delays_ns.front()) / 1e6,
               static_cast<double>(delays_ns.back()) / 1e6, delays_ns.size());
   EXPECT_LT(delays_ns.back(), 100 * kMs);
+}
+
+// From the hazard report in to the motor's edge, by the kernel's clock, over many changes:
+// the alert stage decides on every report (1 of 1, no hold), so each report changes the
+// cue, danger and safe in turn, at uneven times so that they fall at every phase of the
+// player's sleep.
+TEST(GpioChip, ReportToFirstMotorEdge) {
+  if (chip_name() == nullptr) {
+    GTEST_SKIP() << "no GPIO chip here: run in the system-test VM (tests/vm/run_device_vm.sh)";
+  }
+  KernelLog log;
+  ASSERT_TRUE(log.ok());
+  const HapticParams params = recorder_params();
+  ArbiterParams every_report;
+  every_report.confirm_k = every_report.confirm_n = every_report.release_m = 1;
+  every_report.hold_s = 0.0;
+  Logger logger(LogLevel::kError);
+  constexpr int kReports = 100;
+  std::vector<std::int64_t> report_ns;
+  {
+    GpiodMotorLines lines(params);
+    HapticPlayer player(params, PulseRange{1.0, 1.69}, lines, [](std::string_view) {});
+    AlertStage alerts(every_report, logger, nullptr, nullptr, {&player});
+    player.start();
+    HazardReport report;
+    report.valid_depth_share = 0.9;
+    report.dropoff.distance_m = 0.6;
+    report.dropoff.side = Side::kCentre;
+    for (int i = 0; i < kReports; ++i) {
+      report.dropoff.state = i % 2 == 0 ? DropOffState::kDanger : DropOffState::kSafe;
+      ++report.frame_index;
+      report_ns.push_back(monotonic_ns());
+      report.t_ns = report.t_mono_ns = report_ns.back();
+      alerts.on_report(report);
+      std::this_thread::sleep_for(std::chrono::milliseconds(60 + (i * 37) % 90));
+    }
+    EXPECT_EQ(alerts.cue_changes(), static_cast<std::uint64_t>(kReports));
+    player.stop();
+  }
+  const std::vector<Edge> edges = log.edges();
+  std::vector<double> delays_ms;
+  for (std::size_t r = 0; r < report_ns.size(); ++r) {
+    const int wanted = r % 2 == 0 ? 1 : 0;  // the danger runs the centre motor; safe stops it
+    const auto edge = std::find_if(edges.begin(), edges.end(), [&](const Edge& e) {
+      return e.line == 1 && e.value == wanted && e.t_ns >= report_ns[r];
+    });
+    ASSERT_NE(edge, edges.end()) << "report " << r << " never reached the line";
+    delays_ms.push_back(static_cast<double>(edge->t_ns - report_ns[r]) / 1e6);
+  }
+  std::sort(delays_ms.begin(), delays_ms.end());
+  const std::size_t p99 = std::min(delays_ms.size() - 1, (99 * delays_ms.size() + 99) / 100 - 1);
+  std::printf(
+      "report to first motor edge (kernel time): median %.3f ms, p99 %.3f ms, max %.3f ms over "
+      "%zu cues\n",
+      delays_ms[delays_ms.size() / 2], delays_ms[p99], delays_ms.back(), delays_ms.size());
+  EXPECT_LT(delays_ms[p99], 100.0);
 }
 
 TEST(GpioChip, AServiceThatCrashesLeavesNoMotorRunning) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -9,9 +10,12 @@
 #include "alerts/haptic_player.h"
 #include "drivers/gpiod_motor_lines.h"
 #include "pipeline/clock.h"
+#include "recorded_lines.h"
 
 namespace stepguard {
 namespace {
+
+using testing::RecordedLines;
 
 constexpr std::int64_t kMs = 1'000'000;
 const PulseRange kBands{1.00, 1.69};
@@ -102,18 +106,46 @@ TEST(HapticPattern, FaultHasARhythmOfItsOwnOnEveryMotor) {
   EXPECT_EQ(motor_state(p, kBands, fitted, fault, 1180 * kMs).on, fitted) << "and again";
 }
 
-// The boundary no GPIO chip reaches in this container: lines recorded with their times.
-// (The libgpiod backend is built and run on the system-test VM's gpio-sim chip.)
-class RecordedLines : public MotorLines {
- public:
-  std::uint8_t fitted() const override { return kLeftMotor | kRightMotor; }
-  void set(std::uint8_t on) override {
-    std::lock_guard lock(mutex);
-    edges.emplace_back(monotonic_ns(), on);
-  }
-  std::mutex mutex;
-  std::vector<std::pair<std::int64_t, std::uint8_t>> edges;
-};
+TEST(HapticPattern, NoticesAreLongBuzzesOnEveryMotorSetApartFromTheCues) {
+  const std::uint8_t fitted = kLeftMotor | kCentreMotor | kRightMotor;
+  struct At {
+    std::int64_t t_ms;
+    std::uint8_t on;
+    std::int64_t next_ms;  // -1: never
+  };
+  auto expect_rhythm = [&](Notice notice, const std::vector<At>& script) {
+    const std::int64_t start = 5000 * kMs;
+    for (const At& at : script) {
+      const MotorState state = notice_state(notice, fitted, start, start + at.t_ms * kMs);
+      EXPECT_EQ(state.on, at.on) << to_string(notice) << " at " << at.t_ms << " ms";
+      EXPECT_EQ(state.next_change_ns, at.next_ms < 0 ? std::numeric_limits<std::int64_t>::max()
+                                                     : start + at.next_ms * kMs)
+          << to_string(notice) << " at " << at.t_ms << " ms";
+    }
+  };
+  // Off 300 ms, a 400 ms buzz, 200 ms off, then a short buzz (the IMU) or a long one (the
+  // audio), then 500 ms off: no cue has a buzz longer than a warning's 100 ms pulse but the
+  // danger, which is continuous on its side only.
+  expect_rhythm(Notice::kImuLost, {{0, 0, 300},
+                                   {299, 0, 300},
+                                   {300, fitted, 700},
+                                   {650, fitted, 700},
+                                   {700, 0, 900},
+                                   {900, fitted, 980},
+                                   {980, 0, 1480},
+                                   {1480, 0, -1},
+                                   {9000, 0, -1}});
+  expect_rhythm(Notice::kAudioLost, {{100, 0, 300},
+                                     {300, fitted, 700},
+                                     {800, 0, 900},
+                                     {1200, fitted, 1300},
+                                     {1300, 0, 1800},
+                                     {1800, 0, -1}});
+  EXPECT_EQ(notice_length_ns(Notice::kImuLost), 1480 * kMs);
+  EXPECT_EQ(notice_length_ns(Notice::kAudioLost), 1800 * kMs);
+  EXPECT_EQ(notice_length_ns(Notice::kNone), 0);
+  EXPECT_EQ(notice_state(Notice::kNone, fitted, 0, 0).on, 0);
+}
 
 TEST(HapticPlayer, PlaysThePatternsAndStopsTheMotorsOnExit) {
   HapticParams params;
@@ -199,6 +231,105 @@ TEST(HapticPlayer, ADangerHeldQuietlyStopsTheMotorUntilTheUserMoves) {
   EXPECT_GE(lines.edges[2].first, t_moving);
   EXPECT_EQ(states[3], 0);
   EXPECT_EQ(player.latency().count, 1u) << "only the danger's raise is a cue change";
+}
+
+// The edges recorded in [from, to), as (ms since `from`, motors on).
+std::vector<std::pair<double, std::uint8_t>> edges_from(RecordedLines& lines, std::int64_t from,
+                                                        std::int64_t to) {
+  std::lock_guard lock(lines.mutex);
+  std::vector<std::pair<double, std::uint8_t>> out;
+  for (const auto& [t, on] : lines.edges) {
+    if (t >= from && t < to) {
+      out.emplace_back(static_cast<double>(t - from) / kMs, on);
+    }
+  }
+  return out;
+}
+
+// The edges of a notice's rhythm begun about `lead_ms` after a moment: on at lead+300,
+// off 400 ms on, on again 200 ms later, off after the last buzz.
+void expect_notice_edges(const std::vector<std::pair<double, std::uint8_t>>& edges,
+                         double last_buzz_ms, std::uint8_t fitted, const char* what) {
+  ASSERT_EQ(edges.size(), 4u) << what;
+  const double start = edges[0].first;
+  EXPECT_EQ(edges[0].second, fitted) << what;
+  EXPECT_NEAR(edges[1].first - start, 400.0, 40.0) << what;
+  EXPECT_EQ(edges[1].second, 0) << what;
+  EXPECT_NEAR(edges[2].first - start, 600.0, 40.0) << what;
+  EXPECT_EQ(edges[2].second, fitted) << what;
+  EXPECT_NEAR(edges[3].first - start, 600.0 + last_buzz_ms, 40.0) << what;
+  EXPECT_EQ(edges[3].second, 0) << what;
+}
+
+TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
+  HapticParams params;
+  RecordedLines lines;
+  const std::uint8_t all = lines.fitted();
+  HapticPlayer player(params, kBands, lines, [](std::string_view) {});
+  player.start();
+  // Nothing ahead: the audio's notice is felt at once (after its 300 ms lead).
+  const std::int64_t t0 = monotonic_ns();
+  player.on_notice(Notice::kAudioLost, t0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1900));
+  // A danger on the right, and the IMU lost during it: the danger alone is felt until it
+  // is over, then the notice.
+  const std::int64_t t1 = monotonic_ns();
+  CueEvent danger;
+  danger.cue = Cue::kDanger;
+  danger.distance_m = 0.6;
+  danger.side = Side::kRight;
+  player.on_cue(danger, t1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  player.on_notice(Notice::kImuLost, monotonic_ns());
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const std::int64_t t2 = monotonic_ns();
+  CueEvent none;
+  none.previous = Cue::kDanger;
+  player.on_cue(none, t2);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
+  // A notice cut off by a danger in its first buzz is felt again in full once it is over.
+  const std::int64_t t3 = monotonic_ns();
+  player.on_notice(Notice::kImuLost, t3);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const std::int64_t t4 = monotonic_ns();
+  player.on_cue(danger, t4);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const std::int64_t t5 = monotonic_ns();
+  player.on_cue(none, t5);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
+  player.stop();
+  const std::int64_t t6 = monotonic_ns();
+
+  const auto audio = edges_from(lines, t0, t1);
+  expect_notice_edges(audio, 400.0, all, "the audio's notice");
+  ASSERT_FALSE(audio.empty());
+  EXPECT_NEAR(audio[0].first, 300.0, 40.0) << "after its lead";
+
+  const auto during = edges_from(lines, t1, t2);
+  ASSERT_EQ(during.size(), 1u) << "the danger alone, continuous";
+  EXPECT_EQ(during[0].second, kRightMotor);
+
+  const auto after = edges_from(lines, t2, t3);
+  ASSERT_EQ(after.size(), 5u);
+  EXPECT_EQ(after[0].second, 0) << "the danger over";
+  EXPECT_LT(after[0].first, 40.0);
+  const std::vector<std::pair<double, std::uint8_t>> imu(after.begin() + 1, after.end());
+  expect_notice_edges(imu, 80.0, all, "the IMU's notice after the danger");
+  EXPECT_NEAR(imu[0].first, 300.0, 40.0);
+
+  // Cut at t4 (in its first buzz, from t3 + 300 ms): the danger takes the right motor at
+  // once; then, from t5, the notice again, whole.
+  const auto cut = edges_from(lines, t3, t5);
+  ASSERT_EQ(cut.size(), 2u);
+  EXPECT_EQ(cut[0].second, all);
+  EXPECT_EQ(cut[1].second, kRightMotor);
+  EXPECT_NEAR(cut[1].first, static_cast<double>(t4 - t3) / kMs, 40.0);
+  const auto again = edges_from(lines, t5, t6);
+  ASSERT_EQ(again.size(), 6u) << "off, the notice's four edges, and off at the end";
+  EXPECT_EQ(again[0].second, 0);
+  const std::vector<std::pair<double, std::uint8_t>> whole(again.begin() + 1, again.end() - 1);
+  expect_notice_edges(whole, 80.0, all, "the IMU's notice again, whole");
+  EXPECT_EQ(player.notices_felt(), 3u);
 }
 
 TEST(GpiodMotorLines, AMissingChipIsAnErrorNamingIt) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -14,13 +15,16 @@
 #include <thread>
 #include <vector>
 
+#include "alerts/haptic_player.h"
 #include "config/imu_axes.h"
+#include "daemon/alert_stage.h"
 #include "drivers/device_error.h"
 #include "drivers/iio_imu.h"
 #include "drivers/iio_scan.h"
 #include "drivers/imu_frame_source.h"
 #include "drivers/imu_stream.h"
 #include "pipeline/clock.h"
+#include "recorded_lines.h"
 
 namespace stepguard {
 namespace {
@@ -250,6 +254,73 @@ TEST_F(IioTree, AStreamReportsALossOnceAndReopensTheDevice) {
   EXPECT_FALSE(events[1]);
   EXPECT_GE(stream.losses(), 1U);
   EXPECT_EQ(stream.dropped(), 0U);
+}
+
+// The IMU's loss reaches the user: the stream's event, through the alert stage (as the
+// service wires it), is felt as the IMU notice's rhythm on the motors, and its return ends
+// the repeats.
+TEST_F(IioTree, AnImuThatGoesIsFeltOnTheMotorsUntilItComesBack) {
+  make_buffered({{1, 2, 3, 4, 5, 6}}, {1'000});
+  ImuParams params;
+  params.device = "bmi160";
+  ArbiterParams arbiter;
+  arbiter.notice_repeat_s = 2.0;
+  Logger logger(LogLevel::kError);
+  testing::RecordedLines lines;
+  HapticPlayer motors(HapticParams{}, PulseRange{}, lines, [](std::string_view) {});
+  AlertStage alerts(arbiter, logger, nullptr, nullptr, {&motors});
+  std::atomic<int> losses{0}, returns{0};
+  motors.start();
+  {
+    ImuStream stream(
+        params,
+        [&](bool lost, const std::string&) {
+          alerts.set_device_lost(Notice::kImuLost, lost);
+          ++(lost ? losses : returns);
+        },
+        roots());
+    // Its one record read, the device goes for good: the file ends and the tree is gone.
+    fs::remove_all(root_ / "sys");
+    // The cameras still see a safe floor, a frame every 30 ms.
+    HazardReport report;
+    report.dropoff.state = DropOffState::kSafe;
+    report.valid_depth_share = 0.9;
+    const std::int64_t t0 = monotonic_ns();
+    while (monotonic_ns() - t0 < 3'700'000'000) {  // the rhythm, and its repeat at 2 s
+      ++report.frame_index;
+      report.t_ns = report.t_mono_ns = monotonic_ns();
+      alerts.on_report(report);
+      ImuSample sample;
+      while (stream.pop(sample)) {
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    }
+    EXPECT_EQ(alerts.cue(), Cue::kNone) << "a safe floor is still told as one";
+    // Back: the stream reopens it within its 2 s backoff; no notice after that.
+    SetUp();
+    make_buffered({{1, 2, 3, 4, 5, 6}}, {1'000});
+    const std::int64_t t1 = monotonic_ns();
+    while (returns.load() == 0 && monotonic_ns() - t1 < 3'000'000'000) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  motors.stop();
+  EXPECT_GE(losses.load(), 1);
+  EXPECT_GE(returns.load(), 1);
+  EXPECT_EQ(motors.notices_felt(), 2u) << "at once, and again 2 s on";
+  // Each felt as a 400 ms buzz on both motors, then an 80 ms one.
+  std::lock_guard lock(lines.mutex);
+  std::vector<std::int64_t> buzz_ms;
+  for (std::size_t i = 0; i + 1 < lines.edges.size(); ++i) {
+    if (lines.edges[i].second == lines.fitted() && lines.edges[i + 1].second == 0) {
+      buzz_ms.push_back((lines.edges[i + 1].first - lines.edges[i].first) / 1'000'000);
+    }
+  }
+  ASSERT_EQ(buzz_ms.size(), 4u);
+  for (std::size_t i = 0; i < 4; i += 2) {
+    EXPECT_NEAR(static_cast<double>(buzz_ms[i]), 400.0, 40.0);
+    EXPECT_NEAR(static_cast<double>(buzz_ms[i + 1]), 80.0, 40.0);
+  }
 }
 
 // Stands in for live cameras (tested against real devices in the VM): a frame every

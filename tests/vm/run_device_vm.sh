@@ -227,7 +227,7 @@ timeout 900 qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 2 -nographic -no
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on \
   > "$work/console.log" 2>&1 || true
 tr -d '\r' < "$work/console.log" > "$work/console.txt"
- grep -E "^(\[|cue to|player|init:|centre motor|GREY|YUYV|lost|refused|run:|openni2 run:|libcamera run:|OpenNI2|libcamera)" "$work/console.txt" |
+ grep -E "^(\[|cue to|report to|player|init:|centre motor|GREY|YUYV|lost|refused|run:|openni2 run:|libcamera run:|OpenNI2|libcamera)" "$work/console.txt" |
   grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
 status=0
 check() {  # check DESCRIPTION PATTERN: the console must hold a line matching PATTERN
@@ -237,7 +237,9 @@ check() {  # check DESCRIPTION PATTERN: the console must hold a line matching PA
   fi
 }
 check "GPIO and loopback tests" "^init: tests exited 0"
-check "four GPIO and loopback tests passed" "^\[  PASSED  \] 4 tests"
+check "five GPIO and loopback tests passed" "^\[  PASSED  \] 5 tests"
+check "report to motor edge measured" "^report to first motor edge \(kernel time\): median"
+check "report to sound measured" "^report to first sound on the card"
 check "V4L2 tests on vivid" "^init: cameras exited 0"
 check "three V4L2 tests passed" "^\[  PASSED  \] 3 tests"
 check "OpenNI2 tests on its dummy device" "^init: openni2 exited 0"
