@@ -95,6 +95,7 @@ void HapticPlayer::run() {
       // A cue held quietly (the user stands still before it) leaves the motors off until
       // they move again; then its pattern starts afresh.
       command.cue = pending_->quiet ? Cue::kNone : pending_->cue;
+      told_cue_ = pending_->cue;
       command.start_ns = monotonic_ns();
       cue_mono_ns =
           command.cue == Cue::kNone || pending_->cue == pending_->previous ? -1 : pending_mono_ns_;
@@ -102,31 +103,36 @@ void HapticPlayer::run() {
     }
     notice_requests_seen = notice_requests_;
     const std::int64_t now = monotonic_ns();
-    // A notice waits for the drop-off cues and faults to end, and one they cut off is felt
-    // again in full: half a rhythm says nothing.
-    const bool urgent =
-        command.cue == Cue::kWarning || command.cue == Cue::kDanger || command.cue == Cue::kFault;
-    if (notice_ != Notice::kNone && urgent) {
-      pending_notices_ |= static_cast<std::uint8_t>(1u << static_cast<unsigned>(notice_));
-      notice_ = Notice::kNone;
-    }
-    if (notice_ == Notice::kNone && !urgent && pending_notices_ != 0) {
-      for (const Notice notice : {Notice::kAudioLost, Notice::kImuLost}) {
-        const auto bit = static_cast<std::uint8_t>(1u << static_cast<unsigned>(notice));
-        if ((pending_notices_ & bit) != 0) {
-          pending_notices_ = static_cast<std::uint8_t>(pending_notices_ & ~bit);
-          notice_ = notice;
-          notice_start_ns_ = now;
-          break;
-        }
-      }
-    }
-    lock.unlock();
     if (notice_ != Notice::kNone && now >= notice_start_ns_ + notice_length_ns(notice_)) {
       notice_ = Notice::kNone;
       notices_felt_.fetch_add(1, std::memory_order_relaxed);
       command.start_ns = now;  // the cue's pattern starts afresh after the notice
     }
+    // A notice waits for the drop-off cues and faults to end (held quietly too: they are
+    // still what lies ahead), and one they cut off is felt again in full: half a rhythm
+    // says nothing.
+    const bool urgent =
+        told_cue_ == Cue::kWarning || told_cue_ == Cue::kDanger || told_cue_ == Cue::kFault;
+    if (notice_ != Notice::kNone && urgent) {
+      pending_notices_ |= static_cast<std::uint8_t>(1u << static_cast<unsigned>(notice_));
+      notice_ = Notice::kNone;
+    }
+    if (notice_ == Notice::kNone && !urgent && pending_notices_ != 0) {
+      // The IMU and the audio in turn, so that neither is starved by the other's repeats.
+      for (const Notice notice :
+           {next_notice_,
+            next_notice_ == Notice::kImuLost ? Notice::kAudioLost : Notice::kImuLost}) {
+        const auto bit = static_cast<std::uint8_t>(1u << static_cast<unsigned>(notice));
+        if ((pending_notices_ & bit) != 0) {
+          pending_notices_ = static_cast<std::uint8_t>(pending_notices_ & ~bit);
+          notice_ = notice;
+          notice_start_ns_ = now;
+          next_notice_ = notice == Notice::kImuLost ? Notice::kAudioLost : Notice::kImuLost;
+          break;
+        }
+      }
+    }
+    lock.unlock();
     command.side = side_.load(std::memory_order_relaxed);
     command.distance_m = distance_m_.load(std::memory_order_relaxed);
     const MotorState state = notice_ != Notice::kNone
@@ -135,8 +141,12 @@ void HapticPlayer::run() {
     if (state.on != driven_ || failing_) {
       drive(state.on);
     }
-    // Felt once the motors run for it (they may already have been running).
-    if (cue_mono_ns >= 0 && state.on != 0 && !failing_ && notice_ == Notice::kNone) {
+    // Felt once the motors run for it (they may already have been running). A cue that
+    // waits behind a notice is not a measure of the way to the motors.
+    if (notice_ != Notice::kNone) {
+      cue_mono_ns = -1;
+    }
+    if (cue_mono_ns >= 0 && state.on != 0 && !failing_) {
       latency_.record(monotonic_ns() - cue_mono_ns);
       cue_mono_ns = -1;
     }

@@ -76,7 +76,9 @@ class HapticPlayer : public CueOutput {
   // Player thread only.
   std::uint8_t driven_ = 0;
   bool failing_ = false;
-  Notice notice_ = Notice::kNone;  // the notice being felt
+  Cue told_cue_ = Cue::kNone;              // the arbiter's cue, held quietly or not
+  Notice notice_ = Notice::kNone;          // the notice being felt
+  Notice next_notice_ = Notice::kImuLost;  // which goes first when both wait
   std::int64_t notice_start_ns_ = 0;
   std::atomic<std::uint64_t> notices_felt_{0};
   std::atomic<bool> realtime_{false};

@@ -1,6 +1,5 @@
 #include "daemon/service.h"
 
-#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -167,9 +166,11 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   const StereoCalibration calibration = configured_calibration(config);
   // The alert stage is made after the source (it needs the outputs, which start only with
   // the pipeline); a loss at startup reaches it through streaming() below.
-  // Device threads (capture, IMU, audio) may report before the alert stage exists: the
-  // IMU's and the audio's losses are kept until it does.
-  struct EarlyReports {
+  // Device threads (capture, IMU, audio) are made before the alert stage and outlive it:
+  // what they report goes through here, under a mutex, so that none calls into a stage
+  // not yet made or already gone. The IMU's and the audio's losses are kept until it is
+  // made (a camera missing at startup is found through streaming() below).
+  struct DeviceReports {
     std::mutex mutex;
     AlertStage* alerts = nullptr;          // guarded by mutex
     bool lost[3] = {false, false, false};  // by Notice; guarded by mutex
@@ -180,13 +181,15 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
         alerts->set_device_lost(notice, lost_now);
       }
     }
-  } early;
-  std::atomic<AlertStage*> alerts_ready{nullptr};
-  ConfiguredSource frames = open_configured_source(config, logger, [&alerts_ready](bool lost) {
-    if (AlertStage* alerts = alerts_ready.load()) {
-      alerts->set_source_lost(lost);
+    void source(bool lost_now) {
+      std::lock_guard lock(mutex);
+      if (alerts != nullptr) {
+        alerts->set_source_lost(lost_now);
+      }
     }
-  });
+  } early;
+  ConfiguredSource frames =
+      open_configured_source(config, logger, [&early](bool lost) { early.source(lost); });
   // A live rig's IMU: its gyroscope rides on each frame to the ground tracker. Lost, the
   // floor is tracked by vision alone, and the user is told (a notice).
   const std::unique_ptr<ImuStream> imu = open_configured_imu(
@@ -238,18 +241,15 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
     }
     early.alerts = &alerts;
   }
-  alerts_ready.store(&alerts);
-  // The device threads outlive the stage (they are made before it): they stop telling it
-  // before it goes, on every way out.
+  // ... and they stop telling it before it goes, on every way out (a call under way is
+  // waited for: the mutex).
   struct Unhook {
-    EarlyReports& early;
-    std::atomic<AlertStage*>& ready;
+    DeviceReports& early;
     ~Unhook() {
-      ready.store(nullptr);
       std::lock_guard lock(early.mutex);
       early.alerts = nullptr;
     }
-  } unhook{early, alerts_ready};
+  } unhook{early};
   if (frames.live() && !frames.streaming()) {
     alerts.set_source_lost(true);  // missing at startup: the user is told until they come
   }

@@ -65,8 +65,9 @@ TEST(DeviceNotices, RepeatZeroTellsOncePerLoss) {
                   });
 }
 
-TEST(DeviceNotices, AFlappingDeviceIsToldOncePerLossNotPerSample) {
-  // Lost and back within the same instant of the alert thread: it never saw a loss.
+TEST(DeviceNotices, ALossReportedTwiceIsToldOnce) {
+  // A device reported lost again while already lost (a retry that failed) is one loss:
+  // told once, not once per report.
   DeviceNotices notices(60.0);
   notices.set_lost(Notice::kImuLost, true, 0);
   notices.set_lost(Notice::kImuLost, true, 1);

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -205,10 +206,12 @@ TEST(GpioChip, ReportToFirstMotorEdge) {
   std::vector<double> delays_ms;
   for (std::size_t r = 0; r < report_ns.size(); ++r) {
     const int wanted = r % 2 == 0 ? 1 : 0;  // the danger runs the centre motor; safe stops it
+    const std::int64_t next =
+        r + 1 < report_ns.size() ? report_ns[r + 1] : std::numeric_limits<std::int64_t>::max();
     const auto edge = std::find_if(edges.begin(), edges.end(), [&](const Edge& e) {
-      return e.line == 1 && e.value == wanted && e.t_ns >= report_ns[r];
+      return e.line == 1 && e.value == wanted && e.t_ns >= report_ns[r] && e.t_ns < next;
     });
-    ASSERT_NE(edge, edges.end()) << "report " << r << " never reached the line";
+    ASSERT_NE(edge, edges.end()) << "report " << r << " never reached the line before the next";
     delays_ms.push_back(static_cast<double>(edge->t_ns - report_ns[r]) / 1e6);
   }
   std::sort(delays_ms.begin(), delays_ms.end());

@@ -270,7 +270,7 @@ TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
   // Nothing ahead: the audio's notice is felt at once (after its 300 ms lead).
   const std::int64_t t0 = monotonic_ns();
   player.on_notice(Notice::kAudioLost, t0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1900));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2300));
   // A danger on the right, and the IMU lost during it: the danger alone is felt until it
   // is over, then the notice.
   const std::int64_t t1 = monotonic_ns();
@@ -286,7 +286,7 @@ TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
   CueEvent none;
   none.previous = Cue::kDanger;
   player.on_cue(none, t2);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
   // A notice cut off by a danger in its first buzz is felt again in full once it is over.
   const std::int64_t t3 = monotonic_ns();
   player.on_notice(Notice::kImuLost, t3);
@@ -296,7 +296,7 @@ TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const std::int64_t t5 = monotonic_ns();
   player.on_cue(none, t5);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
   player.stop();
   const std::int64_t t6 = monotonic_ns();
 
@@ -330,6 +330,36 @@ TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
   const std::vector<std::pair<double, std::uint8_t>> whole(again.begin() + 1, again.end() - 1);
   expect_notice_edges(whole, 80.0, all, "the IMU's notice again, whole");
   EXPECT_EQ(player.notices_felt(), 3u);
+}
+
+TEST(HapticPlayer, TwoNoticesAreBothFeltAndADangerHeldQuietlyStillHoldsThemBack) {
+  HapticParams params;
+  RecordedLines lines;
+  HapticPlayer player(params, kBands, lines, [](std::string_view) {});
+  player.start();
+  CueEvent danger;
+  danger.cue = Cue::kDanger;
+  danger.distance_m = 0.6;
+  player.on_cue(danger, monotonic_ns());
+  CueEvent quiet = danger;
+  quiet.previous = Cue::kDanger;
+  quiet.quiet = true;  // the user stands still before the edge: the motor stops
+  player.on_cue(quiet, monotonic_ns());
+  player.on_notice(Notice::kImuLost, monotonic_ns());
+  player.on_notice(Notice::kAudioLost, monotonic_ns());
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  EXPECT_EQ(player.notices_felt(), 0u) << "the edge is still ahead";
+  {
+    std::lock_guard lock(lines.mutex);
+    EXPECT_TRUE(lines.edges.empty() || lines.edges.back().second == 0) << "quiet: nothing runs";
+  }
+  CueEvent none;
+  none.previous = Cue::kDanger;
+  player.on_cue(none, monotonic_ns());
+  // Both, one after the other (1.48 s and 1.8 s), with no cue to wake the player between.
+  std::this_thread::sleep_for(std::chrono::milliseconds(3800));
+  player.stop();
+  EXPECT_EQ(player.notices_felt(), 2u);
 }
 
 TEST(GpiodMotorLines, AMissingChipIsAnErrorNamingIt) {
