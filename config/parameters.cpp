@@ -433,6 +433,9 @@ constexpr std::array kParameters{
     real<&Config::staircase, &StaircaseParams::horizontal_deg>(
         "staircase.horizontal_deg", "deg", 1.0, 45.0,
         "A cell whose plane tilts less than this is horizontal"),
+    real<&Config::staircase, &StaircaseParams::vertical_deg>(
+        "staircase.vertical_deg", "deg", 1.0, 45.0,
+        "A cell whose plane is within this of vertical is a wall or a riser"),
     real<&Config::staircase, &StaircaseParams::level_tolerance_m>(
         "staircase.level_tolerance_m", "m", 0.005, 0.1,
         "Cells and regions this close in height are one level"),

@@ -181,6 +181,8 @@ staircase:
   max_range_m: 4.0
   # A cell whose plane tilts less than this is horizontal [deg, 1 .. 45]
   horizontal_deg: 12.0
+  # A cell whose plane is within this of vertical is a wall or a riser [deg, 1 .. 45]
+  vertical_deg: 20.0
   # Cells and regions this close in height are one level [m, 0.005 .. 0.1]
   level_tolerance_m: 0.04
   # H_min: the lowest riser of the building code [m, 0.02 .. 0.5]

@@ -16,6 +16,7 @@ add_library(stepguard_pipeline STATIC
   dropoff_classifier.cpp
   ground_geometry.cpp
   stair_edge_cue.cpp
+  plane_normal.cpp
   staircase_detector.cpp
   accessible_section.cpp
   obstacle_detector.cpp

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "pipeline/ground_geometry.h"
+#include "pipeline/plane_normal.h"
 
 namespace stepguard {
 
@@ -64,6 +65,7 @@ StaircaseDetector::StaircaseDetector(const StaircaseParams& params,
   const auto cells = static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_);
   cells_.resize(cells);
   horizontal_.resize(cells);
+  surface_.resize(cells);
   cell_h_.resize(cells);
   cell_f_.resize(cells);
   cell_l_.resize(cells);
@@ -138,43 +140,86 @@ StaircaseModel StaircaseDetector::detect(const cv::Mat& disparity16, const cv::R
   fit_cells(floor);
   grow_regions();
   form_levels();
-  const StaircaseModel up = model_chain(+1);
-  const StaircaseModel down_model = model_chain(-1);
+  Chain up_chain, down_chain;
+  int floor_level = -1;
+  const StaircaseModel up = model_chain(+1, up_chain, floor_level);
+  const StaircaseModel down_model = model_chain(-1, down_chain, floor_level);
   // One staircase is told: the one with more steps in view, the nearer on a tie.
-  if (down_model.steps > up.steps || (down_model.steps == up.steps && down_model.steps > 0 &&
-                                      down_model.distance_m < up.distance_m)) {
-    return down_model;
-  }
-  return up;
+  const bool down_wins =
+      down_model.steps > up.steps || (down_model.steps == up.steps && down_model.steps > 0 &&
+                                      down_model.distance_m < up.distance_m);
+  classify_levels(down_wins ? down_chain : up_chain, floor_level);
+  return down_wins ? down_model : up;
 }
 
 void StaircaseDetector::fit_cells(const Mount& /*floor*/) {
+  // Section 4's plane classification by the normal against the floor's: within
+  // horizontal_deg of up, horizontal (floor, step or a table top: the levels decide);
+  // within vertical_deg of level, vertical (a wall, or a riser: "walls" in the paper's
+  // sense, a vertical plane); planar but neither, or not planar, an obstacle.
   const double max_slope = std::tan(params_.horizontal_deg / kDegrees);
+  const double sin_vertical = std::sin(params_.vertical_deg / kDegrees);
+  const double max_off_plane = params_.level_tolerance_m * params_.level_tolerance_m / 4.0;
   const double min_points = 0.5 * cell_px_ * cell_px_;
   for (std::size_t i = 0; i < cells_.size(); ++i) {
     const Cell& c = cells_[i];
     horizontal_[i] = 0;
+    surface_[i] = SurfaceClass::kNone;
     if (c.n < min_points) {
       continue;
     }
-    // The cell's plane h = a f + b l + e by least squares about its centroid: its normal
-    // is (-a, -b, 1); horizontal when the slope is under horizontal_deg.
     const double mf = c.f / c.n, ml = c.l / c.n, mh = c.h / c.n;
     const double cff = c.ff / c.n - mf * mf, cfl = c.fl / c.n - mf * ml, cll = c.ll / c.n - ml * ml;
     const double cfh = c.fh / c.n - mf * mh, clh = c.lh / c.n - ml * mh;
     const double chh = c.hh / c.n - mh * mh;
-    const double det = cff * cll - cfl * cfl;
     cell_h_[i] = mh;
     cell_f_[i] = mf;
     cell_l_[i] = ml;
-    if (det <= 1e-12 || std::hypot(mf, ml) > params_.max_range_m) {
-      continue;  // points on a line (a riser seen edge on), or too far to model
+    if (std::hypot(mf, ml) > params_.max_range_m) {
+      continue;  // too far to model
     }
+    const PlaneNormal plane = plane_normal(cff, cfl, cfh, cll, clh, chh);
+    const double det = cff * cll - cfl * cfl;
+    if (det <= 1e-12) {
+      continue;  // points on a line (a riser seen edge on)
+    }
+    // Horizontal by the fit of height over the ground, whose residual is in height: the
+    // depth's noise, large along the ray on a far tread seen at a grazing angle, tilts a
+    // total-least-squares normal there but hardly moves the heights. That fit cannot tell
+    // a vertical patch, though (its height is no function of its ground position, and the
+    // slope comes out as noise): the normal does, and such a cell is a wall or a riser.
     const double a = (cll * cfh - cfl * clh) / det;
     const double b = (cff * clh - cfl * cfh) / det;
     const double residual = chh - (a * cfh + b * clh);
-    horizontal_[i] = a * a + b * b <= max_slope * max_slope &&
-                     residual <= params_.level_tolerance_m * params_.level_tolerance_m / 4.0;
+    const bool vertical = plane.n_h <= sin_vertical && plane.middle_var > 4.0 * plane.off_plane_var;
+    // A cell too noisy to be a plane says nothing (kNone): on a far floor it is the depth's
+    // noise, not evidence of an obstacle; the paper's "arbitrary obstacles" are regions,
+    // which the obstacle detector (pipeline/obstacle_detector.h) finds by height.
+    if (!vertical && a * a + b * b <= max_slope * max_slope && residual <= max_off_plane) {
+      horizontal_[i] = 1;  // floor, step or obstacle: its level says (classify_levels)
+    } else if (plane.off_plane_var <= max_off_plane) {
+      surface_[i] = vertical ? SurfaceClass::kWall : SurfaceClass::kObstacle;
+    }
+  }
+}
+
+void StaircaseDetector::classify_levels(const Chain& chain, int floor_level) {
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    if (!horizontal_[i] || label_[i] < 0) {
+      continue;
+    }
+    const int level = region_level_[static_cast<std::size_t>(label_[i])];
+    if (level < 0) {
+      continue;  // a region too small or not planar: noise, kNone
+    }
+    if (level == floor_level) {
+      surface_[i] = SurfaceClass::kFloor;
+    } else if (std::find(chain.levels.begin(), chain.levels.begin() + chain.n, level) !=
+               chain.levels.begin() + chain.n) {
+      surface_[i] = SurfaceClass::kStep;
+    } else {
+      surface_[i] = SurfaceClass::kObstacle;  // horizontal, but no step: a table, a box top
+    }
   }
 }
 
@@ -295,6 +340,12 @@ double StaircaseDetector::pixel_quantile(int level, double a_f, double a_l, doub
   std::fill(histogram_.begin(), histogram_.end(), 0U);
   const double offset = 0.5 * static_cast<double>(histogram_.size() - 1) / 100.0;
   const double depth_k = geometry_.fx_px * geometry_.baseline_m * 16.0;
+  // Only the pixels at the level's height: a cell of a tread beside an occluder (a person
+  // on the stairs, a post) holds some of the occluder's depth, which the matcher's window
+  // spreads past its silhouette, and those, nearer than the tread, would be its edge.
+  const double level_h = levels_[static_cast<std::size_t>(level)].height_m;
+  const double h_lo = level_h - params_.level_tolerance_m;
+  const double h_hi = level_h + params_.level_tolerance_m;
   std::uint64_t total = 0;
   for (int r = 0; r < rows_; ++r) {
     for (int c = 0; c < cols_; ++c) {
@@ -312,6 +363,10 @@ double StaircaseDetector::pixel_quantile(int level, double a_f, double a_l, doub
           }
           const double z = depth_k / row[u];
           const double x = column_x_[static_cast<std::size_t>(u)];
+          const double h = camera_height_m_ - z * (down_[0] * x + down_[1] * y + down_[2]);
+          if (h < h_lo || h > h_hi) {
+            continue;
+          }
           const double f = z * (forward_[0] * x + forward_[1] * y + forward_[2]);
           const double l = z * (lateral_[0] * x + lateral_[1] * y + lateral_[2]);
           const double b = f * b_f + l * b_l;
@@ -343,8 +398,9 @@ double StaircaseDetector::pixel_quantile(int level, double a_f, double a_l, doub
   return static_cast<double>(histogram_.size() - 1) / 100.0 - offset;
 }
 
-StaircaseModel StaircaseDetector::model_chain(int sign) const {
+StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out, int& floor_out) const {
   StaircaseModel model;
+  out.n = 0;
   // The floor: the level nearest height 0 (the tracked floor), if seen.
   double floor_h = 0.0;
   int floor_level = -1;
@@ -357,6 +413,7 @@ StaircaseModel StaircaseDetector::model_chain(int sign) const {
       floor_level = static_cast<int>(k);
     }
   }
+  floor_out = floor_level;
   // Chain levels from the floor by risers within the code's band (section 5.1).
   const double lo = params_.riser_min_m - params_.riser_tolerance_m / 2.0;
   const double hi = params_.riser_max_m + params_.riser_tolerance_m / 2.0;
@@ -479,6 +536,8 @@ StaircaseModel StaircaseDetector::model_chain(int sign) const {
   }
   model.bearing_deg = std::atan2(first_level.lateral_m, first_level.forward_m) * kDegrees;
   model.yaw_deg = std::atan2(dir_l, dir_f) * kDegrees;
+  std::copy_n(chain, n, out.levels.begin());
+  out.n = n;
   return model;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -11,6 +12,13 @@
 #include "pipeline/staircase_params.h"
 
 namespace stepguard {
+
+// What a cell of the staircase detector's grid shows, by its plane against the tracked floor
+// (staircase-detection-modelling-rgbd.txt, section 4, plane classification): the floor; a
+// step of the staircase told; a vertical plane (a wall, or a riser: the paper's "walls");
+// an obstacle (a plane neither horizontal nor vertical, or a horizontal level neither floor
+// nor step: a table top, a box); kNone: too few points, too far, or too noisy to be a plane.
+enum class SurfaceClass : std::uint8_t { kNone, kFloor, kStep, kWall, kObstacle };
 
 // Staircases up and down (staircase-detection-modelling-rgbd.txt, sections 4-5) on the
 // organised depth image, no kd-tree: the image is cut into cells of cell_px, each cell's
@@ -43,6 +51,12 @@ class StaircaseDetector {
     double ff = 0.0, fl = 0.0, ll = 0.0;      // weighted second moments of the footprint
   };
   const std::vector<Level>& levels() const { return levels_; }
+  // The class of each cell in the last detect(), row by row (cols() x rows() cells of
+  // cell_px() pixels from the image's top left).
+  const std::vector<SurfaceClass>& surfaces() const { return surface_; }
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  int cell_px() const { return cell_px_; }
 
  private:
   struct Cell {
@@ -54,10 +68,20 @@ class StaircaseDetector {
     double area_m2 = 0.0;
   };
 
+  // The levels a staircase model chained, from the first step.
+  struct Chain {
+    std::array<int, 16> levels{};
+    int n = 0;
+  };
+
   void fit_cells(const Mount& floor);
   void grow_regions();
   void form_levels();
-  StaircaseModel model_chain(int sign) const;
+  // The model of the levels chained from the floor upward (sign +1) or downward (-1);
+  // `chain` gets its levels (none when it is no staircase), floor_level the floor's level.
+  StaircaseModel model_chain(int sign, Chain& chain, int& floor_level) const;
+  // Horizontal cells become floor or step by their level (the rest stay obstacles).
+  void classify_levels(const Chain& chain, int floor_level);
   // The share-quantile of a level's cells projected on (a_f, a_l), of those whose
   // projection on (b_f, b_l) lies in [b_lo, b_hi].
   double quantile(int level, double a_f, double a_l, double share, double b_f = 0.0,
@@ -76,6 +100,7 @@ class StaircaseDetector {
   std::vector<float> column_x_;  // (u - cx) / fx
   std::vector<Cell> cells_;
   std::vector<std::uint8_t> horizontal_;
+  std::vector<SurfaceClass> surface_;
   std::vector<double> cell_h_, cell_f_, cell_l_;  // per cell: mean height, forward, lateral
   std::vector<std::int32_t> label_;               // per cell: region, -1 none
   std::vector<std::int32_t> stack_;

@@ -11,6 +11,7 @@ struct StaircaseParams {
   int cell_px = 4;                  // side of a grid cell at 240 rows, scaled with the working size
   double max_range_m = 4.0;         // cells further away are too coarse to model
   double horizontal_deg = 12.0;     // a cell whose plane tilts less than this is horizontal
+  double vertical_deg = 20.0;       // ... within this of vertical, a wall or a riser
   double level_tolerance_m = 0.04;  // cells and regions this close in height are one level
   double riser_min_m = 0.13;        // H_min of the code
   double riser_max_m = 0.185;       // H_max

@@ -69,7 +69,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(accessible, min_valid_share), STEPGUARD_FIELD(accessible, width_at_m),
       STEPGUARD_FIELD(staircase, enabled), STEPGUARD_FIELD(staircase, every_n_frames),
       STEPGUARD_FIELD(staircase, cell_px), STEPGUARD_FIELD(staircase, max_range_m),
-      STEPGUARD_FIELD(staircase, horizontal_deg), STEPGUARD_FIELD(staircase, level_tolerance_m),
+      STEPGUARD_FIELD(staircase, horizontal_deg), STEPGUARD_FIELD(staircase, vertical_deg),
+      STEPGUARD_FIELD(staircase, level_tolerance_m),
       STEPGUARD_FIELD(staircase, riser_min_m), STEPGUARD_FIELD(staircase, riser_max_m),
       STEPGUARD_FIELD(staircase, riser_tolerance_m), STEPGUARD_FIELD(staircase, min_step_width_m),
       STEPGUARD_FIELD(staircase, min_level_area_m2), STEPGUARD_FIELD(staircase, image_cue),
@@ -434,6 +435,7 @@ staircase:
   cell_px: 6
   max_range_m: 3.5
   horizontal_deg: 10
+  vertical_deg: 15
   level_tolerance_m: 0.03
   riser_min_m: 0.12
   riser_max_m: 0.2
@@ -553,7 +555,7 @@ log: {level: debug}
                          .angle_tolerance_deg = 30.0, .gradient_ratio = 1.5,
                          .height_tolerance_m = 0.08, .min_valid_share = 0.4, .width_at_m = 1.2};
   expected.staircase = {.enabled = false, .every_n_frames = 3, .cell_px = 6, .max_range_m = 3.5,
-                        .horizontal_deg = 10.0, .level_tolerance_m = 0.03, .riser_min_m = 0.12,
+                        .horizontal_deg = 10.0, .vertical_deg = 15.0, .level_tolerance_m = 0.03, .riser_min_m = 0.12,
                         .riser_max_m = 0.2, .riser_tolerance_m = 0.05, .min_step_width_m = 0.6,
                         .min_level_area_m2 = 0.02, .image_cue = false,
                         .image_cue_below_share = 0.2};

@@ -3,6 +3,7 @@
 // degrees down: the model against the generator's true geometry.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -23,9 +24,11 @@ struct Seen {
 
 // Frames from z = 0 (standing, the tracker settles), each with its own pixel noise.
 Seen look(const std::vector<scenegen::Edge>& edges, const std::vector<scenegen::Box>& boxes,
-          double tilt_deg = 20.0, double texture_contrast = 1.0, int frames = 6) {
+          double tilt_deg = 20.0, double texture_contrast = 1.0, int frames = 6,
+          double camera_height_m = 0.78) {
   scenegen::Scene scene;
   scene.rig.tilt_deg = tilt_deg;
+  scene.rig.camera_height_m = camera_height_m;
   scene.edges = edges;
   scene.boxes = boxes;
   scene.render.noise_sigma = 1.0;
@@ -106,6 +109,26 @@ TEST(StaircaseScene, DescendingStairsAreModelledFromNearTheirTop) {
   EXPECT_NEAR(s.model.distance_m, 0.8, 0.15);
 }
 
+// A person on the stairs (a box 1.7 m tall, 30 to 40 cm wide) splits the treads behind it
+// into regions either side, which stay one level each (section 5: "every step can be found
+// split in different regions"). The risers hold; the tread is short by up to 4.4 cm where
+// the person stands on the second tread (the matcher spreads the person's depth past their
+// silhouette onto the third tread's cells), against 0.4 cm without: a known limit.
+TEST(StaircaseScene, APersonOnTheStairsHidesPartOfThemButNotTheStaircase) {
+  for (const scenegen::Box& person :
+       {scenegen::Box{-0.15, 0.15, 1.85, 2.05, 1.7}, scenegen::Box{-0.45, -0.05, 1.55, 1.75, 1.7},
+        scenegen::Box{0.1, 0.5, 1.85, 2.05, 1.7}}) {
+    SCOPED_TRACE(person.x0);
+    const Seen s = look({scenegen::stairs_up(1.5, 0.17, 0.30, 5)}, {person});
+    ASSERT_EQ(s.model.direction, StairDirection::kUp);
+    EXPECT_EQ(s.model.steps, 3);
+    EXPECT_NEAR(s.model.riser_m, 0.17, 0.015);
+    EXPECT_NEAR(s.model.tread_m, 0.30, 0.05);
+    EXPECT_NEAR(s.model.distance_m, 1.5, 0.075);
+    EXPECT_EQ(s.frames_with_stairs, s.frames);
+  }
+}
+
 TEST(StaircaseScene, NoStaircaseOnFloorsWallsAndBoxes) {
   EXPECT_EQ(look({}, {}).frames_with_stairs, 0) << "flat floor";
   EXPECT_EQ(look({}, {{-3.0, 3.0, 2.5, 2.7, 2.0}}).frames_with_stairs, 0) << "wall";
@@ -113,6 +136,69 @@ TEST(StaircaseScene, NoStaircaseOnFloorsWallsAndBoxes) {
             0)
       << "boxes the height of a step and of two";
   EXPECT_EQ(look({}, {{-0.3, 0.3, 2.0, 2.4, 0.5}}).frames_with_stairs, 0) << "a table-high box";
+}
+
+// The cells' classes (section 4's plane classification), counted over the grid of the last
+// of four frames.
+std::array<int, 5> surface_counts(const std::vector<scenegen::Edge>& edges,
+                                  const std::vector<scenegen::Box>& boxes) {
+  scenegen::Scene scene;
+  scene.rig.tilt_deg = 20.0;
+  scene.edges = edges;
+  scene.boxes = boxes;
+  scene.render.noise_sigma = 1.0;
+  scenegen::set_resolution(scene, 320, 240);
+  Config config;
+  config.rectifier = {320, 240};
+  config.mount.camera_height_m = scene.rig.camera_height_m;
+  config.mount.tilt_deg = scene.rig.tilt_deg;
+  config.dropoff.danger_distance_m = 1.6;
+  config.dropoff.warning_distance_m = 2.4;
+  config.ground_fit.region_distance_m = 2.0;
+  config.staircase.every_n_frames = 1;
+  testing::RenderedStages rendered(scene, config);
+  for (int i = 0; i < 4; ++i) {
+    rendered.look(rendered.renderer().pose_at(0.0, 0.0));
+  }
+  std::array<int, 5> counts{};
+  for (const SurfaceClass c : rendered.stages().staircase_detector()->surfaces()) {
+    ++counts[static_cast<std::size_t>(c)];
+  }
+  std::printf("  cells: floor %d, step %d, wall %d, obstacle %d, none %d\n",
+              counts[static_cast<std::size_t>(SurfaceClass::kFloor)],
+              counts[static_cast<std::size_t>(SurfaceClass::kStep)],
+              counts[static_cast<std::size_t>(SurfaceClass::kWall)],
+              counts[static_cast<std::size_t>(SurfaceClass::kObstacle)],
+              counts[static_cast<std::size_t>(SurfaceClass::kNone)]);
+  return counts;
+}
+
+TEST(StaircaseScene, PlanesAreClassedAsFloorStepWallOrObstacle) {
+  const auto at = [](const std::array<int, 5>& counts, SurfaceClass c) {
+    return counts[static_cast<std::size_t>(c)];
+  };
+  // Stairs: the floor before them, their treads as steps, their risers as vertical planes.
+  const auto stairs = surface_counts({scenegen::stairs_up(1.5, 0.17, 0.30, 5)}, {});
+  EXPECT_GT(at(stairs, SurfaceClass::kFloor), 200);
+  EXPECT_GT(at(stairs, SurfaceClass::kStep), 200);
+  EXPECT_GT(at(stairs, SurfaceClass::kWall), 40);
+  // A flat floor: floor, no wall, no step. (A fifth of its cells, far off where the depth's
+  // noise tilts them or sets them off the tracked floor's height, come out as obstacles:
+  // the class is not evidence on its own; the obstacle detector decides by height.)
+  const auto floor = surface_counts({}, {});
+  EXPECT_GT(at(floor, SurfaceClass::kFloor), 1000);
+  EXPECT_EQ(at(floor, SurfaceClass::kStep), 0);
+  EXPECT_LT(at(floor, SurfaceClass::kWall), 20);
+  EXPECT_GT(at(floor, SurfaceClass::kFloor), 3 * at(floor, SurfaceClass::kObstacle));
+  // A wall across the way: vertical planes, no step.
+  const auto wall = surface_counts({}, {{-3.0, 3.0, 2.5, 2.7, 2.0}});
+  EXPECT_GT(at(wall, SurfaceClass::kWall), 500);
+  EXPECT_EQ(at(wall, SurfaceClass::kStep), 0);
+  // A table-high box: its faces vertical, its top an obstacle (horizontal, but no step).
+  const auto box = surface_counts({}, {{-0.3, 0.3, 1.6, 2.0, 0.5}});
+  EXPECT_GT(at(box, SurfaceClass::kWall), 40);
+  EXPECT_GT(at(box, SurfaceClass::kObstacle), 10);
+  EXPECT_EQ(at(box, SurfaceClass::kStep), 0);
 }
 
 // Where the matcher cannot read the floor (no texture: painted concrete, glare), the left
