@@ -18,6 +18,7 @@ add_library(stepguard_pipeline STATIC
   stair_edge_cue.cpp
   plane_normal.cpp
   staircase_detector.cpp
+  staircase_edges.cpp
   accessible_section.cpp
   obstacle_detector.cpp
   height_tally.cpp

@@ -13,6 +13,8 @@ namespace stepguard {
 namespace {
 
 constexpr double kDegrees = 180.0 / std::numbers::pi;
+// A band of a step's width needs this many pixels for its edge to count.
+constexpr std::uint32_t kMinBandPixels = 12;
 
 // The principal axes of a 2-D covariance: the unit eigenvector of the larger eigenvalue,
 // and both eigenvalues.
@@ -75,7 +77,8 @@ StaircaseDetector::StaircaseDetector(const StaircaseParams& params,
   region_level_.reserve(cells);
   levels_.reserve(cells);
   projections_.reserve(cells);
-  histogram_.resize(static_cast<std::size_t>(200.0 * (params_.max_range_m + 1.0)) + 1);
+  histogram_.resize(kMaxBands *
+                    (static_cast<std::size_t>(200.0 * (params_.max_range_m + 1.0)) + 1));
 }
 
 StaircaseModel StaircaseDetector::detect(const cv::Mat& disparity16, const cv::Rect& roi,
@@ -334,70 +337,6 @@ double StaircaseDetector::quantile(int level, double a_f, double a_l, double sha
   return static_cast<double>(projections_[k]);
 }
 
-double StaircaseDetector::pixel_quantile(int level, double a_f, double a_l, double share,
-                                         double b_f, double b_l, double b_lo, double b_hi) const {
-  // Projections from -(max_range_m + 1) to +(max_range_m + 1) m in 1 cm bins.
-  std::fill(histogram_.begin(), histogram_.end(), 0U);
-  const double offset = 0.5 * static_cast<double>(histogram_.size() - 1) / 100.0;
-  const double depth_k = geometry_.fx_px * geometry_.baseline_m * 16.0;
-  // Only the pixels at the level's height: a cell of a tread beside an occluder (a person
-  // on the stairs, a post) holds some of the occluder's depth, which the matcher's window
-  // spreads past its silhouette, and those, nearer than the tread, would be its edge.
-  const double level_h = levels_[static_cast<std::size_t>(level)].height_m;
-  const double h_lo = level_h - params_.level_tolerance_m;
-  const double h_hi = level_h + params_.level_tolerance_m;
-  std::uint64_t total = 0;
-  for (int r = 0; r < rows_; ++r) {
-    for (int c = 0; c < cols_; ++c) {
-      const int region = label_[static_cast<std::size_t>(r * cols_ + c)];
-      if (region < 0 || region_level_[static_cast<std::size_t>(region)] != level) {
-        continue;
-      }
-      const cv::Rect cell = cv::Rect(c * cell_px_, r * cell_px_, cell_px_, cell_px_) & area_;
-      for (int v = cell.y; v < cell.y + cell.height; ++v) {
-        const double y = (v - geometry_.cy_px) / geometry_.fy_px;
-        const auto* row = disparity16_->ptr<std::int16_t>(v);
-        for (int u = cell.x; u < cell.x + cell.width; ++u) {
-          if (row[u] < min_d16_) {
-            continue;
-          }
-          const double z = depth_k / row[u];
-          const double x = column_x_[static_cast<std::size_t>(u)];
-          const double h = camera_height_m_ - z * (down_[0] * x + down_[1] * y + down_[2]);
-          if (h < h_lo || h > h_hi) {
-            continue;
-          }
-          const double f = z * (forward_[0] * x + forward_[1] * y + forward_[2]);
-          const double l = z * (lateral_[0] * x + lateral_[1] * y + lateral_[2]);
-          const double b = f * b_f + l * b_l;
-          if (b < b_lo || b > b_hi) {
-            continue;
-          }
-          const double bin = std::round((f * a_f + l * a_l + offset) * 100.0);
-          if (bin >= 0.0 && bin < static_cast<double>(histogram_.size())) {
-            ++histogram_[static_cast<std::size_t>(bin)];
-            ++total;
-          }
-        }
-      }
-    }
-  }
-  if (total == 0) {
-    return std::numeric_limits<double>::quiet_NaN();  // no pixel in the window
-  }
-  const auto wanted = static_cast<std::uint64_t>(share * static_cast<double>(total - 1));
-  std::uint64_t seen = 0;
-  for (std::size_t i = 0; i < histogram_.size(); ++i) {
-    if (seen + histogram_[i] > wanted) {
-      // Linear within the bin, which spans bin centre +-0.5 cm.
-      const double within = (static_cast<double>(wanted - seen) + 0.5) / histogram_[i];
-      return (static_cast<double>(i) - 0.5 + within) / 100.0 - offset;
-    }
-    seen += histogram_[i];
-  }
-  return static_cast<double>(histogram_.size() - 1) / 100.0 - offset;
-}
-
 StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out, int& floor_out) const {
   StaircaseModel model;
   out.n = 0;
@@ -505,9 +444,32 @@ StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out, int& floor_o
     if (!(w_lo < w_hi)) {
       continue;  // the two steps show no width in common: no edge to compare (NaN too)
     }
-    const double tread =
-        pixel_quantile(chain[i + 1], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi) -
-        pixel_quantile(chain[i], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi);
+    // Band by band across the stairs, and the median of the bands' treads: a person on
+    // the stairs moves the edges in the bands beside them (the matcher spreads their depth
+    // past their silhouette), not in the others (section 5: partial occlusion).
+    double near[kMaxBands], far[kMaxBands], treads[kMaxBands];
+    pixel_quantiles(chain[i], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi, kMaxBands,
+                    kMinBandPixels, near);
+    pixel_quantiles(chain[i + 1], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi,
+                    kMaxBands, kMinBandPixels, far);
+    int banded = 0;
+    for (int k = 0; k < kMaxBands; ++k) {
+      if (std::isfinite(near[k]) && std::isfinite(far[k])) {
+        treads[banded++] = far[k] - near[k];
+      }
+    }
+    double tread = std::numeric_limits<double>::quiet_NaN();
+    if (banded >= 3) {
+      std::nth_element(treads, treads + banded / 2, treads + banded);
+      tread = treads[banded / 2];
+      if (banded % 2 == 0) {
+        tread = 0.5 * (tread + *std::max_element(treads, treads + banded / 2));
+      }
+    } else {
+      tread =
+          pixel_quantile(chain[i + 1], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi) -
+          pixel_quantile(chain[i], dir_f, dir_l, edge_share, across_f, across_l, w_lo, w_hi);
+    }
     if (!std::isfinite(tread)) {
       continue;
     }

@@ -92,6 +92,13 @@ class StaircaseDetector {
   // to well under a cell (a cell of a tread seen at a grazing angle is 10 cm long).
   double pixel_quantile(int level, double a_f, double a_l, double share, double b_f, double b_l,
                         double b_lo, double b_hi) const;
+  // The same in each of `bands` (up to kMaxBands) equal bands of [b_lo, b_hi] into out[],
+  // NaN for a band with fewer than min_pixels: where an occluder stands, a band's edge is
+  // wrong, and the median over bands is not.
+  void pixel_quantiles(int level, double a_f, double a_l, double share, double b_f, double b_l,
+                       double b_lo, double b_hi, int bands, std::uint32_t min_pixels,
+                       double* out) const;
+  static constexpr int kMaxBands = 8;
 
   StaircaseParams params_;
   RectifiedGeometry geometry_;
@@ -108,7 +115,8 @@ class StaircaseDetector {
   std::vector<std::int32_t> region_level_;  // per region: level, -1 none
   std::vector<Level> levels_;
   mutable std::vector<float> projections_;        // quantile work
-  mutable std::vector<std::uint32_t> histogram_;  // pixel_quantile work, 1 cm bins
+  mutable std::vector<std::uint32_t> histogram_;  // pixel_quantiles work, 1 cm bins per band
+  mutable std::array<std::uint32_t, kMaxBands> band_total_{};
   // The frame being modelled, for pixel_quantile.
   const cv::Mat* disparity16_ = nullptr;
   cv::Rect area_;

@@ -111,9 +111,9 @@ TEST(StaircaseScene, DescendingStairsAreModelledFromNearTheirTop) {
 
 // A person on the stairs (a box 1.7 m tall, 30 to 40 cm wide) splits the treads behind it
 // into regions either side, which stay one level each (section 5: "every step can be found
-// split in different regions"). The risers hold; the tread is short by up to 4.4 cm where
-// the person stands on the second tread (the matcher spreads the person's depth past their
-// silhouette onto the third tread's cells), against 0.4 cm without: a known limit.
+// split in different regions"). The matcher spreads the person's depth past their
+// silhouette onto the cells of the tread behind; the tread is measured band by band across
+// the stairs and the bands' median taken, so the bands beside the person do not move it.
 TEST(StaircaseScene, APersonOnTheStairsHidesPartOfThemButNotTheStaircase) {
   for (const scenegen::Box& person :
        {scenegen::Box{-0.15, 0.15, 1.85, 2.05, 1.7}, scenegen::Box{-0.45, -0.05, 1.55, 1.75, 1.7},
@@ -123,10 +123,25 @@ TEST(StaircaseScene, APersonOnTheStairsHidesPartOfThemButNotTheStaircase) {
     ASSERT_EQ(s.model.direction, StairDirection::kUp);
     EXPECT_EQ(s.model.steps, 3);
     EXPECT_NEAR(s.model.riser_m, 0.17, 0.015);
-    EXPECT_NEAR(s.model.tread_m, 0.30, 0.05);
+    EXPECT_NEAR(s.model.tread_m, 0.30, 0.015);
     EXPECT_NEAR(s.model.distance_m, 1.5, 0.075);
     EXPECT_EQ(s.frames_with_stairs, s.frames);
   }
+}
+
+// From the top of the flight, looking 45 degrees down from 0.5 m before its edge, the
+// treads below show: three steps are modelled. (The first step's distance is where its
+// strip is first seen, 0.62 m, as the floor's end is below the view.) Not every viewpoint
+// near the top holds yet: from 0.6 m at 45 degrees, and 0.4-0.5 m at 40, no staircase is
+// found (docs/perception.md).
+TEST(StaircaseScene, DescendingStairsShowSeveralStepsLookingDownFromTheirTop) {
+  const Seen s = look({scenegen::stairs(0.5, 0.17, 0.28, 6)}, {}, 45.0);
+  ASSERT_EQ(s.model.direction, StairDirection::kDown);
+  EXPECT_GE(s.model.steps, 3);
+  EXPECT_NEAR(s.model.riser_m, 0.17, 0.015);
+  EXPECT_NEAR(s.model.tread_m, 0.28, 0.015);
+  EXPECT_NEAR(s.model.distance_m, 0.5, 0.15);
+  EXPECT_EQ(s.frames_with_stairs, s.frames);
 }
 
 TEST(StaircaseScene, NoStaircaseOnFloorsWallsAndBoxes) {
