@@ -374,6 +374,42 @@ TEST_F(AlsaFile, TheImuLostIsToldWhenNothingUrgentSoundsNeverOverADanger) {
   EXPECT_EQ(told, 2u);
 }
 
+TEST_F(AlsaFile, AnObstacleDuringTheImuNoticeIsToldAfterIt) {
+  AudioParams params;
+  CuePhrases phrases;
+  phrases.imu_lost = tone_phrase(300.0, 0.5);
+  {
+    AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    player.start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    player.on_notice(Notice::kImuLost, monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    player.on_cue(cue(Cue::kObstacle, 1.0), monotonic_ns());  // mid-phrase
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    player.stop();
+    EXPECT_EQ(player.notices_told(), 1u);
+  }
+  const std::vector<std::int16_t> samples = played();
+  const auto runs = sounds(samples);
+  ASSERT_FALSE(runs.empty());
+  const std::size_t from = runs[0].first;
+  const auto tone = static_cast<std::size_t>(0.15 * kRate);
+  EXPECT_NEAR(frequency_hz(samples, from + 300, from + tone - 300, 0), 440.0, 20.0);
+  // The phrase whole, to its end at 0.8 s ...
+  const auto end = from + static_cast<std::size_t>(0.8 * kRate);
+  EXPECT_NEAR(frequency_hz(samples, from + 2 * tone + 500, end - 500, 0), 300.0, 10.0);
+  // ... then the obstacle's double beep at its pitch.
+  const double pitch = beep_pitch_hz(params, 1.0);
+  std::size_t beep = end;
+  while (beep < samples.size() / 2 && std::abs(samples[2 * beep]) < 200) {
+    ++beep;
+  }
+  ASSERT_LT(beep, end + static_cast<std::size_t>(0.1 * kRate)) << "no beep after the notice";
+  EXPECT_NEAR(frequency_hz(samples, beep + 50, beep + static_cast<std::size_t>(0.03 * kRate), 0),
+              pitch, 0.1 * pitch);
+}
+
 TEST(Speech, EspeakSpeaksAPhraseAheadOfTime) {
   const auto phrase = synthesise_phrase("step down ahead", "en", kRate);
   const double seconds = static_cast<double>(phrase.size()) / kRate;
