@@ -286,22 +286,13 @@ void AudioCuePlayer::run() {
         notice_playing_ = false;
         notices_told_.fetch_add(1, std::memory_order_relaxed);
       }
-      const auto urgent = [](Cue c) {
-        return c == Cue::kWarning || c == Cue::kDanger || c == Cue::kFault;
-      };
-      if (event && notice_playing_ && !urgent(event->cue)) {
-        // A notice plays on through a change to silence, an obstacle or stairs (they are
-        // told when it ends: the sound that was due, with its phrase if it is new).
-        const bool same_cue =
-            event->cue == event->previous && event->fault == fault_ && event->stairs == stairs_;
-        cue_ = event->cue;
+      if (event && notice_playing_ && event->cue == Cue::kNone) {
+        // Nothing ahead, still: the notice plays on.
+        cue_ = Cue::kNone;
         fault_ = event->fault;
         stairs_ = event->stairs;
         quiet_ = event->quiet;
-        cue_mono_ns_ = -1;  // told late by design: not a measure of the way to the ear
-        deferred_ = cue_ == Cue::kNone || quiet_ ? Deferred::kNone
-                    : same_cue                   ? Deferred::kRepeat
-                                                 : Deferred::kFirst;
+        cue_mono_ns_ = -1;
       } else if (event) {
         // Whatever is still queued of the old cue is not heard: the new one cuts in. A
         // notice cut off is told again in full later.
@@ -310,7 +301,6 @@ void AudioCuePlayer::run() {
           notice_playing_ = false;
           imu_notice_waiting_ = true;
         }
-        deferred_ = Deferred::kNone;
         // A fault that changes its kind (blind, then the cameras gone) is a new message.
         // So is a staircase that turns out to go the other way.
         const bool same_cue =
@@ -327,10 +317,7 @@ void AudioCuePlayer::run() {
           // held cue's beep at once, without its phrase.
           start_sound(stream_ns_, !same_cue);
         }
-      } else if (clip_at_ >= clip_frames_ && deferred_ != Deferred::kNone) {
-        start_sound(std::max(stream_ns_, now), deferred_ == Deferred::kFirst);
-        deferred_ = Deferred::kNone;
-      } else if (clip_at_ >= clip_frames_ && imu_notice_waiting_ && !urgent(cue_)) {
+      } else if (clip_at_ >= clip_frames_ && imu_notice_waiting_ && cue_ == Cue::kNone) {
         start_notice(std::max(stream_ns_, now));
       } else if (clip_at_ >= clip_frames_ && cue_ != Cue::kNone && !quiet_ &&
                  stream_ns_ >= next_sound_ns_) {

@@ -49,16 +49,9 @@ struct CuePhrases {
 //            changes its kind is told anew at once;
 //   none:    silence.
 // A notice (alerts/cue.h) of the IMU lost is a rising two-tone and its phrase ("motion
-// sensor lost"), played when nothing else sounds and no warning, fault or danger is on;
-// the cue's next beep waits for its end, and a change to silence, an obstacle or stairs
-// while it plays is told after it (a warning, fault or danger cuts it off, and it is told
-// again in full later). (A notice of the audio lost is for the motors.)
-// Beep pitch follows the hazard's distance and the beep sits in the ear of its side. A new
-// cue discards whatever the device still holds of the old one, so a danger cuts off a
-// phrase at once. The stream runs continuously (silence between sounds), paced by the
-// device or, for a device that does not block, by the clock, which keeps the delay to the
-// first sample of a new cue at about two periods. A device that fails is reported through
-// on_device and reopened every second; nothing else stops.
+// sensor lost"), played while nothing lies ahead (cue none) and nothing else sounds; any
+// cue cuts it off, and it is told again in full once clear. (A notice of the audio lost is
+// for the motors.)
 class AudioCuePlayer : public CueOutput {
  public:
   // on_device(message, working): the device failed (working = false) or came back.
@@ -116,9 +109,6 @@ class AudioCuePlayer : public CueOutput {
   bool quiet_ = false;               // the cue is held quietly: the user stands still before it
   bool imu_notice_waiting_ = false;  // the IMU notice is still to be told
   bool notice_playing_ = false;      // clip_ is the notice
-  // A cue that came while the notice played, told when it ends.
-  enum class Deferred : std::uint8_t { kNone, kFirst, kRepeat };
-  Deferred deferred_ = Deferred::kNone;
   std::atomic<std::uint64_t> notices_told_{0};
   std::vector<std::int16_t> clip_;  // the sound being played, allocated once
   std::size_t clip_frames_ = 0;

@@ -25,8 +25,9 @@ std::string_view to_string(Cue cue);
 
 // A device lost while the cameras still see: the IMU (the floor is then tracked by vision
 // alone) or the audio (the motors alone tell the cues). It is not a cue: what lies ahead
-// is told as before, and a notice never takes the place of a warning, a fault or a danger
-// (it waits until they are over). alerts/device_notices.h decides when it is told.
+// is told as before, and a notice never takes a cue's place: it is told only while nothing
+// lies ahead (cue none), any cue cuts it off, and it is told again in full once clear.
+// alerts/device_notices.h decides when it is due.
 enum class Notice : std::uint8_t { kNone, kImuLost, kAudioLost };
 
 std::string_view to_string(Notice notice);

@@ -17,7 +17,7 @@ class CueOutput {
   // The current hazard's distance and side, each frame that has one.
   virtual void on_hazard(double distance_m, Side side) = 0;
   // A device is lost while the cameras still see (alerts/device_notices.h says when): told
-  // once, when no warning, fault or danger is on; an output that cannot tell it ignores it.
+  // once, while no cue is on; an output that cannot tell it ignores it.
   virtual void on_notice(Notice notice, std::int64_t now_mono_ns) = 0;
 };
 

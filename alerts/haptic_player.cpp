@@ -108,11 +108,10 @@ void HapticPlayer::run() {
       notices_felt_.fetch_add(1, std::memory_order_relaxed);
       command.start_ns = now;  // the cue's pattern starts afresh after the notice
     }
-    // A notice waits for the drop-off cues and faults to end (held quietly too: they are
-    // still what lies ahead), and one they cut off is felt again in full: half a rhythm
-    // says nothing.
-    const bool urgent =
-        told_cue_ == Cue::kWarning || told_cue_ == Cue::kDanger || told_cue_ == Cue::kFault;
+    // A notice is felt only while nothing lies ahead (the arbiter's cue none, held quietly
+    // or not): any cue cuts it off, and it is felt again in full once clear, since half a
+    // rhythm says nothing.
+    const bool urgent = told_cue_ != Cue::kNone;
     if (notice_ != Notice::kNone && urgent) {
       pending_notices_ |= static_cast<std::uint8_t>(1u << static_cast<unsigned>(notice_));
       notice_ = Notice::kNone;

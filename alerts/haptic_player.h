@@ -41,8 +41,8 @@ class HapticPlayer : public CueOutput {
   void on_cue(const CueEvent& event, std::int64_t now_mono_ns) override;
   // The current hazard's distance and side, each frame: a warning's pulse rate follows.
   void on_hazard(double distance_m, Side side) override;
-  // A notice's rhythm (alerts/haptic_pattern.h) on every motor, once, as soon as no
-  // warning, fault or danger is on; one cut off by one of those is felt again in full after.
+  // A notice's rhythm (alerts/haptic_pattern.h) on every motor, once, as soon as nothing
+  // lies ahead (cue none); one a cue cuts off is felt again in full after.
   void on_notice(Notice notice, std::int64_t now_mono_ns) override;
 
   // Notices felt in full.

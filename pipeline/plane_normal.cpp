@@ -47,8 +47,11 @@ PlaneNormal plane_normal(double cff, double cfl, double cfh, double cll, double 
   if (n12 > best_norm) {
     best = c12, best_norm = n12;
   }
-  if (!(best_norm > 0.0)) {
-    return out;  // isotropic or degenerate: no normal to speak of (n stays up)
+  // Isotropic, or a repeated smallest eigenvalue (points on a line): no normal to speak
+  // of, and the cross products are rounding (n stays up; middle_var tells a line).
+  const double scale = cff + cll + chh;
+  if (!(best_norm > 1e-12 * scale * scale * scale * scale)) {
+    return out;
   }
   const double s = (best[2] < 0.0 ? -1.0 : 1.0) / std::sqrt(best_norm);
   out.n_f = best[0] * s;

@@ -3,7 +3,8 @@
 namespace stepguard {
 
 // A plane through a cell's points by total least squares (staircase-detection-modelling-
-// rgbd.txt, section 4: normals from the points' covariance): the unit eigenvector of the
+// rgbd.txt: section 4 takes normals by PCA over each point's neighbours, section 5.2 the
+// eigenvectors of a covariance; here the cell is the neighbourhood): the unit eigenvector of the
 // smallest eigenvalue of the 3x3 covariance is the normal, that eigenvalue the points'
 // variance off the plane, and the middle one tells points on a line (a riser seen edge on)
 // from a patch. Unlike a fit of height over the ground (h = a f + b l + e), it holds for a

@@ -144,14 +144,13 @@ StaircaseModel StaircaseDetector::detect(const cv::Mat& disparity16, const cv::R
   grow_regions();
   form_levels();
   Chain up_chain, down_chain;
-  int floor_level = -1;
-  const StaircaseModel up = model_chain(+1, up_chain, floor_level);
-  const StaircaseModel down_model = model_chain(-1, down_chain, floor_level);
+  const StaircaseModel up = model_chain(+1, up_chain);
+  const StaircaseModel down_model = model_chain(-1, down_chain);
   // One staircase is told: the one with more steps in view, the nearer on a tie.
   const bool down_wins =
       down_model.steps > up.steps || (down_model.steps == up.steps && down_model.steps > 0 &&
                                       down_model.distance_m < up.distance_m);
-  classify_levels(down_wins ? down_chain : up_chain, floor_level);
+  classify_levels(up_chain, down_chain);
   return down_wins ? down_model : up;
 }
 
@@ -182,31 +181,40 @@ void StaircaseDetector::fit_cells(const Mount& /*floor*/) {
       continue;  // too far to model
     }
     const PlaneNormal plane = plane_normal(cff, cfl, cfh, cll, clh, chh);
-    const double det = cff * cll - cfl * cfl;
-    if (det <= 1e-12) {
-      continue;  // points on a line (a riser seen edge on)
+    // A plane, not points on a line (a riser seen edge on) nor noise.
+    const bool planar =
+        plane.off_plane_var <= max_off_plane && plane.middle_var > 4.0 * plane.off_plane_var;
+    const bool vertical = planar && plane.n_h <= sin_vertical;
+    // A cell too noisy to be a plane says nothing (kNone): on a far floor it is the depth's
+    // noise, not evidence of an obstacle; the paper's "arbitrary obstacles" are regions,
+    // which the obstacle detector (pipeline/obstacle_detector.h) finds by height.
+    if (planar) {
+      surface_[i] = vertical ? SurfaceClass::kWall : SurfaceClass::kObstacle;
     }
     // Horizontal by the fit of height over the ground, whose residual is in height: the
     // depth's noise, large along the ray on a far tread seen at a grazing angle, tilts a
     // total-least-squares normal there but hardly moves the heights. That fit cannot tell
-    // a vertical patch, though (its height is no function of its ground position, and the
-    // slope comes out as noise): the normal does, and such a cell is a wall or a riser.
+    // a vertical patch, though (its height is no function of its ground position, and its
+    // footprint on the ground a line: the slope comes out as noise); the normal does.
+    const double det = cff * cll - cfl * cfl;
+    if (vertical || det <= 1e-12) {
+      continue;
+    }
     const double a = (cll * cfh - cfl * clh) / det;
     const double b = (cff * clh - cfl * cfh) / det;
     const double residual = chh - (a * cfh + b * clh);
-    const bool vertical = plane.n_h <= sin_vertical && plane.middle_var > 4.0 * plane.off_plane_var;
-    // A cell too noisy to be a plane says nothing (kNone): on a far floor it is the depth's
-    // noise, not evidence of an obstacle; the paper's "arbitrary obstacles" are regions,
-    // which the obstacle detector (pipeline/obstacle_detector.h) finds by height.
-    if (!vertical && a * a + b * b <= max_slope * max_slope && residual <= max_off_plane) {
+    if (a * a + b * b <= max_slope * max_slope && residual <= max_off_plane) {
       horizontal_[i] = 1;  // floor, step or obstacle: its level says (classify_levels)
-    } else if (plane.off_plane_var <= max_off_plane) {
-      surface_[i] = vertical ? SurfaceClass::kWall : SurfaceClass::kObstacle;
+      surface_[i] = SurfaceClass::kNone;
     }
   }
 }
 
-void StaircaseDetector::classify_levels(const Chain& chain, int floor_level) {
+void StaircaseDetector::classify_levels(const Chain& up, const Chain& down) {
+  const auto in = [](const Chain& chain, int level) {
+    return std::find(chain.levels.begin(), chain.levels.begin() + chain.n, level) !=
+           chain.levels.begin() + chain.n;
+  };
   for (std::size_t i = 0; i < cells_.size(); ++i) {
     if (!horizontal_[i] || label_[i] < 0) {
       continue;
@@ -215,11 +223,11 @@ void StaircaseDetector::classify_levels(const Chain& chain, int floor_level) {
     if (level < 0) {
       continue;  // a region too small or not planar: noise, kNone
     }
-    if (level == floor_level) {
-      surface_[i] = SurfaceClass::kFloor;
-    } else if (std::find(chain.levels.begin(), chain.levels.begin() + chain.n, level) !=
-               chain.levels.begin() + chain.n) {
+    if (in(up, level) || in(down, level)) {
       surface_[i] = SurfaceClass::kStep;
+    } else if (std::abs(levels_[static_cast<std::size_t>(level)].height_m) <=
+               params_.level_tolerance_m) {
+      surface_[i] = SurfaceClass::kFloor;  // the tracked floor's height, in any piece
     } else {
       surface_[i] = SurfaceClass::kObstacle;  // horizontal, but no step: a table, a box top
     }
@@ -337,7 +345,7 @@ double StaircaseDetector::quantile(int level, double a_f, double a_l, double sha
   return static_cast<double>(projections_[k]);
 }
 
-StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out, int& floor_out) const {
+StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out) const {
   StaircaseModel model;
   out.n = 0;
   // The floor: the level nearest height 0 (the tracked floor), if seen.
@@ -352,7 +360,6 @@ StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out, int& floor_o
       floor_level = static_cast<int>(k);
     }
   }
-  floor_out = floor_level;
   // Chain levels from the floor by risers within the code's band (section 5.1).
   const double lo = params_.riser_min_m - params_.riser_tolerance_m / 2.0;
   const double hi = params_.riser_max_m + params_.riser_tolerance_m / 2.0;

@@ -15,7 +15,7 @@ namespace stepguard {
 
 // What a cell of the staircase detector's grid shows, by its plane against the tracked floor
 // (staircase-detection-modelling-rgbd.txt, section 4, plane classification): the floor; a
-// step of the staircase told; a vertical plane (a wall, or a riser: the paper's "walls");
+// step (of a staircase up or down); a vertical plane (a wall, or a riser: the paper's "walls");
 // an obstacle (a plane neither horizontal nor vertical, or a horizontal level neither floor
 // nor step: a table top, a box); kNone: too few points, too far, or too noisy to be a plane.
 enum class SurfaceClass : std::uint8_t { kNone, kFloor, kStep, kWall, kObstacle };
@@ -78,10 +78,11 @@ class StaircaseDetector {
   void grow_regions();
   void form_levels();
   // The model of the levels chained from the floor upward (sign +1) or downward (-1);
-  // `chain` gets its levels (none when it is no staircase), floor_level the floor's level.
-  StaircaseModel model_chain(int sign, Chain& chain, int& floor_level) const;
-  // Horizontal cells become floor or step by their level (the rest stay obstacles).
-  void classify_levels(const Chain& chain, int floor_level);
+  // `chain` gets its levels (none when it is no staircase).
+  StaircaseModel model_chain(int sign, Chain& chain) const;
+  // Horizontal cells become step (a level either chain holds), floor (a level at the
+  // tracked floor's height) or obstacle (any other level).
+  void classify_levels(const Chain& up, const Chain& down);
   // The share-quantile of a level's cells projected on (a_f, a_l), of those whose
   // projection on (b_f, b_l) lies in [b_lo, b_hi].
   double quantile(int level, double a_f, double a_l, double share, double b_f = 0.0,

@@ -374,40 +374,62 @@ TEST_F(AlsaFile, TheImuLostIsToldWhenNothingUrgentSoundsNeverOverADanger) {
   EXPECT_EQ(told, 2u);
 }
 
-TEST_F(AlsaFile, AnObstacleDuringTheImuNoticeIsToldAfterIt) {
+TEST_F(AlsaFile, AnObstacleCutsTheImuNoticeOffAndItIsToldAgainInFullOnceClear) {
   AudioParams params;
   CuePhrases phrases;
   phrases.imu_lost = tone_phrase(300.0, 0.5);
+  std::int64_t t_start_ns = 0, t_obstacle_ns = 0, t_clear_ns = 0;
+  std::uint64_t told = 0;
   {
     AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
     AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
     player.start();
+    t_start_ns = monotonic_ns();
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     player.on_notice(Notice::kImuLost, monotonic_ns());
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    player.on_cue(cue(Cue::kObstacle, 1.0), monotonic_ns());  // mid-phrase
-    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    t_obstacle_ns = monotonic_ns();
+    player.on_cue(cue(Cue::kObstacle, 1.0), t_obstacle_ns);  // mid-phrase
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    t_clear_ns = monotonic_ns();
+    CueEvent clear = cue(Cue::kNone);
+    clear.previous = Cue::kObstacle;
+    player.on_cue(clear, t_clear_ns);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
     player.stop();
-    EXPECT_EQ(player.notices_told(), 1u);
+    told = player.notices_told();
   }
   const std::vector<std::int16_t> samples = played();
   const auto runs = sounds(samples);
-  ASSERT_FALSE(runs.empty());
+  ASSERT_GE(runs.size(), 2u);
+  const auto at_s = [](std::size_t frame) { return static_cast<double>(frame) / kRate; };
+  const double obstacle_s = static_cast<double>(t_obstacle_ns - t_start_ns) / 1e9;
+  const double clear_s = static_cast<double>(t_clear_ns - t_start_ns) / 1e9;
+  // Cut: the first sound (the notice) ends, running into the obstacle's beep, well before
+  // its 0.8 s.
   const std::size_t from = runs[0].first;
-  const auto tone = static_cast<std::size_t>(0.15 * kRate);
-  EXPECT_NEAR(frequency_hz(samples, from + 300, from + tone - 300, 0), 440.0, 20.0);
-  // The phrase whole, to its end at 0.8 s ...
-  const auto end = from + static_cast<std::size_t>(0.8 * kRate);
-  EXPECT_NEAR(frequency_hz(samples, from + 2 * tone + 500, end - 500, 0), 300.0, 10.0);
-  // ... then the obstacle's double beep at its pitch.
+  EXPECT_NEAR(frequency_hz(samples, from + 300, from + 3000, 0), 440.0, 20.0);
   const double pitch = beep_pitch_hz(params, 1.0);
-  std::size_t beep = end;
-  while (beep < samples.size() / 2 && std::abs(samples[2 * beep]) < 200) {
-    ++beep;
+  const auto beep = static_cast<std::size_t>((obstacle_s - 0.05) * kRate);
+  bool beep_heard = false;
+  for (std::size_t at = beep; at < beep + static_cast<std::size_t>(0.2 * kRate); at += 100) {
+    beep_heard =
+        beep_heard ||
+        std::abs(frequency_hz(samples, at, at + static_cast<std::size_t>(0.02 * kRate), 0) -
+                 pitch) < 0.1 * pitch;
   }
-  ASSERT_LT(beep, end + static_cast<std::size_t>(0.1 * kRate)) << "no beep after the notice";
-  EXPECT_NEAR(frequency_hz(samples, beep + 50, beep + static_cast<std::size_t>(0.03 * kRate), 0),
-              pitch, 0.1 * pitch);
+  EXPECT_TRUE(beep_heard) << "the obstacle's beep at once";
+  // Told again, whole, once clear.
+  int whole = 0;
+  for (const auto& [start, end] : runs) {
+    if (at_s(start) > clear_s - 0.05 && std::abs(at_s(end - start) - 0.8) < 0.03 &&
+        std::abs(frequency_hz(samples, start + 300, start + 3000, 0) - 440.0) < 20.0) {
+      ++whole;
+      EXPECT_LT(at_s(start), clear_s + 0.15);
+    }
+  }
+  EXPECT_EQ(whole, 1);
+  EXPECT_EQ(told, 1u);
 }
 
 TEST(Speech, EspeakSpeaksAPhraseAheadOfTime) {
