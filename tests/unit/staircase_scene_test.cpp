@@ -22,23 +22,27 @@ struct Seen {
   double valid_depth_share = 0.0;  // of the last frame
 };
 
-// Frames from z = 0 (standing, the tracker settles), each with its own pixel noise.
-Seen look(const std::vector<scenegen::Edge>& edges, const std::vector<scenegen::Box>& boxes,
-          double tilt_deg = 20.0, double texture_contrast = 1.0, int frames = 6,
-          double camera_height_m = 0.78) {
+// A scene seen from a rollator mount at 320x240, with a little pixel noise.
+scenegen::Scene scene_of(const std::vector<scenegen::Edge>& edges,
+                         const std::vector<scenegen::Box>& boxes, double tilt_deg,
+                         double texture_contrast = 1.0) {
   scenegen::Scene scene;
   scene.rig.tilt_deg = tilt_deg;
-  scene.rig.camera_height_m = camera_height_m;
   scene.edges = edges;
   scene.boxes = boxes;
   scene.render.noise_sigma = 1.0;
   scene.render.texture_contrast = texture_contrast;
   scenegen::set_resolution(scene, 320, 240);
+  return scene;
+}
+
+// The stages' config for that mount, modelling every frame.
+Config config_for(const scenegen::Scene& scene) {
   Config config;
   config.rectifier = {320, 240};
   config.mount.camera_height_m = scene.rig.camera_height_m;
   config.mount.tilt_deg = scene.rig.tilt_deg;
-  if (tilt_deg < 30.0) {
+  if (scene.rig.tilt_deg < 30.0) {
     // The drop-off bands and the ground fit where this mount sees the floor.
     config.dropoff.danger_distance_m = 1.6;
     config.dropoff.warning_distance_m = 2.4;
@@ -47,6 +51,14 @@ Seen look(const std::vector<scenegen::Edge>& edges, const std::vector<scenegen::
     config.ground_fit.region_distance_m = 0.75;  // the floor before the stairs
   }
   config.staircase.every_n_frames = 1;
+  return config;
+}
+
+// Frames from z = 0 (standing, the tracker settles), each with its own pixel noise.
+Seen look(const std::vector<scenegen::Edge>& edges, const std::vector<scenegen::Box>& boxes,
+          double tilt_deg = 20.0, double texture_contrast = 1.0, int frames = 6) {
+  const scenegen::Scene scene = scene_of(edges, boxes, tilt_deg, texture_contrast);
+  const Config config = config_for(scene);
   testing::RenderedStages rendered(scene, config);
   HazardReport report;
   Seen seen;
@@ -157,20 +169,8 @@ TEST(StaircaseScene, NoStaircaseOnFloorsWallsAndBoxes) {
 // of four frames.
 std::array<int, 5> surface_counts(const std::vector<scenegen::Edge>& edges,
                                   const std::vector<scenegen::Box>& boxes) {
-  scenegen::Scene scene;
-  scene.rig.tilt_deg = 20.0;
-  scene.edges = edges;
-  scene.boxes = boxes;
-  scene.render.noise_sigma = 1.0;
-  scenegen::set_resolution(scene, 320, 240);
-  Config config;
-  config.rectifier = {320, 240};
-  config.mount.camera_height_m = scene.rig.camera_height_m;
-  config.mount.tilt_deg = scene.rig.tilt_deg;
-  config.dropoff.danger_distance_m = 1.6;
-  config.dropoff.warning_distance_m = 2.4;
-  config.ground_fit.region_distance_m = 2.0;
-  config.staircase.every_n_frames = 1;
+  const scenegen::Scene scene = scene_of(edges, boxes, 20.0);
+  const Config config = config_for(scene);
   testing::RenderedStages rendered(scene, config);
   for (int i = 0; i < 4; ++i) {
     rendered.look(rendered.renderer().pose_at(0.0, 0.0));
