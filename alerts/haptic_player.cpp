@@ -111,12 +111,12 @@ void HapticPlayer::run() {
     // A notice is felt only while nothing lies ahead (the arbiter's cue none, held quietly
     // or not): any cue cuts it off, and it is felt again in full once clear, since half a
     // rhythm says nothing.
-    const bool urgent = told_cue_ != Cue::kNone;
-    if (notice_ != Notice::kNone && urgent) {
+    const bool cue_on = told_cue_ != Cue::kNone;
+    if (notice_ != Notice::kNone && cue_on) {
       pending_notices_ |= static_cast<std::uint8_t>(1u << static_cast<unsigned>(notice_));
       notice_ = Notice::kNone;
     }
-    if (notice_ == Notice::kNone && !urgent && pending_notices_ != 0) {
+    if (notice_ == Notice::kNone && !cue_on && pending_notices_ != 0) {
       // The IMU and the audio in turn, so that neither is starved by the other's repeats.
       for (const Notice notice :
            {next_notice_,
@@ -150,7 +150,7 @@ void HapticPlayer::run() {
       cue_mono_ns = -1;
     }
     lock.lock();
-    // A notice waiting for an urgent cue to end wakes nobody; a new one does.
+    // A notice waiting for a cue to end wakes nobody; a new one does.
     const auto woken = [this, notice_requests_seen] {
       return !running_ || pending_.has_value() || notice_requests_ != notice_requests_seen;
     };

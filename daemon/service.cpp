@@ -187,13 +187,13 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
         alerts->set_source_lost(lost_now);
       }
     }
-  } early;
+  } devices;
   ConfiguredSource frames =
-      open_configured_source(config, logger, [&early](bool lost) { early.source(lost); });
+      open_configured_source(config, logger, [&devices](bool lost) { devices.source(lost); });
   // A live rig's IMU: its gyroscope rides on each frame to the ground tracker. Lost, the
   // floor is tracked by vision alone, and the user is told (a notice).
   const std::unique_ptr<ImuStream> imu = open_configured_imu(
-      config, frames, logger, [&early](bool lost) { early.device(Notice::kImuLost, lost); });
+      config, frames, logger, [&devices](bool lost) { devices.device(Notice::kImuLost, lost); });
   std::unique_ptr<ImuFrameSource> with_imu;
   if (imu) {
     with_imu = std::make_unique<ImuFrameSource>(
@@ -213,7 +213,7 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   AudioPath audio;
   if (outputs.audio && config.audio.enabled) {
     audio = make_audio(config.audio, logger,
-                       [&early](bool working) { early.device(Notice::kAudioLost, !working); });
+                       [&devices](bool working) { devices.device(Notice::kAudioLost, !working); });
   }
   HapticPath haptics;
   const bool motors_configured = config.haptics.left_line >= 0 || config.haptics.centre_line >= 0 ||
@@ -235,21 +235,21 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   }
   AlertStage alerts(config.arbiter, logger, outputs.console, outputs.json, cue_outputs);
   {
-    std::lock_guard lock(early.mutex);
+    std::lock_guard lock(devices.mutex);
     for (const Notice notice : {Notice::kImuLost, Notice::kAudioLost}) {
-      alerts.set_device_lost(notice, early.lost[static_cast<int>(notice)]);
+      alerts.set_device_lost(notice, devices.lost[static_cast<int>(notice)]);
     }
-    early.alerts = &alerts;
+    devices.alerts = &alerts;
   }
   // ... and they stop telling it before it goes, on every way out (a call under way is
   // waited for: the mutex).
   struct Unhook {
-    DeviceReports& early;
+    DeviceReports& devices;
     ~Unhook() {
-      std::lock_guard lock(early.mutex);
-      early.alerts = nullptr;
+      std::lock_guard lock(devices.mutex);
+      devices.alerts = nullptr;
     }
-  } unhook{early};
+  } unhook{devices};
   if (frames.live() && !frames.streaming()) {
     alerts.set_source_lost(true);  // missing at startup: the user is told until they come
   }

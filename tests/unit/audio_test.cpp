@@ -315,7 +315,7 @@ TEST_F(AlsaFile, ADangerBackSoonIsNotAnnouncedAgain) {
   EXPECT_EQ(phrases_heard, 1) << "the second danger, 1 s after the first, beeps only";
 }
 
-TEST_F(AlsaFile, TheImuLostIsToldWhenNothingUrgentSoundsNeverOverADanger) {
+TEST_F(AlsaFile, TheImuLostIsToldWhileNoCueIsOnNeverOverADanger) {
   AudioParams params;
   CuePhrases phrases;
   phrases.imu_lost = tone_phrase(300.0, 0.5);  // stands in for "motion sensor lost"
