@@ -372,6 +372,10 @@ constexpr std::array kParameters{
         "matcher.band_rise_m", "m", 0.05, 2.0,
         "guided-bm: tallest point above the predicted floor searched in full; taller ones come "
         "from the quarter-size whole-range pass"),
+    boolean<&Config::matcher, &MatcherParams::band_follow_drops>(
+        "matcher.band_follow_drops",
+        "guided-bm: widen a row's band down to the deeper points the quarter-size pass sees (a "
+        "flight down), so they are matched in full"),
 
     real<&Config::dropoff, &DropOffParams::danger_distance_m>(
         "dropoff.danger_distance_m", "m", 0.1, 10.0, "Floor nearer than this is the lower band"),

@@ -128,6 +128,8 @@ matcher:
   band_drop_m: 0.3
   # guided-bm: tallest point above the predicted floor searched in full; taller ones come from the quarter-size whole-range pass [m, 0.05 .. 2]
   band_rise_m: 0.5
+  # guided-bm: widen a row's band down to the deeper points the quarter-size pass sees (a flight down), so they are matched in full [true or false]
+  band_follow_drops: true
 
 # The drop-off classifier: floor bands in metres and thresholds.
 dropoff:

@@ -168,8 +168,9 @@ int main_with_exceptions(int argc, char** argv) {
   bool bench_stages = false;
   std::vector<std::string> bench_engines;
   bench->add_flag("--stages", bench_stages,
-                  "instead: time rectify, match, ground and classify on one thread, frames in "
-                  "memory, per resolution (default 102x76 160x120 320x240 640x480) and matcher "
+                  "instead: time rectify, match, ground, classify, obstacles, free path and "
+                  "stairs on one thread, frames in memory, against their budgets on the board, "
+                  "per resolution (default 102x76 160x120 320x240 640x480) and matcher "
                   "engine; --frames is then the frames read (default 60)");
   bench
       ->add_option("--engine", bench_engines,
@@ -177,6 +178,14 @@ int main_with_exceptions(int argc, char** argv) {
                    "opencv-bm opencv-sgbm)")
       ->check(CLI::IsMember({"guided-bm", "opencv-bm", "opencv-sgbm"}))
       ->allow_extra_args(false);
+
+  double bench_board_factor = -1.0;
+  bench
+      ->add_option("--board-factor", bench_board_factor,
+                   "with --stages: how many times slower the board is than this machine; each "
+                   "stage's p99 times it is held to its budget on the board, and the exit status "
+                   "is 1 when one is over (default 1 on the board, none elsewhere)")
+      ->check(CLI::PositiveNumber);
 
   // Repeatable options take one value per occurrence (allow_extra_args(false)), so
   // that a positional after them is not swallowed as another value.
@@ -390,6 +399,9 @@ int main_with_exceptions(int argc, char** argv) {
       }
       if (bench_request.fast_frames > 0) {
         stage_request.frames = bench_request.fast_frames;
+      }
+      if (bench_board_factor > 0.0) {
+        stage_request.board_factor = bench_board_factor;
       }
       if (!bench_engines.empty()) {
         stage_request.engines.clear();

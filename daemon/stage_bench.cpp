@@ -1,12 +1,16 @@
 #include "daemon/stage_bench.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <string_view>
 
 #include <opencv2/core.hpp>
 
 #include "daemon/service.h"
+#include "daemon/stage_budgets.h"
 #include "drivers/replay_source.h"
 #include "pipeline/stereo_stages.h"
 
@@ -45,9 +49,26 @@ Quantiles quantiles(std::vector<double>& ms) {
   return {at(0.5), at(0.99)};
 }
 
-void run_variant(const Config& config, const StereoCalibration& calibration,
-                 const std::vector<StereoFrame>& frames, int width, int height,
-                 MatcherEngine engine) {
+constexpr double budget_sum() {
+  double sum = 0.0;
+  for (const StageBudget& b : kStageBudgets) {
+    sum += b.board_ms;
+  }
+  return sum;
+}
+static_assert(budget_sum() == kBoardFrameBudgetMs, "the stages' budgets make the frame's");
+
+// One variant's p99 per stage, in kStageBudgets' order, and of the whole frame.
+struct VariantCosts {
+  int width = 0, height = 0;
+  MatcherEngine engine = MatcherEngine::kGuidedBm;
+  std::array<double, kStageBudgets.size()> p99_ms{};
+  double total_p99_ms = 0.0;
+};
+
+VariantCosts run_variant(const Config& config, const StereoCalibration& calibration,
+                         const std::vector<StereoFrame>& frames, int width, int height,
+                         MatcherEngine engine) {
   Config c = config;
   c.rectifier.width_px = width;
   c.rectifier.height_px = height;
@@ -90,6 +111,56 @@ void run_variant(const Config& config, const StereoCalibration& calibration,
       m.p99_ms, g.median_ms, g.p99_ms, k.median_ms, k.p99_ms, o.median_ms, o.p99_ms, f.median_ms,
       f.p99_ms, s.median_ms, s.p99_ms, t.median_ms, t.p99_ms);
   std::fflush(stdout);
+  return {width,
+          height,
+          engine,
+          {r.p99_ms, m.p99_ms, g.p99_ms, k.p99_ms, o.p99_ms, f.p99_ms, s.p99_ms},
+          t.p99_ms};
+}
+
+// Each stage's p99 against its budget on the board: the headroom (budget / p99 here: how
+// many times slower than this machine the board may be and the stage still keep it) and,
+// given the board's factor over this machine, the verdict. Returns whether all keep it.
+bool print_budgets(const std::vector<VariantCosts>& variants, double board_factor) {
+  std::printf("\nbudgets on the board (Cortex-A8, ms per frame the stage runs on):");
+  for (const StageBudget& b : kStageBudgets) {
+    std::printf(" %.*s %.0f,", static_cast<int>(b.stage.size()), b.stage.data(), b.board_ms);
+  }
+  std::printf(" frame %.0f\n", kBoardFrameBudgetMs);
+  if (board_factor > 0.0) {
+    std::printf("verdict: p99 x %.2f (the board against this machine) within budget\n",
+                board_factor);
+  } else {
+    std::printf("no verdict: --board-factor F gives the board's slowdown against this machine\n");
+  }
+  std::printf("headroom (budget / p99 here)\n%-9s %-11s", "size", "engine");
+  for (const StageBudget& b : kStageBudgets) {
+    std::printf(" %9.*s", static_cast<int>(b.stage.size()), b.stage.data());
+  }
+  std::printf(" %9s  verdict\n", "frame");
+  bool all_kept = true;
+  for (const VariantCosts& v : variants) {
+    std::printf("%4dx%-4d %-11s", v.width, v.height, engine_name(v.engine));
+    std::string over;
+    const auto column = [&](std::string_view stage, double budget_ms, double p99_ms) {
+      if (p99_ms <= 0.0) {
+        std::printf(" %9s", "-");
+        return;
+      }
+      std::printf(" %9.1f", budget_ms / p99_ms);
+      if (board_factor > 0.0 && p99_ms * board_factor > budget_ms) {
+        over += over.empty() ? " over: " : ", ";
+        over += stage;
+      }
+    };
+    for (std::size_t i = 0; i < kStageBudgets.size(); ++i) {
+      column(kStageBudgets[i].stage, kStageBudgets[i].board_ms, v.p99_ms[i]);
+    }
+    column("frame", kBoardFrameBudgetMs, v.total_p99_ms);
+    all_kept = all_kept && over.empty();
+    std::printf("  %s\n", board_factor <= 0.0 ? "-" : over.empty() ? "ok" : over.c_str() + 1);
+  }
+  return all_kept;
 }
 
 }  // namespace
@@ -125,16 +196,20 @@ int run_stage_bench(const Config& config, const StageBenchRequest& request) {
               "", "", "share", "p50", "p99", "p50", "p99", "p50", "p99", "p50", "p99", "p50", "p99",
               "p50", "p99", "p50", "p99", "p50", "p99");
   int status = 0;
+  std::vector<VariantCosts> variants;
   for (const auto& [width, height] : request.resolutions) {
     for (const MatcherEngine engine : request.engines) {
       try {
-        run_variant(config, calibration, frames, width, height, engine);
+        variants.push_back(run_variant(config, calibration, frames, width, height, engine));
       } catch (const std::exception& e) {
         std::fprintf(stderr, "stepguard bench --stages: %dx%d %s: %s\n", width, height,
                      engine_name(engine), e.what());
         status = 1;
       }
     }
+  }
+  if (!print_budgets(variants, request.board_factor)) {
+    status = 1;
   }
   return status;
 }

@@ -15,6 +15,14 @@ struct StageBenchRequest {
   std::vector<MatcherEngine> engines{MatcherEngine::kGuidedBm, MatcherEngine::kOpenCvBm,
                                      MatcherEngine::kOpenCvSgbm};
   std::uint64_t frames = 60;  // frames read into memory and run through every variant
+  // How many times slower the board is than the machine measuring, for the verdict against
+  // the stages' budgets (daemon/stage_budgets.h); 0: none given, headroom only. On the board
+  // itself it is 1.
+#if defined(__arm__)
+  double board_factor = 1.0;
+#else
+  double board_factor = 0.0;
+#endif
 };
 
 // The per-stage benchmark of issue 9: the recording's frames decoded into memory once,
@@ -23,7 +31,8 @@ struct StageBenchRequest {
 // median and p99 ms of each stage and of their sum, and the share of the disparity range
 // the matcher searched. The first 5 frames of each run warm caches and the ground tracker
 // and are not counted. scripts/instructions runs it under callgrind for instructions per
-// frame. Returns the exit status.
+// frame. Then each stage's headroom against its budget on the board and, with a board
+// factor, the verdict. Returns the exit status: 1 when a variant fails or a stage is over.
 int run_stage_bench(const Config& config, const StageBenchRequest& request);
 
 }  // namespace stepguard

@@ -1,6 +1,7 @@
 #include "pipeline/coarse_guard.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -34,14 +35,75 @@ CoarseGuard::CoarseGuard(const MatcherParams& params, const DisparityRange& rang
 
 CoarseGuard::~CoarseGuard() = default;
 
-void CoarseGuard::apply(const cv::Mat& left, const cv::Mat& right, const SearchBands& bands,
-                        const cv::Rect& roi, cv::Mat& disparity16) {
+void CoarseGuard::match(const cv::Mat& left, const cv::Mat& right) {
   if (!matcher_) {
     return;
   }
   reducer_->reduce(left, coarse_left_);
   reducer_->reduce(right, coarse_right_);
   matcher_->compute(coarse_left_, coarse_right_, coarse_bands_, coarse16_);
+}
+
+void CoarseGuard::widen(const cv::Rect& roi, SearchBands& bands) const {
+  if (!matcher_) {
+    return;
+  }
+  const int valid16 = coarse_range_.min_disparity_px * 16;
+  const int last_column = coarse16_.cols - 1;
+  const int first_column = std::min(roi.x / factor_, last_column);
+  const int end_column = std::min((roi.x + roi.width - 1) / factor_, last_column) + 1;
+  // Coarse row by coarse row: its fine rows share what it saw.
+  for (int cy = roi.y / factor_; cy <= (roi.y + roi.height - 1) / factor_; ++cy) {
+    const int y_first = std::max(cy * factor_, roi.y);
+    const int y_end = std::min(cy * factor_ + factor_, roi.y + roi.height);
+    if (cy >= coarse16_.rows || y_first >= y_end) {
+      break;
+    }
+    // The row's band nearest the coarse one's deeper points: the lowest lo of its fine rows.
+    int lo = bands.lo[static_cast<std::size_t>(y_first)];
+    for (int y = y_first + 1; y < y_end; ++y) {
+      lo = std::min(lo, static_cast<int>(bands.lo[static_cast<std::size_t>(y)]));
+    }
+    // Any point below the band: one within the coarse precision of its edge too, which
+    // apply() would not override, and the fine search could not reach.
+    const int below16 = lo * 16;
+    // The kDropPixels deepest (smallest disparity) below the band, kept sorted.
+    std::array<int, kDropPixels> deepest{};
+    int found = 0;
+    const std::int16_t* coarse = coarse16_.ptr<std::int16_t>(cy);
+    for (int cx = first_column; cx < end_column; ++cx) {
+      const int c16 = coarse[cx];
+      const int scaled16 = c16 * factor_;
+      if (c16 < valid16 || scaled16 >= below16) {
+        continue;
+      }
+      int i = std::min(found, kDropPixels - 1);
+      if (found >= kDropPixels && scaled16 >= deepest[static_cast<std::size_t>(i)]) {
+        ++found;
+        continue;
+      }
+      for (; i > 0 && deepest[static_cast<std::size_t>(i - 1)] > scaled16; --i) {
+        deepest[static_cast<std::size_t>(i)] = deepest[static_cast<std::size_t>(i - 1)];
+      }
+      deepest[static_cast<std::size_t>(i)] = scaled16;
+      ++found;
+    }
+    if (found < kDropPixels) {
+      continue;
+    }
+    // Floor division: the coarse disparity's pixel, then its precision below it.
+    const int new_lo = (deepest[kDropPixels - 1] >> 4) - factor_;
+    for (int y = y_first; y < y_end; ++y) {
+      auto& row_lo = bands.lo[static_cast<std::size_t>(y)];
+      row_lo = static_cast<std::int16_t>(std::min(static_cast<int>(row_lo), new_lo));
+    }
+  }
+}
+
+void CoarseGuard::apply(const SearchBands& bands, const cv::Rect& roi, cv::Mat& disparity16) const {
+  if (!matcher_) {
+    return;
+  }
   const int valid16 = coarse_range_.min_disparity_px * 16;
   const int margin = factor_;
   const int x_end = roi.x + roi.width;

@@ -27,15 +27,27 @@ class CoarseGuard {
   // Chooses the largest factor of 4 and 2 at which the coarse matcher still has columns
   // to match; without one, available() is false and the caller searches the whole range.
   CoarseGuard(const MatcherParams& params, const DisparityRange& range, cv::Size size);
+  CoarseGuard(const CoarseGuard&) = delete;
+  CoarseGuard& operator=(const CoarseGuard&) = delete;
   ~CoarseGuard();
 
   bool available() const { return matcher_ != nullptr; }
   int factor() const { return factor_; }
 
+  // Matches the pair at the coarse size over the whole range; widen() and apply() use it.
+  void match(const cv::Mat& left, const cv::Mat& right);
+  // Coarse to fine: lowers each row's band to the deeper points the coarse match saw in
+  // `roi`'s columns, when at least kDropPixels coarse pixels of the row lie below it (fewer
+  // are taken as the coarse match's own errors), to the kDropPixels-th deepest less
+  // `factor` px, the coarse precision. Only deeper: points taller than the band (a
+  // wall, a person) fill many rows, and the obstacles they are need no more than the
+  // coarse precision.
+  void widen(const cv::Rect& roi, SearchBands& bands) const;
   // Overrides in disparity16 (fine, CV_16S 1/16 px) every pixel of `roi` whose coarse
   // disparity lies outside its row's band by more than `factor` px.
-  void apply(const cv::Mat& left, const cv::Mat& right, const SearchBands& bands,
-             const cv::Rect& roi, cv::Mat& disparity16);
+  void apply(const SearchBands& bands, const cv::Rect& roi, cv::Mat& disparity16) const;
+
+  static constexpr int kDropPixels = 4;
 
  private:
   int factor_ = 0;

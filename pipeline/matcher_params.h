@@ -33,6 +33,10 @@ struct MatcherParams {
   // band only the quarter-size guard sees them, too coarsely for a pole or a distance
   // within 5 %, and its far misses read as obstacles on a flat floor (ObstacleScene).
   double band_rise_m = 0.50;
+  // guided: where the quarter-size pass sees points deeper than a row's band (a flight
+  // down, a drop-off), that row's band is widened down to them before the fine search, so
+  // the treads below are matched at full precision, not the guard's quarter precision.
+  bool band_follow_drops = true;
 };
 
 }  // namespace stepguard

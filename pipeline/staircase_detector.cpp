@@ -267,6 +267,8 @@ void StaircaseDetector::grow_regions() {
       region.ll += c.ll;
       region.area_m2 += static_cast<double>(c.area_m2);
       const int r = i / cols_, col = i % cols_;
+      region.col_min = std::min(region.col_min, col);
+      region.col_max = std::max(region.col_max, col);
       const int neighbours[4] = {r > 0 ? i - cols_ : -1, r + 1 < rows_ ? i + cols_ : -1,
                                  col > 0 ? i - 1 : -1, col + 1 < cols_ ? i + 1 : -1};
       for (const int j : neighbours) {
@@ -321,6 +323,8 @@ void StaircaseDetector::form_levels() {
     l.ll += region.ll;
     l.sum_w = w;
     l.area_m2 += region.area_m2;
+    l.col_min = std::min(l.col_min, region.col_min);
+    l.col_max = std::max(l.col_max, region.col_max);
     region_level_[r] = level;
   }
 }
@@ -403,8 +407,16 @@ StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out) const {
   // stairs' direction, its second component, pointing away from the user.
   double best_width = 0.0;
   double dir_f = 1.0, dir_l = 0.0;
+  // Steps whose cells reach both sides of the view (within three cells, which the
+  // matcher's window and the grid round off) are cut off by it: as wide as they show at
+  // the least.
+  const int first_col = area_.x / cell_px_ + 3;
+  const int last_col = (area_.x + area_.width - 1) / cell_px_ - 3;
+  int col_min = cols_, col_max = -1;
   for (int i = 0; i < n; ++i) {
     const Level& l = levels_[static_cast<std::size_t>(chain[i])];
+    col_min = std::min(col_min, l.col_min);
+    col_max = std::max(col_max, l.col_max);
     const double cff = l.ff / l.sum_w - l.forward_m * l.forward_m;
     const double cfl = l.fl / l.sum_w - l.forward_m * l.lateral_m;
     const double cll = l.ll / l.sum_w - l.lateral_m * l.lateral_m;
@@ -422,7 +434,12 @@ StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out) const {
     dir_f = -dir_f;
     dir_l = -dir_l;
   }
-  if (best_width < params_.min_step_width_m) {
+  // A single step must show its width, and so must steps up (box tops, whose ends show). A
+  // flight of two or more down, below the floor where no box top is, may be cut off by a
+  // narrow view: looking down from its top, a 35 degree view spans about 0.5 m of it.
+  const bool cut_off_flight_down =
+      sign < 0 && n >= 2 && col_min <= first_col && col_max >= last_col;
+  if (best_width < params_.min_step_width_m && !cut_off_flight_down) {
     return model;  // a box top, or a strip of noise
   }
   // Risers: the least-squares slope of height over level number through the floor.

@@ -49,6 +49,7 @@ class StaircaseDetector {
     double forward_m = 0.0, lateral_m = 0.0;  // centroid
     double sum_w = 0.0;                       // cell weight (points)
     double ff = 0.0, fl = 0.0, ll = 0.0;      // weighted second moments of the footprint
+    int col_min = 1 << 30, col_max = -1;      // grid columns its cells reach
   };
   const std::vector<Level>& levels() const { return levels_; }
   // The class of each cell in the last detect(), row by row (cols() x rows() cells of
@@ -66,6 +67,7 @@ class StaircaseDetector {
   struct Region {
     double w = 0, f = 0, l = 0, h = 0, hh = 0, ff = 0, fl = 0, ll = 0;
     double area_m2 = 0.0;
+    int col_min = 1 << 30, col_max = -1;  // grid columns its cells reach
   };
 
   // The levels a staircase model chained, from the first step.

@@ -80,8 +80,14 @@ void StereoMatcher::compute(const cv::Mat& left, const cv::Mat& right, const Sea
       block_->compute(left, right, full_bands_, disparity16);
       return;
     }
-    block_->compute(left, right, bands, disparity16);
-    guard_->apply(left, right, bands, valid_roi_, disparity16);
+    guard_->match(left, right);
+    widened_.lo.assign(bands.lo.begin(), bands.lo.end());  // sized once: no allocation
+    widened_.hi.assign(bands.hi.begin(), bands.hi.end());
+    if (params_.band_follow_drops) {
+      guard_->widen(valid_roi_, widened_);
+    }
+    block_->compute(left, right, widened_, disparity16);
+    guard_->apply(widened_, valid_roi_, disparity16);
   } else {
     bm_->compute(left, right, disparity16);
   }

@@ -40,6 +40,9 @@ class StereoMatcher {
   // what lies beyond them (at tiny sizes there is none, and the whole range is searched).
   bool guided() const { return guard_ != nullptr && guard_->available(); }
   const MatcherParams& params() const { return params_; }
+  // The bands the last guided compute() searched: those given, widened where the coarse
+  // pass saw drops (matcher.band_follow_drops).
+  const SearchBands& searched_bands() const { return widened_; }
   const DisparityRange& range() const { return range_; }
 
   // Columns where a match is possible at all: left of it the right camera does not see
@@ -57,6 +60,7 @@ class StereoMatcher {
   std::unique_ptr<BlockMatcher> block_;
   std::unique_ptr<CoarseGuard> guard_;
   SearchBands full_bands_;
+  SearchBands widened_;  // the bands given, widened to the drops the guard saw
 };
 
 }  // namespace stepguard

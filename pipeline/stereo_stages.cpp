@@ -63,8 +63,8 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
     const cv::Rect& roi = matcher_->valid_roi();
     floor_search_bands(floor_disparity_plane(floor, rectifier_->geometry()), band,
                        matcher_->range(), roi.x, roi.x + roi.width - 1, bands_);
-    out.searched_share = searched_share(bands_, matcher_->range());
     matcher_->compute(rectified_left_, rectified_right_, bands_, out.disparity16);
+    out.searched_share = searched_share(matcher_->searched_bands(), matcher_->range());
   } else {
     // OpenCV's StereoBM, or the ground lost: the whole range.
     matcher_->compute(rectified_left_, rectified_right_, out.disparity16);

@@ -162,7 +162,18 @@ check "bench --haptic-cues names a missing chip" \
   --engine opencv-bm > "$work/bench-stages.out" 2> "$work/bench-stages.err"
 check "bench --stages exits 0" test $? -eq 0
 check "bench --stages prints a row per engine" \
-  bash -c "grep -c '^ 160x120  *\(guided-bm\|opencv-bm\) ' '$work/bench-stages.out' | grep -qx 2"
+  bash -c "sed '/^$/q' '$work/bench-stages.out' | grep -c '^ 160x120  *\(guided-bm\|opencv-bm\) ' | grep -qx 2"
+check "bench --stages prints each engine's headroom against the budgets" \
+  bash -c "sed '1,/^headroom/d' '$work/bench-stages.out' | grep -c '^ 160x120  *\(guided-bm\|opencv-bm\) .* -$' | grep -qx 2"
+"$stepguard" bench "$walk" --stages --frames 8 --resolution 160x120 --engine guided-bm \
+  --board-factor 1 > "$work/bench-budget.out" 2>&1
+check "bench --stages --board-factor 1: every stage within budget here" \
+  grep -q '^ 160x120  *guided-bm .* ok$' "$work/bench-budget.out"
+"$stepguard" bench "$walk" --stages --frames 8 --resolution 160x120 --engine guided-bm \
+  --board-factor 1000000 > "$work/bench-over.out" 2>&1
+check "bench --stages: a board a million times slower is over budget, exit 1" test $? -eq 1
+check "bench --stages names the stages over budget" \
+  grep -q '^ 160x120  *guided-bm .* over: rectify, match' "$work/bench-over.out"
 check "bench --stages: the guided matcher searches part of the range" \
   awk '$2 == "guided-bm" { exit !($3 > 0.1 && $3 < 0.9) }' "$work/bench-stages.out"
 "$stepguard" bench "$walk" --stages --engine no-such-matcher > /dev/null 2>&1

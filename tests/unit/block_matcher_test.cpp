@@ -299,6 +299,53 @@ TEST(BlockMatcher, LeavesNoWrongHeightForAPointBeyondTheBand) {
   }
 }
 
+// Coarse to fine (matcher.band_follow_drops): where the quarter-size pass sees points
+// deeper than the band (a flight down), the rows' bands are lowered to them before the fine
+// search, so they are matched to a fraction of a pixel, not at the guard's quarter
+// precision. Points taller than the band (true disparity 28) leave it as it was.
+TEST(StereoMatcher, MatchesWhatLiesBelowTheBandInFullWhereTheCoarsePassSeesIt) {
+  cv::Mat right(120, 240, CV_8U);
+  cv::RNG random(7);
+  random.fill(right, cv::RNG::UNIFORM, 0, 255);
+  const auto share_near = [&right](int true_d, bool follow, SearchBands* searched) {
+    cv::Mat left(right.size(), CV_8U, cv::Scalar(0));
+    right(cv::Rect(0, 0, right.cols - true_d, right.rows))
+        .copyTo(left(cv::Rect(true_d, 0, right.cols - true_d, right.rows)));
+    MatcherParams params;
+    params.engine = MatcherEngine::kGuidedBm;
+    params.band_follow_drops = follow;
+    const DisparityRange range = range_of(0, 32, 9);
+    SearchBands bands;
+    bands.set_full(range, left.rows);
+    std::fill(bands.lo.begin(), bands.lo.end(), std::int16_t{12});
+    std::fill(bands.hi.begin(), bands.hi.end(), std::int16_t{20});
+    StereoMatcher matcher(params, range, left.size());
+    cv::Mat disparity;
+    matcher.compute(left, right, bands, disparity);
+    *searched = matcher.searched_bands();
+    const cv::Rect roi = matcher.valid_roi();
+    const cv::Rect inner(roi.x + 12, roi.y + 12, roi.width - 24, roi.height - 24);
+    cv::Mat near_truth;
+    cv::inRange(disparity(inner), true_d * 16 - 4, true_d * 16 + 4, near_truth);
+    return static_cast<double>(cv::countNonZero(near_truth)) / inner.area();
+  };
+  SearchBands followed, guarded, tall;
+  const double fine = share_near(5, true, &followed);
+  const double coarse = share_near(5, false, &guarded);
+  std::printf(
+      "true disparity 5, band 12..20: within a quarter pixel %.3f followed, %.3f from "
+      "the coarse guard alone; followed band of row 60 %d..%d\n",
+      fine, coarse, followed.lo[60], followed.hi[60]);
+  EXPECT_GT(fine, 0.9);
+  EXPECT_LT(coarse, 0.5);  // what following the drop is there for
+  EXPECT_LE(followed.lo[60], 5);
+  EXPECT_EQ(followed.hi[60], 20);
+  EXPECT_EQ(guarded.lo[60], 12);
+  share_near(28, true, &tall);
+  EXPECT_EQ(tall.lo[60], 12);
+  EXPECT_EQ(tall.hi[60], 20);
+}
+
 TEST(BlockMatcher, FindsTheTrueDisparityInsideTheBand) {
   cv::Mat right(80, 160, CV_8U);
   cv::RNG random(11);

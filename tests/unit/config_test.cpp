@@ -57,7 +57,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(matcher, texture_threshold), STEPGUARD_FIELD(matcher, prefilter_cap),
       STEPGUARD_FIELD(matcher, speckle_window_px), STEPGUARD_FIELD(matcher, speckle_range_px),
       STEPGUARD_FIELD(matcher, lr_max_diff_px), STEPGUARD_FIELD(matcher, band_drop_m),
-      STEPGUARD_FIELD(matcher, band_rise_m),
+      STEPGUARD_FIELD(matcher, band_rise_m), STEPGUARD_FIELD(matcher, band_follow_drops),
       STEPGUARD_FIELD(dropoff, danger_distance_m), STEPGUARD_FIELD(dropoff, warning_distance_m),
       STEPGUARD_FIELD(dropoff, t_gl_margin_m), STEPGUARD_FIELD(dropoff, t_gu_margin_m),
       STEPGUARD_FIELD(dropoff, t_rl), STEPGUARD_FIELD(dropoff, t_ru),
@@ -410,6 +410,7 @@ matcher:
   lr_max_diff_px: 2
   band_drop_m: 0.8
   band_rise_m: 0.4
+  band_follow_drops: false
 dropoff:
   danger_distance_m: 1.2
   warning_distance_m: 2.0
@@ -548,6 +549,7 @@ log: {level: debug}
   expected.matcher.lr_max_diff_px = 2;
   expected.matcher.band_drop_m = 0.8;
   expected.matcher.band_rise_m = 0.4;
+  expected.matcher.band_follow_drops = false;
   expected.dropoff = {.danger_distance_m = 1.2, .warning_distance_m = 2.0, .t_gl_margin_m = 0.05,
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
                       .histogram_bin_m = 0.02, .edge_row_share = 0.3};
