@@ -7,6 +7,16 @@
 
 namespace stepguard {
 
+// The loops below run on 128-bit registers where the build has them (SSE2 on x86-64).
+// Debian's armhf baseline has no NEON, and there OpenCV emulates the registers with arrays
+// in C++: 12.7 million ARM instructions per 640x480 pair where plain scalar code takes a
+// fraction of that (scripts/board-instructions), so the scalar tails do all the work.
+#if CV_SIMD128
+constexpr bool kRegisters = true;
+#else
+constexpr bool kRegisters = false;
+#endif
+
 std::vector<AreaReducer::Taps> AreaReducer::taps_for(int in, int out, std::vector<float>& weights) {
   std::vector<Taps> taps(static_cast<std::size_t>(out));
   const double scale = static_cast<double>(in) / out;
@@ -58,7 +68,7 @@ void AreaReducer::reduce_by_whole_factor(const cv::Mat& in, cv::Mat& out) {
       const uchar* bottom = in.ptr<uchar>(2 * y + 1);
       const cv::v_uint16x8 two = cv::v_setall_u16(2);
       // 16 outputs from 32 inputs of each row: even and odd columns apart, widened.
-      for (; x + 16 <= output_.width; x += 16) {
+      for (; kRegisters && x + 16 <= output_.width; x += 16) {
         cv::v_uint8x16 top_even, top_odd, bottom_even, bottom_odd;
         cv::v_load_deinterleave(top + 2 * x, top_even, top_odd);
         cv::v_load_deinterleave(bottom + 2 * x, bottom_even, bottom_odd);
@@ -80,7 +90,7 @@ void AreaReducer::reduce_by_whole_factor(const cv::Mat& in, cv::Mat& out) {
     // k rows summed column by column, 16 columns a step, then k columns at a time.
     std::uint16_t* rows = block_rows_.data();
     int i = 0;
-    for (; i + 16 <= input_.width; i += 16) {
+    for (; kRegisters && i + 16 <= input_.width; i += 16) {
       cv::v_uint16x8 lo = cv::v_setzero_u16(), hi = cv::v_setzero_u16();
       for (int r = 0; r < k; ++r) {
         cv::v_uint16x8 a, b;
@@ -99,7 +109,7 @@ void AreaReducer::reduce_by_whole_factor(const cv::Mat& in, cv::Mat& out) {
       rows[i] = static_cast<std::uint16_t>(sum);
     }
     const int area = k * k;
-    if (k == 4) {
+    if (kRegisters && k == 4) {
       const cv::v_uint16x8 half = cv::v_setall_u16(8);
       for (; x + 16 <= output_.width; x += 16) {
         cv::v_uint16x8 a0, b0, c0, d0, a1, b1, c1, d1;
@@ -138,7 +148,7 @@ void AreaReducer::reduce(const cv::Mat& in, cv::Mat& out) {
       int x = 0;
       // 16 pixels a step, widened in registers (v_load_expand_q's 4-byte load is an
       // unaligned int read that UBSan rightly flags in OpenCV 4.6's SSE2 header).
-      for (; x + 16 <= input_.width; x += 16) {
+      for (; kRegisters && x + 16 <= input_.width; x += 16) {
         cv::v_uint16x8 lo, hi;
         cv::v_expand(cv::v_load(src + x), lo, hi);
         cv::v_uint32x4 q[4];

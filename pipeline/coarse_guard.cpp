@@ -23,6 +23,7 @@ CoarseGuard::CoarseGuard(const MatcherParams& params, const DisparityRange& rang
       continue;  // too few columns at this factor
     }
     factor_ = factor;
+    fine_min_px_ = range.min_disparity_px;
     coarse_range_ = r;
     reducer_ = std::make_unique<AreaReducer>(size, coarse);
     coarse_bands_.set_full(r, coarse.height);
@@ -52,11 +53,15 @@ void CoarseGuard::widen(const cv::Rect& roi, SearchBands& bands) const {
   const int last_column = coarse16_.cols - 1;
   const int first_column = std::min(roi.x / factor_, last_column);
   const int end_column = std::min((roi.x + roi.width - 1) / factor_, last_column) + 1;
-  // Coarse row by coarse row: its fine rows share what it saw.
-  for (int cy = roi.y / factor_; cy <= (roi.y + roi.height - 1) / factor_; ++cy) {
+  const int fine_min16 = fine_min_px_ * 16;
+  // Coarse row by coarse row: its fine rows share what it saw. The last one also covers
+  // the rows past the coarse image's height, as in apply().
+  const int last_row = coarse16_.rows - 1;
+  const int roi_end = roi.y + roi.height;
+  for (int cy = std::min(roi.y / factor_, last_row); cy <= last_row; ++cy) {
     const int y_first = std::max(cy * factor_, roi.y);
-    const int y_end = std::min(cy * factor_ + factor_, roi.y + roi.height);
-    if (cy >= coarse16_.rows || y_first >= y_end) {
+    const int y_end = cy == last_row ? roi_end : std::min(cy * factor_ + factor_, roi_end);
+    if (y_first >= y_end) {
       break;
     }
     // The row's band nearest the coarse one's deeper points: the lowest lo of its fine rows.
@@ -74,7 +79,7 @@ void CoarseGuard::widen(const cv::Rect& roi, SearchBands& bands) const {
     for (int cx = first_column; cx < end_column; ++cx) {
       const int c16 = coarse[cx];
       const int scaled16 = c16 * factor_;
-      if (c16 < valid16 || scaled16 >= below16) {
+      if (c16 < valid16 || scaled16 >= below16 || scaled16 < fine_min16) {
         continue;
       }
       int i = std::min(found, kDropPixels - 1);
@@ -92,7 +97,7 @@ void CoarseGuard::widen(const cv::Rect& roi, SearchBands& bands) const {
       continue;
     }
     // Floor division: the coarse disparity's pixel, then its precision below it.
-    const int new_lo = (deepest[kDropPixels - 1] >> 4) - factor_;
+    const int new_lo = std::max((deepest[kDropPixels - 1] >> 4) - factor_, fine_min_px_);
     for (int y = y_first; y < y_end; ++y) {
       auto& row_lo = bands.lo[static_cast<std::size_t>(y)];
       row_lo = static_cast<std::int16_t>(std::min(static_cast<int>(row_lo), new_lo));

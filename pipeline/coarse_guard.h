@@ -39,9 +39,10 @@ class CoarseGuard {
   // Coarse to fine: lowers each row's band to the deeper points the coarse match saw in
   // `roi`'s columns, when at least kDropPixels coarse pixels of the row lie below it (fewer
   // are taken as the coarse match's own errors), to the kDropPixels-th deepest less
-  // `factor` px, the coarse precision. Only deeper: points taller than the band (a
-  // wall, a person) fill many rows, and the obstacles they are need no more than the
-  // coarse precision.
+  // `factor` px, the coarse precision, and no lower than the fine range (points beyond
+  // matcher.max_depth_m are no drop the fine search could match). Only deeper: points
+  // taller than the band (a wall, a person) fill many rows, and the obstacles they are
+  // need no more than the coarse precision.
   void widen(const cv::Rect& roi, SearchBands& bands) const;
   // Overrides in disparity16 (fine, CV_16S 1/16 px) every pixel of `roi` whose coarse
   // disparity lies outside its row's band by more than `factor` px.
@@ -51,6 +52,7 @@ class CoarseGuard {
 
  private:
   int factor_ = 0;
+  int fine_min_px_ = 0;  // the fine range's smallest disparity
   std::unique_ptr<AreaReducer> reducer_;
   std::unique_ptr<BlockMatcher> matcher_;
   DisparityRange coarse_range_;

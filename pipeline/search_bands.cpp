@@ -55,9 +55,14 @@ double searched_share(const SearchBands& bands, const DisparityRange& range) {
   if (bands.lo.empty()) {
     return 0.0;
   }
+  // As the matcher searches them: clamped to the range.
+  const int first = range.min_disparity_px;
+  const int last = range.max_disparity_px();
   double searched = 0.0;
   for (std::size_t v = 0; v < bands.lo.size(); ++v) {
-    searched += bands.hi[v] - bands.lo[v] + 1;
+    const int lo = std::clamp(static_cast<int>(bands.lo[v]), first, last);
+    const int hi = std::clamp(static_cast<int>(bands.hi[v]), lo, last);
+    searched += hi - lo + 1;
   }
   return searched / (static_cast<double>(bands.lo.size()) * range.num_disparities);
 }

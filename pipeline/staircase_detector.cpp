@@ -436,9 +436,12 @@ StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out) const {
   }
   // A single step must show its width, and so must steps up (box tops, whose ends show). A
   // flight of two or more down, below the floor where no box top is, may be cut off by a
-  // narrow view: looking down from its top, a 35 degree view spans about 0.5 m of it.
-  const bool cut_off_flight_down =
-      sign < 0 && n >= 2 && col_min <= first_col && col_max >= last_col;
+  // narrow view: looking down from its top, a 35 degree view spans about 0.5 m of it. (Its
+  // steps together reach both sides; each may not, one cut off left, one right. Half the
+  // width still shows.)
+  const bool cut_off_flight_down = sign < 0 && n >= 2 && col_min <= first_col &&
+                                   col_max >= last_col &&
+                                   best_width >= params_.min_step_width_m / 2.0;
   if (best_width < params_.min_step_width_m && !cut_off_flight_down) {
     return model;  // a box top, or a strip of noise
   }

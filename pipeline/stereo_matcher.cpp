@@ -42,6 +42,7 @@ StereoMatcher::StereoMatcher(const MatcherParams& params, const DisparityRange& 
   }
   valid_roi_ = cv::Rect(x0, half, width, geometry.size.height - 2 * half);
   full_bands_.set_full(range_, size.height);
+  widened_ = full_bands_;  // sized here, so that no frame allocates it
   if (params.engine == MatcherEngine::kGuidedBm) {
     block_ = std::make_unique<BlockMatcher>(params, range_, size);
     guard_ = std::make_unique<CoarseGuard>(params, range_, size);

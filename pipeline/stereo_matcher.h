@@ -40,8 +40,9 @@ class StereoMatcher {
   // what lies beyond them (at tiny sizes there is none, and the whole range is searched).
   bool guided() const { return guard_ != nullptr && guard_->available(); }
   const MatcherParams& params() const { return params_; }
-  // The bands the last guided compute() searched: those given, widened where the coarse
-  // pass saw drops (matcher.band_follow_drops).
+  // The bands the last compute() over bands searched, for a guided engine: those given,
+  // widened where the coarse pass saw drops (matcher.band_follow_drops). (The whole range
+  // before the first.)
   const SearchBands& searched_bands() const { return widened_; }
   const DisparityRange& range() const { return range_; }
 

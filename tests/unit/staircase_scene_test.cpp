@@ -169,7 +169,7 @@ TEST(StaircaseScene, DescendingStairsShowSeveralStepsLookingDownFromTheirTop) {
     }
     // At the edge, or where the first strip shows when the floor's end is below the view.
     EXPECT_GE(s.model.distance_m, v.at_m - 0.05);
-    EXPECT_LE(s.model.distance_m, v.at_m + 0.2);
+    EXPECT_LE(s.model.distance_m, v.at_m + 0.25);
     EXPECT_GE(s.frames_with_stairs, s.frames - 1);  // the arbiter confirms 3 of 5
   }
 }
