@@ -51,6 +51,12 @@ AreaReducer::AreaReducer(cv::Size input, cv::Size output)
   if (k >= 1 && k <= 16 && input.width == k * output.width && input.height == k * output.height) {
     factor_ = k;
     block_rows_.assign(static_cast<std::size_t>(input.width), 0);
+    if ((k & (k - 1)) == 0) {
+      area_shift_ = 0;
+      while ((1 << area_shift_) < k * k) {
+        ++area_shift_;
+      }
+    }
   }
 }
 
@@ -120,12 +126,14 @@ void AreaReducer::reduce_by_whole_factor(const cv::Mat& in, cv::Mat& out) {
         cv::v_store(dst + x, cv::v_pack(lo, hi));
       }
     }
+    // A shift where k is a power of two: the same rounded mean, with no division per pixel.
+    const int shift = area_shift_;
     for (; x < output_.width; ++x) {
       int sum = 0;
       for (int j = 0; j < k; ++j) {
         sum += block_rows_[static_cast<std::size_t>(k * x + j)];
       }
-      dst[x] = static_cast<uchar>((sum + area / 2) / area);
+      dst[x] = static_cast<uchar>(shift >= 0 ? (sum + area / 2) >> shift : (sum + area / 2) / area);
     }
   }
 }

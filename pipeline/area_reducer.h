@@ -13,9 +13,11 @@ namespace stepguard {
 // sizes; reduce() then allocates nothing, which cv::resize does not promise (it builds
 // its tables on every call). When the input is a whole multiple of the output in both
 // directions (640x480 to 320x240 or 160x120), each output pixel is the rounded mean of a
-// k x k block, summed in integers; k = 2 in 128-bit universal intrinsics. That path costs
-// about 1/40 of the weighted one (callgrind: 12.3 million instructions per 640x480 pair
-// before, see docs/performance.md).
+// k x k block, summed in integers (in 128-bit universal intrinsics where the build has
+// such registers; in scalar code on the armhf baseline, whose registers OpenCV would
+// emulate in C++) and divided by a shift when k is a power of two (the Cortex-A8 has no
+// integer divider). That path costs about 1/40 of the weighted one (callgrind: 12.3
+// million instructions per 640x480 pair before, see docs/performance.md).
 class AreaReducer {
  public:
   AreaReducer(cv::Size input, cv::Size output);
@@ -42,6 +44,7 @@ class AreaReducer {
   std::vector<Taps> rows_;
   std::vector<float> row_sum_;             // one input-width row of vertically weighted sums
   int factor_ = 0;                         // k when input = k x output exactly, else 0
+  int area_shift_ = -1;                    // log2(k * k) when k is a power of two
   std::vector<std::uint16_t> block_rows_;  // one input-width row of k-row sums
 };
 

@@ -33,5 +33,35 @@ TEST(AreaReducer, AveragesTheCoveredArea) {
   EXPECT_EQ(out.at<uchar>(0, 1), 100);  // (200 + 50 + 60 + 90) / 4
 }
 
+// Whole factors are the rounded mean of each k x k block exactly, whichever path computes
+// it: registers where the build has them (x86-64), scalar code on the armhf baseline, a
+// shift for powers of two and a division otherwise; widths that leave a tail included.
+TEST(AreaReducer, WholeFactorsAreTheRoundedBlockMeanExactly) {
+  cv::RNG rng(3);
+  for (const int k : {2, 3, 4, 8}) {
+    for (const int out_width : {40, 37}) {
+      const cv::Size out_size(out_width, 12);
+      cv::Mat in(out_size.height * k, out_size.width * k, CV_8UC1);
+      rng.fill(in, cv::RNG::UNIFORM, 0, 256);
+      AreaReducer reducer(in.size(), out_size);
+      cv::Mat out;
+      reducer.reduce(in, out);
+      int wrong = 0;
+      for (int y = 0; y < out_size.height; ++y) {
+        for (int x = 0; x < out_size.width; ++x) {
+          int sum = 0;
+          for (int dy = 0; dy < k; ++dy) {
+            for (int dx = 0; dx < k; ++dx) {
+              sum += in.at<uchar>(k * y + dy, k * x + dx);
+            }
+          }
+          wrong += out.at<uchar>(y, x) != (sum + k * k / 2) / (k * k);
+        }
+      }
+      EXPECT_EQ(wrong, 0) << "k " << k << ", width " << out_width;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace stepguard
