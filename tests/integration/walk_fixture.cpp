@@ -34,16 +34,23 @@ fs::path generated_walk(const std::string& preset, int width, int height) {
 fs::path generated_scene(const scenegen::Scene& walk, const std::string& name) {
   const fs::path dir = fs::path(STEPGUARD_GENERATED_DIR) / name;
   scenegen::Scene scene = walk;
-  // A walk of an older layout, without the depth camera's sequence or the IMU its scene
-  // now has, is rendered again.
+  // A walk of an older layout, without the depth camera's sequence, the IMU its scene now
+  // has or the PGM views, is rendered again.
   const auto complete = [&] {
-    return fs::exists(dir / "labels.csv") && fs::exists(dir / "depth.txt") &&
-           (scene.imu.rate_hz == 0.0 || fs::exists(dir / "mav0" / "imu0" / "data.csv"));
+    if (!fs::exists(dir / "labels.csv") || !fs::exists(dir / "depth.txt") ||
+        (scene.imu.rate_hz != 0.0 && !fs::exists(dir / "mav0" / "imu0" / "data.csv"))) {
+      return false;
+    }
+    std::ifstream written(dir / "scene.yaml");
+    const std::string yaml{std::istreambuf_iterator<char>(written), {}};
+    return yaml.find("pgm_views: true") != std::string::npos;  // not PNG views, as before
   };
   if (complete()) {
     return dir;
   }
   scene.output.tum_rgbd = true;  // the same walk as a depth camera saw it
+  // Replayed hundreds of times in a run: PNG's decoding was most of each replay.
+  scene.output.pgm_views = true;
   // Rendered under a name of this process's own and renamed when complete, so a killed run
   // leaves no half-written walk and two test processes never write into one folder.
   const fs::path partial = dir.string() + ".partial-" + std::to_string(::getpid());

@@ -142,9 +142,11 @@ check "same process after the reload" bash -c "[ \"\$(systemctl show -P MainPID 
 # --- A camera unplugged mid-run, and back ----------------------------------------------------
 # Motor edges since a mark, from the recording chip's lines in the kernel log.
 edges_since() { journalctl -k --since "@$1" -o cat --no-pager | grep -c "gpio_recorder: line" || true; }
-# Samples above a whisper on the loopback card's capture side over 2 s: what the user hears.
+# Samples above a whisper on the loopback card's capture side over 6 s: what the user hears.
+# The fault is told again every audio.fault_repeat_s (4 s), and the journal under emulation
+# can show its cue after the first telling is over: 6 s always holds one telling's tones.
 loud_samples() {
-  arecord -q -D hw:Loopback,1,0 -f S16_LE -c 2 -r 22050 -d 2 -t raw 2> /dev/null |
+  arecord -q -D hw:Loopback,1,0 -f S16_LE -c 2 -r 22050 -d 6 -t raw 2> /dev/null |
     od -An -v -td2 -w2 | awk '$1 > 300 || $1 < -300 { n++ } END { print n + 0 }'
 }
 wait_until 20 has_event "$t0" '"CUE":"'
@@ -155,9 +157,9 @@ check "the fault cue is raised, saying the camera is gone (FAULT_KIND=camera)" \
   wait_until 20 has_event "$t0" '"CUE":"fault".*"FAULT_KIND":"camera"|"FAULT_KIND":"camera".*"CUE":"fault"'
 t_fault=$(mark)
 loud=$(loud_samples)
-check "the fault is heard on the sound card ($loud loud samples in 2 s)" test "$loud" -gt 2000
+check "the fault is heard on the sound card ($loud loud samples in 6 s)" test "$loud" -gt 2000
 fault_edges=$(edges_since "$t_fault")
-check "the fault is felt: the motors buzzed ($fault_edges line changes in 2 s)" test "$fault_edges" -ge 6
+check "the fault is felt: the motors buzzed ($fault_edges line changes in 6 s)" test "$fault_edges" -ge 6
 t_back=$(mark)
 echo vivid.0 > /sys/bus/platform/drivers/vivid/bind
 check "the camera's return is logged" wait_until 30 has_text "$t_back" "camera back"

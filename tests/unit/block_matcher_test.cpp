@@ -27,7 +27,7 @@ struct MiddleburyPair {
 };
 
 MiddleburyPair tsukuba() {
-  const std::string dir = std::string(STEPGUARD_SHARED_DATA_DIR) + "/middlebury/tsukuba";
+  const std::string dir = STEPGUARD_SHARED_DATA_DIR "/middlebury/tsukuba";
   MiddleburyPair pair;
   pair.left = cv::imread(dir + "/scene1.row3.col3.ppm", cv::IMREAD_GRAYSCALE);
   pair.right = cv::imread(dir + "/scene1.row3.col4.ppm", cv::IMREAD_GRAYSCALE);

@@ -78,7 +78,7 @@ TEST(ClassificationMetrics, StandardErrorOverScenes) {
 // Scores StereoBM on Middlebury's Tsukuba (Scharstein & Szeliski, IJCV 2002) and checks
 // score_disparity against a direct computation here.
 TEST(DisparityMetrics, AgreeWithADirectComputationOnTsukuba) {
-  const std::string dir = std::string(STEPGUARD_SHARED_DATA_DIR) + "/middlebury/tsukuba";
+  const std::string dir = STEPGUARD_SHARED_DATA_DIR "/middlebury/tsukuba";
   const cv::Mat left = cv::imread(dir + "/scene1.row3.col3.ppm", cv::IMREAD_GRAYSCALE);
   const cv::Mat right = cv::imread(dir + "/scene1.row3.col4.ppm", cv::IMREAD_GRAYSCALE);
   const cv::Mat gt8 = cv::imread(dir + "/truedisp.row3.col3.pgm", cv::IMREAD_GRAYSCALE);

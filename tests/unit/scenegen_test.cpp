@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "drivers/replay_source.h"
 #include "pipeline/ground_geometry.h"
 #include "tools/scenegen/labels.h"
 #include "tools/scenegen/motion.h"
@@ -556,6 +557,44 @@ TEST(ScenegenSequence, WritesTheEuRoCLayoutWithLabels) {
   EXPECT_EQ(scene_to_yaml(again), scene_to_yaml(scene));
   EXPECT_EQ(again.output.omit_right_frames, scene.output.omit_right_frames);
   EXPECT_DOUBLE_EQ(again.rig.focal_px, 250.0);
+}
+
+// The views as PGM (what the integration tests' walks use, for speed) are the same pixels
+// as the PNG views, named so in data.csv and rgb.txt, and a replay reads them alike.
+TEST(ScenegenSequence, PgmViewsReplayAsThePngViews) {
+  const TempDir png_dir;
+  const TempDir pgm_dir;
+  Scene scene = preset("curb-12cm");
+  set_resolution(scene, 160, 120);
+  scene.output.max_frames = 4;
+  scene.output.tum_rgbd = true;
+  write_sequence(scene, png_dir.path.string());
+  scene.output.pgm_views = true;
+  write_sequence(scene, pgm_dir.path.string());
+
+  const fs::path cam0 = pgm_dir.path / "mav0" / "cam0";
+  EXPECT_EQ(read_lines(cam0 / "data.csv")[1], "1600000000000000000,1600000000000000000.pgm");
+  EXPECT_EQ(read_lines(pgm_dir.path / "rgb.txt")[3],
+            "1600000000.000000000 rgb/1600000000.000000000.pgm");
+  EXPECT_FALSE(fs::exists(cam0 / "data" / "1600000000000000000.png"));
+
+  const auto open = [](const TempDir& dir) {
+    return ReplaySource(dir.path.string(), RecordingParams{}, ReplayOptions{false, false, 0},
+                        [](std::string_view) {});
+  };
+  ReplaySource png = open(png_dir);
+  ReplaySource pgm = open(pgm_dir);
+  StereoFrame a, b;
+  int frames = 0;
+  while (png.read(a)) {
+    ASSERT_TRUE(pgm.read(b)) << "frame " << frames;
+    EXPECT_EQ(a.t_ns, b.t_ns);
+    EXPECT_EQ(cv::norm(a.left, b.left, cv::NORM_INF), 0.0) << "frame " << frames;
+    EXPECT_EQ(cv::norm(a.right, b.right, cv::NORM_INF), 0.0) << "frame " << frames;
+    ++frames;
+  }
+  EXPECT_FALSE(pgm.read(b));
+  EXPECT_EQ(frames, 4);
 }
 
 TEST(ScenegenSequence, UnwritableDirectoryIsAClearError) {

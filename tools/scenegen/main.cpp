@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   std::optional<int> height;
   bool ground_truth = false;
   bool tum_rgbd = false;
+  bool pgm_views = false;
   std::optional<std::uint64_t> seed;
   std::optional<int> frames;
 
@@ -52,6 +53,9 @@ int main(int argc, char** argv) {
   app.add_flag("--tum-rgbd", tum_rgbd,
                "Also write the walk as a depth camera's TUM RGB-D sequence (depth.txt, "
                "16-bit PNG, 5000 per metre)");
+  app.add_flag("--pgm-views", pgm_views,
+               "Write the camera views as binary PGM instead of PNG (read with no decoding; "
+               "twice the disk)");
   app.add_option("--seed", seed, "Texture and noise seed (same seed, same output)");
   app.add_option("--frames", frames, "Write at most N frames")->check(CLI::PositiveNumber);
 
@@ -90,6 +94,9 @@ int main(int argc, char** argv) {
     }
     if (tum_rgbd) {
       scene.output.tum_rgbd = true;
+    }
+    if (pgm_views) {
+      scene.output.pgm_views = true;
     }
     if (seed) {
       scene.seed = *seed;

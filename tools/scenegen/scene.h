@@ -166,6 +166,7 @@ struct OutputOptions {
   std::vector<int> omit_right_frames;  // frame indices written without a right image
   bool ground_truth = false;           // ground_truth/disparity/<t_ns>.png
   bool tum_rgbd = false;               // also the TUM RGB-D layout: depth camera frames
+  bool pgm_views = false;              // the views as binary PGM, not PNG (tests: no decoding)
   int max_frames = 0;                  // stop after this many frames (0: the whole walk)
 };
 

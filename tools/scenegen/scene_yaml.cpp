@@ -357,13 +357,15 @@ Scene read_scene(const Reader& r, const YAML::Node& root) {
   }
   if (const YAML::Node output = root["output"]) {
     r.check_keys(output,
-                 {"right_offset_ns", "omit_right_frames", "ground_truth", "max_frames", "tum_rgbd"},
+                 {"right_offset_ns", "omit_right_frames", "ground_truth", "max_frames", "tum_rgbd",
+                  "pgm_views"},
                  "output");
     r.read(output, "right_offset_ns", scene.output.right_offset_ns, "output");
     r.read(output, "omit_right_frames", scene.output.omit_right_frames, "output");
     r.read(output, "ground_truth", scene.output.ground_truth, "output");
     r.read(output, "max_frames", scene.output.max_frames, "output");
     r.read(output, "tum_rgbd", scene.output.tum_rgbd, "output");
+    r.read(output, "pgm_views", scene.output.pgm_views, "output");
   }
   return scene;
 }
@@ -549,6 +551,7 @@ std::string scene_to_yaml(const Scene& scene) {
   e << YAML::Key << "ground_truth" << YAML::Value << output.ground_truth;
   e << YAML::Key << "max_frames" << YAML::Value << output.max_frames;
   e << YAML::Key << "tum_rgbd" << YAML::Value << output.tum_rgbd;
+  e << YAML::Key << "pgm_views" << YAML::Value << output.pgm_views;
   e << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";

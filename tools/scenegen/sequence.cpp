@@ -74,6 +74,29 @@ void write_png(const fs::path& path, const cv::Mat& image) {
   }
 }
 
+// A camera view: PNG, as EuRoC and TUM store them, or binary PGM (OpenCV's PxM encoder
+// writes P5), which a replay reads without decoding: the walks the integration tests replay
+// hundreds of times spent most of their replay time in inflate and PNG's row filters.
+std::string write_view(const fs::path& stem, const cv::Mat& image, bool pgm) {
+  const std::string extension = pgm ? ".pgm" : ".png";
+  fs::path path = stem;
+  path += extension;
+  if (pgm) {
+    bool ok = false;
+    try {
+      ok = cv::imwrite(path.string(), image);
+    } catch (const cv::Exception& e) {
+      throw OutputError("cannot write " + path.string() + ": " + e.what());
+    }
+    if (!ok) {
+      throw OutputError("cannot write " + path.string());
+    }
+  } else {
+    write_png(path, image);
+  }
+  return extension;
+}
+
 cv::Mat disparity_png(const cv::Mat& disparity) {
   cv::Mat out;
   disparity.convertTo(out, CV_16U, 256.0);  // rounds; 0 stays "no surface"
@@ -195,12 +218,11 @@ SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
     pose.roll_deg += motion.roll_deg;
     const StereoPair pair = renderer.render(pose, static_cast<std::uint64_t>(frame.index));
     const std::string t0 = std::to_string(frame.t_ns);
-    write_png(cam0 / "data" / (t0 + ".png"), pair.left);
-    csv0 << t0 << ',' << t0 << ".png\n";
+    const bool pgm = scene.output.pgm_views;
+    csv0 << t0 << ',' << t0 << write_view(cam0 / "data" / t0, pair.left, pgm) << '\n';
     if (std::find(omitted.begin(), omitted.end(), frame.index) == omitted.end()) {
       const std::string t1 = std::to_string(frame.t_ns + scene.output.right_offset_ns);
-      write_png(cam1 / "data" / (t1 + ".png"), pair.right);
-      csv1 << t1 << ',' << t1 << ".png\n";
+      csv1 << t1 << ',' << t1 << write_view(cam1 / "data" / t1, pair.right, pgm) << '\n';
       ++summary.right_frames;
     }
     if (scene.output.ground_truth) {
@@ -208,11 +230,11 @@ SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
     }
     if (tum) {
       const std::string t = tum_seconds(frame.t_ns);
-      write_png(root / "rgb" / (t + ".png"), pair.left);
+      const std::string rgb = write_view(root / "rgb" / t, pair.left, pgm);
       write_png(root / "depth" / (t + ".png"),
                 tum_depth_image(pair.disparity, scene.rig.focal_px, scene.rig.baseline_m,
                                 scene.seed * 1'000'003U + static_cast<std::uint64_t>(frame.index)));
-      rgb_txt << t << " rgb/" << t << ".png\n";
+      rgb_txt << t << " rgb/" << t << rgb << '\n';
       depth_txt << t << " depth/" << t << ".png\n";
     }
     mounts << t0 << ',' << fixed(scene.rig.camera_height_m + motion.height_m, 5) << ','

@@ -32,7 +32,8 @@ struct SequenceSummary {
 // output.tum_rgbd the same walk is also written as a depth camera's sequence in the TUM
 // RGB-D layout beside it: rgb.txt and rgb/<t>.png (the left view), depth.txt and
 // depth/<t>.png (16-bit, 5000 per metre, 0 = no reading), with a Kinect's noise
-// (tum_depth_image()).
+// (tum_depth_image()). With output.pgm_views the views (cam0, cam1, rgb) are binary PGM
+// files instead of PNG; data.csv and rgb.txt name them.
 // Throws SceneError for a scene that cannot be rendered, OutputError for I/O failures.
 SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir);
 
