@@ -1,7 +1,7 @@
 // The test executables' precompiled header (stepguard_precompile_test_headers in
-// CMakeLists.txt): GoogleTest, OpenCV's core and the standard headers nearly every test
-// source parses. Precompiled, the test sources build in 30 % less time, and CI builds them
-// three times (release, ASan, armhf).
+// CMakeLists.txt): GoogleTest, OpenCV's core and imgproc, and the standard headers nearly
+// every test source parses. Precompiled, the test sources build in 30 % less time, and CI
+// builds them four times (release, ASan, TSan's threaded few, armhf).
 //
 // Marked a system header because it is one: through a precompiled header GCC 12 reports
 // its own false positives inside the standard library's inlined code (-Warray-bounds in

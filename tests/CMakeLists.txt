@@ -115,7 +115,10 @@ if(NOT STEPGUARD_SANITIZE)
                                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:stepguard_unit_tests>
                                   $<TARGET_FILE:stepguard_integration_tests>
                                   $<TARGET_FILE:stepguard> ${CMAKE_CURRENT_BINARY_DIR}/vm)
-  # The guest sees the host's tree read-only: the walk it replays must be rendered first.
+  # The guest sees the host's tree read-only: the walk it replays (the curb walk, in
+  # HapticWalk) must be rendered first. It runs after the audio walk, which replays the
+  # same walk, as before the fixture.
   set_tests_properties(device_vm PROPERTIES TIMEOUT 1200 LABELS "integration;vm"
+                                          FIXTURES_REQUIRED generated_walks
                                           DEPENDS AudioWalk.SoundsFollowTheLabelsOfACurbWalk)
 endif()

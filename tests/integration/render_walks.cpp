@@ -30,24 +30,28 @@ const std::vector<std::string> kWalks{
 
 }  // namespace
 
-int main() {
+// stepguard_render_walks [PRESET...]: the named walks, or every one of kWalks.
+int main(int argc, char** argv) {
+  const std::vector<std::string> walks =
+      argc > 1 ? std::vector<std::string>(argv + 1, argv + argc) : kWalks;
   const auto start = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   const auto worker = [&] {
-    for (std::size_t i = next++; i < kWalks.size() && !failed; i = next++) {
+    for (std::size_t i = next++; i < walks.size() && !failed; i = next++) {
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        const auto dir = stepguard::testing::generated_walk(kWalks[i], 640, 480);
+        const auto dir = stepguard::testing::generated_walk(walks[i], 640, 480);
         const std::chrono::duration<double> took = std::chrono::steady_clock::now() - t0;
-        std::printf("%-22s %6.1f s  %s\n", kWalks[i].c_str(), took.count(), dir.c_str());
+        std::printf("%-22s %6.1f s  %s\n", walks[i].c_str(), took.count(), dir.c_str());
       } catch (const std::exception& e) {
-        std::fprintf(stderr, "render_walks: %s: %s\n", kWalks[i].c_str(), e.what());
+        std::fprintf(stderr, "render_walks: %s: %s\n", walks[i].c_str(), e.what());
         failed = true;
       }
     }
   };
-  const unsigned workers = std::clamp(std::thread::hardware_concurrency(), 1U, 4U);
+  const auto workers = static_cast<unsigned>(
+      std::min<std::size_t>(std::clamp(std::thread::hardware_concurrency(), 1U, 4U), walks.size()));
   std::vector<std::thread> threads;
   for (unsigned w = 0; w < workers; ++w) {
     threads.emplace_back(worker);
@@ -56,6 +60,6 @@ int main() {
     t.join();
   }
   const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
-  std::printf("%zu walks ready in %.1f s (%u at a time)\n", kWalks.size(), took.count(), workers);
+  std::printf("%zu walks ready in %.1f s (%u at a time)\n", walks.size(), took.count(), workers);
   return failed ? 1 : 0;
 }
