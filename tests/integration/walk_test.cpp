@@ -233,28 +233,33 @@ TEST(Walks, APipelineThatStopsDeliveringIsAFaultAndRecovers) {
   EXPECT_NE(lines.find("clear", fault), std::string::npos) << "no recovery after the stall";
 }
 
-// A sink that blocks on one report for 1.5 s, as an alert stage stuck in a device call.
+// A sink that blocks for 1.5 s on the first report of a frame from `block_from` on, as an
+// alert stage stuck in a device call. By frame, not by report count: a loaded machine (a
+// sanitizer build beside other tests) drops frames the runtime cannot keep up with, and
+// then a 20th report may never come.
 class BlockingSink : public ReportSink {
  public:
-  explicit BlockingSink(int block_at) : block_at_(block_at) {}
-  void on_report(const HazardReport&) override {
-    if (++reports_ == block_at_) {
+  explicit BlockingSink(std::uint64_t block_from) : block_from_(block_from) {}
+  void on_report(const HazardReport& report) override {
+    if (!blocked_ && report.frame_index >= block_from_) {
+      blocked_ = true;
       std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     }
   }
 
  private:
-  int block_at_;
-  int reports_ = 0;
+  std::uint64_t block_from_;
+  bool blocked_ = false;
 };
 
 TEST(Walks, AStageStuckOnOneFrameIsNamedButWaitingForFramesIsNot) {
   // The source goes silent for 1.5 s after 10 frames (waiting for a camera: alive), and
-  // the sink blocks for 1.5 s on the 20th report (stuck: the watchdog must stop).
+  // the sink blocks for 1.5 s on the first report from frame 19 on (stuck: the watchdog
+  // must stop).
   const auto walk = generated_walk("flat-floor", 640, 480);
   Config config;
   config.source.path = walk.string();
-  BlockingSink sink(20);
+  BlockingSink sink(19);
   StallingSource source(walk, 10, 20);
   StereoPipeline pipeline(source, sink, pipeline_params(config, calibration_for(config.source)));
   pipeline.start();
