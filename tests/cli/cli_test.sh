@@ -11,11 +11,16 @@ check() {  # check NAME COMMAND...: the command must succeed
   if "$@"; then passed=$((passed + 1)); echo "ok   $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
 }
 
-walk=$work/curb-12cm-320x240-100
+# The walks (PNG views, as a user's recording has) are rendered into build/generated, once
+# for every build: the sanitizer builds' scene generator, instrumented (and serial under
+# TSan), took 16 s (ASan) and 40 s (TSan) of CPU for each one again.
+generated=$source_dir/build/generated/cli
+mkdir -p "$generated"
+walk=$generated/curb-12cm-320x240-100
 if [ ! -f "$walk/labels.csv" ] || [ ! -f "$walk/depth.txt" ]; then
   "$scenegen" --preset curb-12cm --width 320 --height 240 --frames 100 --tum-rgbd \
-    --out "$walk.partial" >/dev/null &&
-    rm -rf "$walk" && mv "$walk.partial" "$walk"
+    --out "$walk.partial-$$" >/dev/null &&
+    rm -rf "$walk" && mv "$walk.partial-$$" "$walk"
 fi
 
 for verb in run replay record check-config bench eval train; do
@@ -104,10 +109,10 @@ check "eval --pair scores a real Middlebury pair" grep -q "all ground truth:  ba
 "$stepguard" eval --pair "a.png,b.png" 2> "$work/pair.err"
 check "a malformed --pair exits 2" test $? -eq 2
 
-other=$work/curb-18cm-320x240-100
+other=$generated/curb-18cm-320x240-100
 if [ ! -f "$other/labels.csv" ]; then
-  "$scenegen" --preset curb-18cm --width 320 --height 240 --frames 100 --out "$other.partial" >/dev/null &&
-    rm -rf "$other" && mv "$other.partial" "$other"
+  "$scenegen" --preset curb-18cm --width 320 --height 240 --frames 100 --out "$other.partial-$$" >/dev/null &&
+    rm -rf "$other" && mv "$other.partial-$$" "$other"
 fi
 "$stepguard" train --write "$work/trained.yaml" "$walk" "$other" > "$work/train.txt" 2>&1
 check "train exits 0" test $? -eq 0

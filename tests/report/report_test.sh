@@ -12,12 +12,15 @@ check() {  # check NAME COMMAND...: the command must succeed
   if "$@"; then passed=$((passed + 1)); echo "ok   $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
 }
 
+# Rendered into build/generated once for every build (as tests/cli/cli_test.sh does): the
+# ASan build's instrumented scene generator took 16 s of CPU for each one again.
 walks=()
+mkdir -p "$source_dir/build/generated/report"
 for preset in curb-12cm stairs-down; do
-  walk=$work/$preset-320x240-100
+  walk=$source_dir/build/generated/report/$preset-320x240-100
   if [ ! -f "$walk/labels.csv" ]; then
-    "$scenegen" --preset $preset --width 320 --height 240 --frames 100 --out "$walk.partial" >/dev/null &&
-      rm -rf "$walk" && mv "$walk.partial" "$walk"
+    "$scenegen" --preset $preset --width 320 --height 240 --frames 100 --out "$walk.partial-$$" >/dev/null &&
+      rm -rf "$walk" && mv "$walk.partial-$$" "$walk"
   fi
   walks+=("$walk")
 done
