@@ -55,14 +55,6 @@ include_directories(${PROJECT_SOURCE_DIR})
 # it, and scripts/package does for the cross-built armhf binary under qemu-arm).
 add_compile_definitions(STEPGUARD_VERSION="${PROJECT_VERSION}")
 
-# The test executables parse GoogleTest, OpenCV's core and the standard headers in every
-# source: precompiled once per target (cmake/precompiled_test_headers.h). The libraries'
-# sources are not: there it saved a tenth, against GCC 12's false positives it lets through.
-function(stepguard_precompile_test_headers target)
-  target_precompile_headers(${target} PRIVATE
-                            "${PROJECT_SOURCE_DIR}/cmake/precompiled_test_headers.h")
-endfunction()
-
 # Under ThreadSanitizer, OpenCV's (uninstrumented) TBB pool is switched off in every
 # executable; see tests/support/serial_opencv.cpp.
 if(STEPGUARD_SANITIZE STREQUAL "thread")

@@ -22,7 +22,6 @@ if(STEPGUARD_SANITIZE STREQUAL "thread")
 endif()
 add_executable(stepguard_unit_tests ${STEPGUARD_UNIT_TEST_SOURCES} support/mount_truth.cpp)
 target_link_libraries(stepguard_unit_tests PRIVATE stepguard_daemon stepguard_scenegen GTest::gtest_main)
-stepguard_precompile_test_headers(stepguard_unit_tests)
 target_compile_definitions(stepguard_unit_tests PRIVATE
   STEPGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STEPGUARD_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
@@ -54,7 +53,6 @@ add_executable(stepguard_integration_tests
 )
 target_link_libraries(stepguard_integration_tests PRIVATE stepguard_daemon stepguard_scenegen
                                                           GTest::gtest_main)
-stepguard_precompile_test_headers(stepguard_integration_tests)
 target_compile_definitions(stepguard_integration_tests PRIVATE
   STEPGUARD_GENERATED_DIR="${PROJECT_SOURCE_DIR}/build/generated"
   STEPGUARD_BINARY="$<TARGET_FILE:stepguard>")
@@ -85,7 +83,6 @@ if(NOT STEPGUARD_SANITIZE)
   target_include_directories(stepguard_alloc_tests PRIVATE integration)
   target_link_libraries(stepguard_alloc_tests PRIVATE stepguard_daemon stepguard_scenegen
                                                       GTest::gtest_main)
-  stepguard_precompile_test_headers(stepguard_alloc_tests)
   target_compile_definitions(stepguard_alloc_tests PRIVATE
     STEPGUARD_GENERATED_DIR="${PROJECT_SOURCE_DIR}/build/generated")
   gtest_discover_tests(stepguard_alloc_tests DISCOVERY_TIMEOUT 60

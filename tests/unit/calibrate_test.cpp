@@ -31,8 +31,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kData = std::string(STEPGUARD_SHARED_DATA_DIR) + "/calib/opencv-chessboard";
-const std::string kTeddy = std::string(STEPGUARD_SHARED_DATA_DIR) + "/middlebury/teddy/im2.png";
+const std::string kData = STEPGUARD_SHARED_DATA_DIR "/calib/opencv-chessboard";
+const std::string kTeddy = STEPGUARD_SHARED_DATA_DIR "/middlebury/teddy/im2.png";
 
 // A fresh directory, removed at the end of the test.
 struct TempDir {

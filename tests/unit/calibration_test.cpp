@@ -18,7 +18,7 @@
 namespace stepguard {
 namespace {
 
-const std::string kData = std::string(STEPGUARD_SHARED_DATA_DIR) + "/calib/opencv-chessboard";
+const std::string kData = STEPGUARD_SHARED_DATA_DIR "/calib/opencv-chessboard";
 
 // The sample set's earlier calibration (rational model, 14 coefficients), as OpenCV's
 // stereo_calib sample writes it: intrinsics.yml (M1, D1, M2, D2), extrinsics.yml (R, T).

@@ -230,7 +230,7 @@ ParamValue other_value(const ParameterSpec& spec) {
   return fallback;
 }
 
-const std::string kShippedYaml = std::string(STEPGUARD_SOURCE_DIR) + "/config/stepguard.yaml";
+const std::string kShippedYaml = STEPGUARD_SOURCE_DIR "/config/stepguard.yaml";
 
 TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
   std::vector<std::string> declared;
@@ -307,13 +307,11 @@ TEST(ConfigDefaults, ShippedYamlLoadsToDefaults) {
 }
 
 TEST(ConfigDefaults, ReferenceDocIsRendered) {
-  EXPECT_EQ(read_text(std::string(STEPGUARD_SOURCE_DIR) + "/docs/configuration.md"),
-            render_reference_markdown());
+  EXPECT_EQ(read_text(STEPGUARD_SOURCE_DIR "/docs/configuration.md"), render_reference_markdown());
 }
 
 TEST(ConfigDefaults, ManualPageIsRendered) {
-  EXPECT_EQ(read_text(std::string(STEPGUARD_SOURCE_DIR) + "/docs/stepguard.yaml.5"),
-            render_manual_page())
+  EXPECT_EQ(read_text(STEPGUARD_SOURCE_DIR "/docs/stepguard.yaml.5"), render_manual_page())
       << "regenerate docs/stepguard.yaml.5 with `stepguard check-config --print-man`";
 }
 

@@ -21,7 +21,7 @@
 namespace stepguard {
 namespace {
 
-const std::string kImu = std::string(STEPGUARD_SHARED_DATA_DIR) + "/imu/";
+const std::string kImu = STEPGUARD_SHARED_DATA_DIR "/imu/";
 
 // A motion stream: time, the sagittal rotation rate and a second axis, in deg/s.
 struct RateSample {
