@@ -59,10 +59,8 @@ void write_text(const fs::path& path, const std::string& text) {
   }
 }
 
-void write_png(const fs::path& path, const cv::Mat& image) {
-  // Fast compression: the noise-like texture barely compresses and the time is better
-  // spent rendering.
-  const std::vector<int> params{cv::IMWRITE_PNG_COMPRESSION, 1};
+// An image in the format its extension names.
+void write_image(const fs::path& path, const cv::Mat& image, const std::vector<int>& params) {
   bool ok = false;
   try {
     ok = cv::imwrite(path.string(), image, params);
@@ -74,6 +72,12 @@ void write_png(const fs::path& path, const cv::Mat& image) {
   }
 }
 
+void write_png(const fs::path& path, const cv::Mat& image) {
+  // Fast compression: the noise-like texture barely compresses and the time is better
+  // spent rendering.
+  write_image(path, image, {cv::IMWRITE_PNG_COMPRESSION, 1});
+}
+
 // A camera view: PNG, as EuRoC and TUM store them, or binary PGM (OpenCV's PxM encoder
 // writes P5), which a replay reads without decoding: the walks the integration tests replay
 // hundreds of times spent most of their replay time in inflate and PNG's row filters.
@@ -82,15 +86,7 @@ std::string write_view(const fs::path& stem, const cv::Mat& image, bool pgm) {
   fs::path path = stem;
   path += extension;
   if (pgm) {
-    bool ok = false;
-    try {
-      ok = cv::imwrite(path.string(), image);
-    } catch (const cv::Exception& e) {
-      throw OutputError("cannot write " + path.string() + ": " + e.what());
-    }
-    if (!ok) {
-      throw OutputError("cannot write " + path.string());
-    }
+    write_image(path, image, {});
   } else {
     write_png(path, image);
   }
