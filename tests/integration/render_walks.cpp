@@ -3,8 +3,8 @@
 //
 // Why a step of its own: each test renders a walk it finds missing, and under ctest -j two
 // tests that start on the same list (the matcher agreement and the danger recall walk the
-// same presets in the same order) rendered every walk twice, side by side, in CI's first
-// run. Here each walk is rendered once, and as many at a time as there are cores, because
+// same presets in the same order) could each render the same walk side by side in a clean
+// tree. Here each walk is rendered once, and as many at a time as there are cores, because
 // writing a walk's images is single-threaded while its rendering is not.
 
 #include <algorithm>
