@@ -14,6 +14,16 @@ option(STEPGUARD_BUILD_TOOLS "Build the scene generator and the benchmarks" ON)
 if(STEPGUARD_BUILD_TESTS AND NOT STEPGUARD_BUILD_TOOLS)
   message(FATAL_ERROR "STEPGUARD_BUILD_TESTS needs STEPGUARD_BUILD_TOOLS (the tests render scenes)")
 endif()
+# Kept outside the build tree, across clones and runs: the generated walks (tests/) and,
+# through scripts/build, ccache's objects. scripts/cache-dir prints the same default.
+if(DEFINED ENV{STEPGUARD_CACHE_DIR})
+  set(cache_default "$ENV{STEPGUARD_CACHE_DIR}")
+elseif(DEFINED ENV{XDG_CACHE_HOME})
+  set(cache_default "$ENV{XDG_CACHE_HOME}/stepguard")
+else()
+  set(cache_default "$ENV{HOME}/.cache/stepguard")
+endif()
+set(STEPGUARD_CACHE_DIR "${cache_default}" CACHE PATH "Cache of generated walks, outside the build")
 set(STEPGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
 
 # Warnings as errors on every target of the project (not on third-party headers,

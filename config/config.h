@@ -44,12 +44,13 @@ inline bool is_recording_source(SourceType type) {
 // The frame source of `stepguard run`.
 struct SourceParams {
   SourceType type = SourceType::kReplay;
-  std::string path;              // recording folder (EuRoC layout, holding mav0/; TUM RGB-D
-                                 // layout, holding depth.txt, for tum-rgbd)
-  std::string calibration_file;  // stereo calibration YAML; empty = the recording's sensor.yaml
-                                 // (live cameras need one)
-  bool realtime = true;          // replay paced by the recorded timestamps
-  bool loop = false;             // start the recording again at its end
+  std::string path;               // recording folder (EuRoC layout, holding mav0/; TUM RGB-D
+                                  // layout, holding depth.txt, for tum-rgbd)
+  std::string calibration_file;   // stereo calibration YAML; empty = the recording's sensor.yaml
+                                  // (live cameras need one)
+  bool realtime = true;           // replay paced by the recorded timestamps
+  bool loop = false;              // start the recording again at its end
+  bool keep_every_frame = false;  // paced replay: late frames are taken, never dropped
 };
 
 // Logging.

@@ -245,6 +245,10 @@ constexpr std::array kParameters{
                                                       "Pace the replay by the recorded timestamps"),
     boolean<&Config::source, &SourceParams::loop>("source.loop",
                                                   "Start the recording again at its end"),
+    boolean<&Config::source, &SourceParams::keep_every_frame>(
+        "source.keep_every_frame",
+        "Paced replay: a pipeline behind the recording takes every frame, late, instead of "
+        "the newest (never faster than recorded; the same decisions at any machine speed)"),
 
     real<&Config::recording, &RecordingParams::pair_tolerance_ms>(
         "recording.pair_tolerance_ms", "ms", 0.0, 100.0,

@@ -17,6 +17,8 @@ source:
   realtime: true
   # Start the recording again at its end [true or false]
   loop: false
+  # Paced replay: a pipeline behind the recording takes every frame, late, instead of the newest (never faster than recorded; the same decisions at any machine speed) [true or false]
+  keep_every_frame: false
 
 # Reading EuRoC/ASL-layout recordings.
 recording:

@@ -29,6 +29,11 @@ class AlertStage : public ReportSink {
   void on_report(const HazardReport& report) override;
   void on_idle(std::int64_t now_mono_ns) override;
 
+  // The silence before the first report ("frames stopped" after arbiter.fault_after_s) is
+  // counted from here: the pipeline's start, not the stage's making, since building the
+  // stages and rendering speech can take seconds on a slow start. Before the threads start.
+  void start_clock(std::int64_t now_mono_ns) { last_report_mono_ns_ = now_mono_ns; }
+
   // The source's cameras are gone (true) or back (false). Called from the capture thread;
   // the alert thread raises the fault at its next wake-up, within 100 ms.
   void set_source_lost(bool lost) { source_lost_.store(lost); }
@@ -56,7 +61,7 @@ class AlertStage : public ReportSink {
   std::FILE* json_;
   std::vector<CueOutput*> outputs_;  // borrowed
   std::int64_t first_t_ns_ = -1;
-  std::int64_t last_report_mono_ns_;  // when the last report (or the stage) came
+  std::int64_t last_report_mono_ns_;  // when the last report came (or the pipeline started)
   std::uint64_t cue_changes_ = 0;
   std::atomic<bool> source_lost_{false};
   std::atomic<bool> imu_lost_{false};

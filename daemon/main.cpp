@@ -67,6 +67,10 @@ Config load(const CommonOptions& common, bool use_default_file) {
 }
 
 int main_with_exceptions(int argc, char** argv) {
+  // First, before the command line is parsed and before any thread: a SIGTERM, SIGINT or
+  // SIGHUP at any moment of startup stays pending until the service takes it (a clean
+  // stop, or a reload once running). The verbs that take none get them back below.
+  block_stop_signals();
   CLI::App app{"stepguard: warns of descending stairs, curbs and drop-offs from a stereo camera"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "stepguard " STEPGUARD_VERSION);
@@ -309,6 +313,12 @@ int main_with_exceptions(int argc, char** argv) {
     return app.exit(e);
   }
 
+  const bool takes_signals =
+      run->parsed() || replay->parsed() || record->parsed() || bench->parsed();
+  if (!takes_signals) {
+    unblock_stop_signals();
+  }
+
   if (check->parsed()) {
     if (print_defaults || print_reference || print_man) {
       const std::string text = print_defaults    ? render_default_yaml()
@@ -373,7 +383,6 @@ int main_with_exceptions(int argc, char** argv) {
     return run_calibrate_mount(load(common, false), mount_request);
   }
 
-  block_stop_signals();
   if (record->parsed()) {
     Config config = load(common, false);
     Logger logger(config.log.level);

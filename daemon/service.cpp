@@ -33,6 +33,31 @@ void block_stop_signals() {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
+void unblock_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+}
+
+int take_pending_stop_signal() {
+  sigset_t pending;
+  sigemptyset(&pending);
+  sigpending(&pending);
+  for (const int signal : {SIGTERM, SIGINT}) {
+    if (sigismember(&pending, signal) == 1) {
+      sigset_t one;
+      sigemptyset(&one);
+      sigaddset(&one, signal);
+      const timespec now{0, 0};
+      return sigtimedwait(&one, nullptr, &now) == signal ? signal : 0;
+    }
+  }
+  return 0;
+}
+
 StereoCalibration calibration_for(const SourceParams& source) {
   if (!source.calibration_file.empty()) {
     return read_calibration_file(source.calibration_file);
@@ -54,11 +79,13 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   params.accessible = config.accessible;
   params.staircase = config.staircase;
   params.runtime = config.runtime;
-  // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts.
-  // Live cameras are always paced by the world.
-  params.drop_policy = config.source.realtime || !is_recording_source(config.source.type)
-                           ? DropPolicy::kNewestWins
-                           : DropPolicy::kLossless;
+  // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts,
+  // and so it does paced with source.keep_every_frame (a replay that then falls behind the
+  // recording's pace, never ahead). Live cameras are always paced by the world.
+  const bool recording = is_recording_source(config.source.type);
+  params.drop_policy = recording && (!config.source.realtime || config.source.keep_every_frame)
+                           ? DropPolicy::kLossless
+                           : DropPolicy::kNewestWins;
   return params;
 }
 
@@ -188,8 +215,24 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
       }
     }
   } devices;
+  // A stop that came while starting (SIGTERM during a long recording's index, or while
+  // speech is rendered) ends the start at the next step, cleanly, instead of after it.
+  const auto stopped_while_starting = [&logger, &notifier] {
+    const int signal = take_pending_stop_signal();
+    if (signal != 0) {
+      logger.info("stopping on signal", {{"SIGNAL", std::to_string(signal)}, {"STARTING", "1"}});
+      notifier.stopping();
+    }
+    return signal != 0;
+  };
+  if (stopped_while_starting()) {
+    return {};
+  }
   ConfiguredSource frames =
       open_configured_source(config, logger, [&devices](bool lost) { devices.source(lost); });
+  if (stopped_while_starting()) {
+    return {};
+  }
   // A live rig's IMU: its gyroscope rides on each frame to the ground tracker. Lost, the
   // floor is tracked by vision alone, and the user is told (a notice).
   const std::unique_ptr<ImuStream> imu = open_configured_imu(
@@ -226,6 +269,9 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   if (outputs.haptics && config.haptics.enabled && motors_configured) {
     haptics = make_haptics(config, logger);  // lines that cannot be had: a startup error
   }
+  if (stopped_while_starting()) {
+    return {};
+  }
   std::vector<CueOutput*> cue_outputs;
   for (CueOutput* output : {static_cast<CueOutput*>(audio.player.get()),
                             static_cast<CueOutput*>(haptics.player.get())}) {
@@ -254,6 +300,9 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
     alerts.set_source_lost(true);  // missing at startup: the user is told until they come
   }
   StereoPipeline pipeline(source, alerts, pipeline_params(config, calibration));
+  if (stopped_while_starting()) {
+    return {};
+  }
   const DisparityRange& range = pipeline.matcher().range();
   const RectifiedGeometry& g = pipeline.geometry();
   logger.info(
@@ -279,6 +328,7 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   if (haptics.player) {
     haptics.player->start();
   }
+  alerts.start_clock(monotonic_ns());
   pipeline.start();
   sigset_t set;
   sigemptyset(&set);

@@ -38,8 +38,18 @@ PipelineStats run_service(const Config& config, const RunOutputs& outputs, Logge
 // Process-wide settings a config makes (OpenCV's thread count).
 void apply_process_settings(const Config& config);
 
-// Blocks SIGINT, SIGTERM and SIGHUP in the calling thread and those it creates.
+// Blocks SIGINT, SIGTERM and SIGHUP in the calling thread and those it creates. main()
+// calls it first, before any thread and any slow initialisation, so that a stop or a
+// reload at any moment of startup waits, pending, for the service to take it.
 void block_stop_signals();
+
+// Undoes block_stop_signals, for the verbs that take no signals of their own (a pending
+// one then acts as it would have: Ctrl-C ends an evaluation).
+void unblock_stop_signals();
+
+// Takes a pending SIGTERM or SIGINT, if one is pending, and returns it (0 when none): a
+// stop that came during a slow start ends the start there, cleanly.
+int take_pending_stop_signal();
 
 // The calibration a config names: its calibration file, else the recording's sensor.yaml.
 StereoCalibration calibration_for(const SourceParams& source);

@@ -20,6 +20,26 @@ if(STEPGUARD_SANITIZE STREQUAL "thread")
     list(APPEND STEPGUARD_UNIT_TEST_SOURCES ${source})
   endforeach()
 endif()
+# The board's cross build tests the code that runs on the board and is not bound to a
+# device the emulator lacks: the algorithms (the NEON kernels above all), the alert logic,
+# the decoders and parsers. The offline tools (evaluation, training, calibration, the scene
+# generator) and the real-time players (audio, motors) are tested on the host.
+if(CMAKE_CROSSCOMPILING)
+  set(board accessible_section alert_stage area_reducer arbiter arbiter_obstacle block_matcher
+            calibration camera_health config depth_camera device_notices dropoff_classifier
+            euroc_imu frame_queue gait_model gait_walking_imu ground_geometry
+            ground_plane_fitter ground_tracker ground_tracker_gyro gyro hazard_report
+            height_tally iio_imu image_files low_light obstacle_detector plane_normal
+            recorded_gyro replay_source search_bands staircase_scene stereo_pairing)
+  set(STEPGUARD_UNIT_TEST_SOURCES "")
+  foreach(name IN LISTS board)
+    set(source ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}_test.cpp)
+    if(NOT EXISTS ${source})
+      message(FATAL_ERROR "tests/CMakeLists.txt: no ${source} for the board's build")
+    endif()
+    list(APPEND STEPGUARD_UNIT_TEST_SOURCES ${source})
+  endforeach()
+endif()
 add_executable(stepguard_unit_tests ${STEPGUARD_UNIT_TEST_SOURCES} support/mount_truth.cpp)
 target_link_libraries(stepguard_unit_tests PRIVATE stepguard_daemon stepguard_scenegen GTest::gtest_main)
 target_compile_definitions(stepguard_unit_tests PRIVATE
@@ -39,22 +59,46 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 # Integration tests: generated walks replayed through the whole pipeline. The walks are
-# rendered once into build/generated and kept, shared by the release and sanitizer builds.
+# rendered once per version of the scene generator (a hash of its sources and of the walk
+# fixture, which sets their layout) into a cache outside the build tree, shared by every
+# preset, every clone and CI's next run: STEPGUARD_CACHE_DIR/generated/HASH, the cache
+# being ~/.cache/stepguard unless the environment names another at configure time.
+set(walk_inputs ${PROJECT_SOURCE_DIR}/tests/integration/walk_fixture.cpp
+                ${PROJECT_SOURCE_DIR}/tests/integration/walk_fixture.h)
+file(GLOB scenegen_sources ${PROJECT_SOURCE_DIR}/tools/scenegen/*.cpp
+                           ${PROJECT_SOURCE_DIR}/tools/scenegen/*.h)
+list(APPEND walk_inputs ${scenegen_sources})
+list(SORT walk_inputs)
+set(walk_hashes "")
+foreach(file IN LISTS walk_inputs)
+  file(SHA256 ${file} file_hash)
+  string(APPEND walk_hashes "${file_hash}\n")
+endforeach()
+string(SHA256 walks_version "${walk_hashes}")
+string(SUBSTRING ${walks_version} 0 16 walks_version)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${walk_inputs})
+set(STEPGUARD_GENERATED_DIR ${STEPGUARD_CACHE_DIR}/generated/${walks_version})
+message(STATUS "Generated walks: ${STEPGUARD_GENERATED_DIR}")
+
+# The walk fixture, compiled once for the three programs that render or replay walks.
+add_library(stepguard_walk_fixture OBJECT integration/walk_fixture.cpp)
+target_link_libraries(stepguard_walk_fixture PUBLIC stepguard_daemon stepguard_scenegen GTest::gtest)
+target_compile_definitions(stepguard_walk_fixture PRIVATE
+  STEPGUARD_GENERATED_DIR="${STEPGUARD_GENERATED_DIR}")
+
 add_executable(stepguard_integration_tests
   integration/audio_walk_test.cpp
   integration/ground_walk_test.cpp
   integration/matcher_agreement_test.cpp
   integration/haptic_walk_test.cpp
   integration/obstacle_walk_test.cpp
-  integration/walk_fixture.cpp
   integration/service_notify_test.cpp
   integration/walk_test.cpp
   support/mount_truth.cpp
 )
-target_link_libraries(stepguard_integration_tests PRIVATE stepguard_daemon stepguard_scenegen
-                                                          GTest::gtest_main)
+target_link_libraries(stepguard_integration_tests PRIVATE stepguard_walk_fixture stepguard_daemon
+                                                          stepguard_scenegen GTest::gtest_main)
 target_compile_definitions(stepguard_integration_tests PRIVATE
-  STEPGUARD_GENERATED_DIR="${PROJECT_SOURCE_DIR}/build/generated"
   STEPGUARD_BINARY="$<TARGET_FILE:stepguard>")
 add_dependencies(stepguard_integration_tests stepguard)
 gtest_discover_tests(stepguard_integration_tests DISCOVERY_TIMEOUT 60
@@ -64,10 +108,9 @@ gtest_discover_tests(stepguard_integration_tests DISCOVERY_TIMEOUT 60
 # The walks the integration tests share, rendered once before any of them starts
 # (integration/render_walks.cpp): two tests starting on the same list under ctest -j would
 # each render it.
-add_executable(stepguard_render_walks integration/render_walks.cpp integration/walk_fixture.cpp)
-target_link_libraries(stepguard_render_walks PRIVATE stepguard_daemon stepguard_scenegen GTest::gtest)
-target_compile_definitions(stepguard_render_walks PRIVATE
-  STEPGUARD_GENERATED_DIR="${PROJECT_SOURCE_DIR}/build/generated")
+add_executable(stepguard_render_walks integration/render_walks.cpp)
+target_link_libraries(stepguard_render_walks PRIVATE stepguard_walk_fixture stepguard_daemon
+                                                     stepguard_scenegen GTest::gtest)
 add_test(NAME render_walks COMMAND stepguard_render_walks)
 set_tests_properties(render_walks PROPERTIES TIMEOUT 1800 LABELS integration
                                              FIXTURES_SETUP generated_walks)
@@ -78,13 +121,10 @@ if(NOT STEPGUARD_SANITIZE)
   add_executable(stepguard_alloc_tests
     alloc/allocation_counter.cpp
     alloc/steady_state_test.cpp
-    integration/walk_fixture.cpp
   )
   target_include_directories(stepguard_alloc_tests PRIVATE integration)
-  target_link_libraries(stepguard_alloc_tests PRIVATE stepguard_daemon stepguard_scenegen
-                                                      GTest::gtest_main)
-  target_compile_definitions(stepguard_alloc_tests PRIVATE
-    STEPGUARD_GENERATED_DIR="${PROJECT_SOURCE_DIR}/build/generated")
+  target_link_libraries(stepguard_alloc_tests PRIVATE stepguard_walk_fixture stepguard_daemon
+                                                      stepguard_scenegen GTest::gtest_main)
   gtest_discover_tests(stepguard_alloc_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 900 LABELS integration
                                   FIXTURES_REQUIRED generated_walks)
@@ -93,14 +133,22 @@ endif()
 # The binary as a user runs it.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:stepguard>
                           $<TARGET_FILE:stepguard-scenegen> ${PROJECT_SOURCE_DIR}
-                          ${CMAKE_CURRENT_BINARY_DIR}/cli)
-set_tests_properties(cli PROPERTIES TIMEOUT 300 LABELS integration)
+                          ${CMAKE_CURRENT_BINARY_DIR}/cli ${STEPGUARD_GENERATED_DIR}/cli)
+set_tests_properties(cli PROPERTIES TIMEOUT 1800 LABELS integration)
+
+# SIGTERM, SIGINT and SIGHUP at several moments of a slow start: a clean stop, or a reload.
+add_test(NAME startup_signals
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/startup_signals_test.sh
+                 $<TARGET_FILE:stepguard> $<TARGET_FILE:stepguard-scenegen>
+                 ${CMAKE_CURRENT_BINARY_DIR}/startup_signals)
+set_tests_properties(startup_signals PROPERTIES TIMEOUT 1800 LABELS integration)
 
 # The evaluation report, opened in headless Chromium (single-threaded: not under TSan).
 if(NOT STEPGUARD_SANITIZE STREQUAL "thread")
   add_test(NAME report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.sh
                                $<TARGET_FILE:stepguard> $<TARGET_FILE:stepguard-scenegen>
-                               ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report)
+                               ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report
+                               ${STEPGUARD_GENERATED_DIR}/report)
   set_tests_properties(report PROPERTIES TIMEOUT 600 LABELS integration)
 endif()
 
@@ -115,7 +163,7 @@ if(NOT STEPGUARD_SANITIZE)
   # The guest sees the host's tree read-only: the walk it replays (the curb walk, in
   # HapticWalk) must be rendered first. It runs after the audio walk, which replays the
   # same walk, as before the fixture.
-  set_tests_properties(device_vm PROPERTIES TIMEOUT 1200 LABELS "integration;vm"
+  set_tests_properties(device_vm PROPERTIES TIMEOUT 3000 LABELS "integration;vm"
                                           FIXTURES_REQUIRED generated_walks
                                           DEPENDS AudioWalk.SoundsFollowTheLabelsOfACurbWalk)
 endif()

@@ -1,7 +1,12 @@
 // A walk replayed paced through the service with audio on, played through real ALSA into
-// a file PCM: the sounds must follow the labels (nothing on the safe floor, a beep within a
-// second of the warning, the spoken danger within a second of the danger, silence once
-// the floor is safe again).
+// a file PCM: the cues must follow the labels (nothing on the safe floor, the warning within
+// a second of its label, the danger within a second of its, none once the floor is safe
+// again: on the frames' timestamps, the same at any machine speed), and the sounds must
+// tell them in order (a warning beep first, the spoken danger, then beeps higher than the
+// warning's). Where a sound falls in the stream moves with the machine's load (the file
+// PCM's null device never blocks, and a player woken late loses that time), so positions
+// in the stream are printed, not asserted; cue-to-sound latency is measured on a real card
+// in the device VM.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +17,6 @@
 #include "alerts/tone.h"
 #include "daemon/logger.h"
 #include "daemon/service.h"
-#include "timing_slack.h"
 #include "walk_fixture.h"
 
 namespace stepguard::testing {
@@ -52,10 +56,10 @@ TEST(AudioWalk, SoundsFollowTheLabelsOfACurbWalk) {
   const fs::path walk = generated_walk("curb-12cm", 640, 480);
   Config config;
   config.source.path = walk.string();
-  const std::vector<std::int16_t> stereo = played_by_service(config, "stepguard-audio-walk");
+  const ServicePlay play = played_by_service(config, "stepguard-audio-walk");
+  const std::vector<std::int16_t>& stereo = play.stereo;
   const int rate = config.audio.sample_rate_hz;
   const auto runs = sound_runs(stereo, rate);
-  ASSERT_GE(runs.size(), 3u);
 
   // Label changes of the walk, in seconds from its first frame.
   const std::vector<Label> labels = read_labels(walk);
@@ -76,29 +80,41 @@ TEST(AudioWalk, SoundsFollowTheLabelsOfACurbWalk) {
 
   std::printf("labels: warning %.2f s, danger %.2f s, safe again %.2f s\n", warning_s, danger_s,
               safe_again_s);
+  for (const CueChange& c : play.cues) {
+    std::printf("cue %s at %.2f s of the walk\n", c.cue.c_str(), c.t_s);
+  }
   for (const SoundRun& r : runs) {
-    std::printf("sound %.2f-%.2f s, %.0f Hz\n", at_s(r.first), at_s(r.end),
+    std::printf("sound %.2f-%.2f s of the stream, %.0f Hz\n", at_s(r.first), at_s(r.end),
                 zero_crossing_hz(stereo, r, rate));
   }
-  // Silence on the safe floor before the curb.
-  EXPECT_GT(at_s(runs[0].first), warning_s - 0.2) << "a sound on the safe floor";
-  // The warning beep, at a pitch between far and near, within a second.
-  EXPECT_LT(at_s(runs[0].first), warning_s + 1.0 + kTimingSlack_s);
+  // The decisions: nothing on the safe floor before the curb, the warning within a second
+  // of its label, then the danger within a second of its, and no cue once the floor has
+  // been safe again for the cue's hold.
+  ASSERT_GE(play.cues.size(), 3u);
+  EXPECT_EQ(play.cues[0].cue, "warning");
+  EXPECT_GT(play.cues[0].t_s, warning_s - 0.2) << "a cue on the safe floor";
+  EXPECT_LT(play.cues[0].t_s, warning_s + 1.0);
+  EXPECT_EQ(play.cues[1].cue, "danger");
+  EXPECT_GT(play.cues[1].t_s, danger_s - 0.2);
+  EXPECT_LT(play.cues[1].t_s, danger_s + 1.0);
+  EXPECT_EQ(play.cues.back().cue, "none") << "the cue clears";
+  EXPECT_LT(play.cues.back().t_s, safe_again_s + config.arbiter.hold_s + 0.5);
+
+  // The sounds, in that order: the warning beep, at a pitch between far and near, first;
+  ASSERT_GE(runs.size(), 3u);
   const double warning_hz = zero_crossing_hz(stereo, runs[0], rate);
   EXPECT_GT(warning_hz, config.audio.far_tone_hz * 0.97);
   EXPECT_LT(warning_hz, config.audio.near_tone_hz);
-  // The danger: the spoken phrase (a long sound) within a second of the label.
+  // then the danger's spoken phrase (a long sound);
   const auto phrase = std::find_if(runs.begin(), runs.end(),
                                    [&](const SoundRun& r) { return at_s(r.end - r.first) > 0.4; });
   ASSERT_NE(phrase, runs.end());
-  EXPECT_GT(at_s(phrase->first), danger_s - 0.2);
-  EXPECT_LT(at_s(phrase->first), danger_s + 1.0 + kTimingSlack_s);
-  // Then beeps, higher than the warning's: the edge is nearer.
+  EXPECT_NE(phrase, runs.begin()) << "the warning beep comes before the phrase";
+  // then beeps, higher than the warning's: the edge is nearer;
   ASSERT_NE(phrase + 1, runs.end());
   EXPECT_GT(zero_crossing_hz(stereo, *(phrase + 1), rate), warning_hz);
-  // Silence once the floor is safe again (after the cue's hold).
-  EXPECT_LT(at_s(runs.back().end), safe_again_s + config.arbiter.hold_s + 0.5 + kTimingSlack_s);
-  EXPECT_GT(at_s(stereo.size() / 2), safe_again_s + 2.0) << "the stream ran to the walk's end";
+  // and silence once the cue has cleared: the stream goes on after the last sound.
+  EXPECT_GT(stereo.size() / 2, runs.back().end) << "silence at the walk's end";
 }
 
 }  // namespace

@@ -13,7 +13,6 @@
 #include "alerts/tone.h"
 #include "daemon/logger.h"
 #include "daemon/service.h"
-#include "timing_slack.h"
 #include "tools/scenegen/labels.h"
 #include "walk_fixture.h"
 
@@ -84,7 +83,8 @@ TEST(ObstacleWalk, TheServiceDoubleBeepsOnceTheBoxIsNear) {
   const fs::path walk = generated_scene(scene, "box-walk-v1-320x240");
   Config config;
   config.source.path = walk.string();
-  const std::vector<std::int16_t> stereo = played_by_service(config, "stepguard-obstacle-walk");
+  const ServicePlay play = played_by_service(config, "stepguard-obstacle-walk");
+  const std::vector<std::int16_t>& stereo = play.stereo;
   const int rate = config.audio.sample_rate_hz;
   // Beeps: runs of sound split at 10 ms of silence (the double beep's gap is 40 ms).
   std::vector<std::pair<std::size_t, std::size_t>> beeps;
@@ -99,13 +99,20 @@ TEST(ObstacleWalk, TheServiceDoubleBeepsOnceTheBoxIsNear) {
   }
   const auto at_s = [&](std::size_t frame) { return static_cast<double>(frame) / rate; };
   // The box's part more than 10 cm above the floor comes into view at about 1.4 m (2.2 s
-  // into the walk): at this steep mount the safety distance of 2 m is out of sight.
+  // into the walk): at this steep mount the safety distance of 2 m is out of sight. The
+  // decision is checked on the frames' timestamps (the same at any machine speed); where
+  // the beeps fall in the stream moves with the load and is printed.
   const double in_view_s = (scene.boxes[0].z0 - 1.4) / scene.walk.speed_mps;
+  ASSERT_FALSE(play.cues.empty());
+  std::printf(
+      "box in view at %.2f s; cue %s at %.2f s of the walk; first beep at %.2f s of "
+      "the stream, %zu beeps\n",
+      in_view_s, play.cues[0].cue.c_str(), play.cues[0].t_s,
+      beeps.empty() ? -1.0 : at_s(beeps[0].first), beeps.size());
+  EXPECT_EQ(play.cues[0].cue, "obstacle");
+  EXPECT_GT(play.cues[0].t_s, in_view_s - 0.1) << "a cue before the box was in view";
+  EXPECT_LT(play.cues[0].t_s, in_view_s + 1.0);
   ASSERT_GE(beeps.size(), 4u);
-  std::printf("box in view at %.2f s; first beep at %.2f s, %zu beeps\n", in_view_s,
-              at_s(beeps[0].first), beeps.size());
-  EXPECT_GT(at_s(beeps[0].first), in_view_s - 0.1) << "a sound before the box was in view";
-  EXPECT_LT(at_s(beeps[0].first), in_view_s + 1.0 + kTimingSlack_s);
   const double short_s = config.audio.beep_s / 2.0;
   for (std::size_t k = 0; k + 1 < 4; k += 2) {
     EXPECT_NEAR(at_s(beeps[k].second - beeps[k].first), short_s, 0.01) << k;

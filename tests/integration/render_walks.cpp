@@ -1,4 +1,4 @@
-// Renders the generated walks the integration tests share into build/generated, once,
+// Renders the generated walks the integration tests share into their cache, once,
 // before any of them runs (CTest fixture "generated_walks", tests/CMakeLists.txt).
 //
 // Why a step of its own: each test renders a walk it finds missing, and under ctest -j two

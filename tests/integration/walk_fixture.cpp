@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -135,16 +136,44 @@ std::vector<std::int16_t> AlsaFileCapture::played() const {
   return samples;
 }
 
-std::vector<std::int16_t> played_by_service(Config config, const std::string& name) {
+ServicePlay played_by_service(Config config, const std::string& name) {
   AlsaFileCapture capture(name, "walk_capture");
   config.source.realtime = true;
+  config.source.keep_every_frame = true;
+  config.arbiter.fault_after_s = 30.0;
   config.audio.device = "walk_capture";
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> json(std::tmpfile(), &std::fclose);
+  if (!json) {
+    throw std::runtime_error("played_by_service: no temporary file for the JSON lines");
+  }
   RunOutputs outputs;
   outputs.audio = true;
+  outputs.json = json.get();
   Logger logger(LogLevel::kWarning);
   block_stop_signals();
   run_service(config, outputs, logger);
-  return capture.played();
+
+  ServicePlay play;
+  play.stereo = capture.played();
+  std::rewind(json.get());
+  char line[4096];
+  long long first_t_ns = -1;
+  while (std::fgets(line, sizeof line, json.get()) != nullptr) {
+    long long t_ns = 0;
+    const char* cue = std::strstr(line, "\"cue\":\"");
+    if (std::sscanf(line, "{\"t_ns\":%lld", &t_ns) != 1 || cue == nullptr) {
+      continue;
+    }
+    cue += 7;
+    const std::string value(cue, std::strcspn(cue, "\""));
+    if (first_t_ns < 0) {
+      first_t_ns = t_ns;
+    }
+    if (play.cues.empty() ? value != "none" : value != play.cues.back().cue) {
+      play.cues.push_back({static_cast<double>(t_ns - first_t_ns) / 1e9, value});
+    }
+  }
+  return play;
 }
 
 }  // namespace stepguard::testing

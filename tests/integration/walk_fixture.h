@@ -44,9 +44,24 @@ class AlsaFileCapture {
   std::filesystem::path raw_;
 };
 
+// A cue the service chose, at the time of the frame it chose it on (s from the first).
+struct CueChange {
+  double t_s = 0.0;
+  std::string cue;
+};
+
+// What the service played and what it decided in one run.
+struct ServicePlay {
+  std::vector<std::int16_t> stereo;  // interleaved S16, as the device was given it
+  std::vector<CueChange> cues;       // every change of the cue, in order
+};
+
 // Runs the service paced over config's source with audio on (and the device pointed at an
-// AlsaFileCapture named `name`) until the source ends; returns what it played.
-std::vector<std::int16_t> played_by_service(Config config, const std::string& name);
+// AlsaFileCapture named `name`) until the source ends. Every frame is taken, late when the
+// machine is slow or loaded (source.keep_every_frame), so the decisions are the same at any
+// speed; only where the sounds fall in the stream moves with it. "Frames stopped" is not
+// under test here (arbiter.fault_after_s 30 s): a slow first frame is no fault of the walk.
+ServicePlay played_by_service(Config config, const std::string& name);
 
 // Keeps every report, for scoring after the run.
 class CollectingSink : public ReportSink {

@@ -2,9 +2,9 @@
 # The evaluation report as a person sees it: `stepguard eval --report` on generated walks,
 # the page opened in headless Chromium (Debian's chromium), which runs the page's own check
 # that every plot, curve and image rendered, and a screenshot kept for a person to look at.
-#   report_test.sh STEPGUARD SCENEGEN SOURCE_DIR WORK_DIR
+#   report_test.sh STEPGUARD SCENEGEN SOURCE_DIR WORK_DIR GENERATED_DIR
 set -uo pipefail
-stepguard=$1 scenegen=$2 source_dir=$3 work=$4
+stepguard=$1 scenegen=$2 source_dir=$3 work=$4 generated=$5
 mkdir -p "$work"
 passed=0 failed=0
 check() {  # check NAME COMMAND...: the command must succeed
@@ -12,12 +12,12 @@ check() {  # check NAME COMMAND...: the command must succeed
   if "$@"; then passed=$((passed + 1)); echo "ok   $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
 }
 
-# Rendered into build/generated once for every build (as tests/cli/cli_test.sh does): the
-# ASan build's instrumented scene generator took 16 s of CPU for each one again.
+# Rendered into the generated walks' cache once for every build (as tests/cli/cli_test.sh
+# does): the ASan build's instrumented scene generator is several times slower.
 walks=()
-mkdir -p "$source_dir/build/generated/report"
+mkdir -p "$generated"
 for preset in curb-12cm stairs-down; do
-  walk=$source_dir/build/generated/report/$preset-320x240-100
+  walk=$generated/$preset-320x240-100
   if [ ! -f "$walk/labels.csv" ]; then
     "$scenegen" --preset $preset --width 320 --height 240 --frames 100 --out "$walk.partial-$$" >/dev/null &&
       rm -rf "$walk" && mv "$walk.partial-$$" "$walk"

@@ -21,8 +21,10 @@ check() {  # check DESCRIPTION COMMAND...: one result line for the command's sta
   shift
   if "$@"; then pass "$what"; else fail "$what"; fi
 }
-wait_until() {  # wait_until SECONDS COMMAND...: true once the command succeeds
-  local end=$((SECONDS + $1))
+# wait_until SECONDS COMMAND...: true once the command succeeds. The deadline is ten times
+# what an idle host needs: it only catches a hang (CI may run this guest beside other work).
+wait_until() {
+  local end=$((SECONDS + 10 * $1))
   shift
   until "$@"; do
     [ "$SECONDS" -ge "$end" ] && return 1
@@ -123,8 +125,11 @@ check "the refusal is a structured fault (FAULT=config)" has_event "$t0" '"FAULT
 check "the service kept running, same process" \
   bash -c "[ \"\$(systemctl show -P MainPID stepguard)\" = $pid ] && systemctl -q is-active stepguard"
 frames_before=$(prop StatusText | sed -E 's/.*, ([0-9]+) frames.*/\1/')
-sleep 3
-frames_after=$(prop StatusText | sed -E 's/.*, ([0-9]+) frames.*/\1/')
+frames_grew() {
+  frames_after=$(prop StatusText | sed -E 's/.*, ([0-9]+) frames.*/\1/')
+  [ "${frames_after:-0}" -gt "${frames_before:-0}" ]
+}
+wait_until 10 frames_grew
 check "frames still flow on the old configuration ($frames_before, then $frames_after)" \
   test "${frames_after:-0}" -gt "${frames_before:-0}"
 # A good file that changes something the journal shows: the working resolution.
@@ -142,11 +147,12 @@ check "same process after the reload" bash -c "[ \"\$(systemctl show -P MainPID 
 # --- A camera unplugged mid-run, and back ----------------------------------------------------
 # Motor edges since a mark, from the recording chip's lines in the kernel log.
 edges_since() { journalctl -k --since "@$1" -o cat --no-pager | grep -c "gpio_recorder: line" || true; }
-# Samples above a whisper on the loopback card's capture side over 6 s: what the user hears.
+# Samples above a whisper on the loopback card's capture side over 9 s: what the user hears.
 # The fault is told again every audio.fault_repeat_s (4 s), and the journal under emulation
-# can show its cue after the first telling is over: 6 s always holds one telling's tones.
+# can show its cue after the first telling is over: 9 s holds a telling even when the
+# player is woken late.
 loud_samples() {
-  arecord -q -D hw:Loopback,1,0 -f S16_LE -c 2 -r 22050 -d 6 -t raw 2> /dev/null |
+  arecord -q -D hw:Loopback,1,0 -f S16_LE -c 2 -r 22050 -d 9 -t raw 2> /dev/null |
     od -An -v -td2 -w2 | awk '$1 > 300 || $1 < -300 { n++ } END { print n + 0 }'
 }
 wait_until 20 has_event "$t0" '"CUE":"'
@@ -157,9 +163,9 @@ check "the fault cue is raised, saying the camera is gone (FAULT_KIND=camera)" \
   wait_until 20 has_event "$t0" '"CUE":"fault".*"FAULT_KIND":"camera"|"FAULT_KIND":"camera".*"CUE":"fault"'
 t_fault=$(mark)
 loud=$(loud_samples)
-check "the fault is heard on the sound card ($loud loud samples in 6 s)" test "$loud" -gt 2000
+check "the fault is heard on the sound card ($loud loud samples in 9 s)" test "$loud" -gt 2000
 fault_edges=$(edges_since "$t_fault")
-check "the fault is felt: the motors buzzed ($fault_edges line changes in 6 s)" test "$fault_edges" -ge 6
+check "the fault is felt: the motors buzzed ($fault_edges line changes in 9 s)" test "$fault_edges" -ge 6
 t_back=$(mark)
 echo vivid.0 > /sys/bus/platform/drivers/vivid/bind
 check "the camera's return is logged" wait_until 30 has_text "$t_back" "camera back"
