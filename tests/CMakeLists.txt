@@ -79,6 +79,14 @@ string(SUBSTRING ${walks_version} 0 16 walks_version)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${walk_inputs})
 set(STEPGUARD_GENERATED_DIR ${STEPGUARD_CACHE_DIR}/generated/${walks_version})
 message(STATUS "Generated walks: ${STEPGUARD_GENERATED_DIR}")
+# build/generated links to them (the docs' and scripts' commands name walks there); a real
+# folder of that name, an older tree's, is left alone.
+set(generated_link ${PROJECT_SOURCE_DIR}/build/generated)
+if(IS_SYMLINK ${generated_link} OR NOT EXISTS ${generated_link})
+  file(MAKE_DIRECTORY ${STEPGUARD_GENERATED_DIR})
+  file(REMOVE ${generated_link})
+  file(CREATE_LINK ${STEPGUARD_GENERATED_DIR} ${generated_link} SYMBOLIC)
+endif()
 
 # The walk fixture, compiled once for the three programs that render or replay walks.
 add_library(stepguard_walk_fixture OBJECT integration/walk_fixture.cpp)
