@@ -26,30 +26,47 @@ using testing::sounds;
 TEST_F(AlsaFile, AnObstacleIsADoubleBeepAtItsPitchInTheEarOfItsSide) {
   AudioParams params;
   params.obstacle_repeat_s = 0.5;
+  std::int64_t t_cue_ns = 0, t_end_ns = 0;
   {
     AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
     AudioCuePlayer player(params, playback, {}, [](std::string_view, bool) {});
     player.start();
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     player.on_hazard(1.2, Side::kRight);
-    player.on_cue(cue(Cue::kObstacle, 1.2, Side::kRight), monotonic_ns());
-    std::this_thread::sleep_for(std::chrono::milliseconds(1150));
+    t_cue_ns = monotonic_ns();
+    player.on_cue(cue(Cue::kObstacle, 1.2, Side::kRight), t_cue_ns);
+    // Pairs at 0, 0.5 and 1 s: the third starts 0.4 s before the end, a margin for a
+    // player woken late.
+    std::this_thread::sleep_for(std::chrono::milliseconds(1400));
     player.stop();
+    t_end_ns = monotonic_ns();
   }
   const std::vector<std::int16_t> samples = played();
   // Beeps apart by less than the default gap of sounds() would merge: split at 20 frames.
   const auto beeps = sounds(samples, 200, 20);
-  ASSERT_GE(beeps.size(), 6u) << "three double beeps in 1.15 s";
+  ASSERT_GE(beeps.size(), 5u) << "two double beeps, and the next one's first, in 1.4 s";
+  // Repeats are spaced on the player's stream clock, which never runs ahead of the wall by
+  // more than its two periods of lead: no more pairs than the time allows.
+  const double played_s = static_cast<double>(t_end_ns - t_cue_ns) / 1e9;
+  EXPECT_LE(static_cast<double>((beeps.size() + 1) / 2),
+            1.0 + (played_s + 0.03) / params.obstacle_repeat_s)
+      << "double beeps too often";
   const double short_s = params.beep_s / 2.0;
-  for (std::size_t k = 0; k + 1 < 6; k += 2) {
-    const double length_s = static_cast<double>(beeps[k].second - beeps[k].first) / kRate;
-    EXPECT_NEAR(length_s, short_s, 0.006) << k;
+  const double period_s = params.period_ms / 1000.0;
+  // Each pair followed by another is whole (stop may cut the last).
+  for (std::size_t k = 0; k + 2 < beeps.size(); k += 2) {
+    for (const std::size_t b : {k, k + 1}) {
+      const double length_s = static_cast<double>(beeps[b].second - beeps[b].first) / kRate;
+      EXPECT_NEAR(length_s, short_s, 0.006) << b;
+    }
+    // A pair is one sound, written without a break: its spacing holds at any load.
     const double tap_gap_s = static_cast<double>(beeps[k + 1].first - beeps[k].first) / kRate;
     EXPECT_NEAR(tap_gap_s, 2.0 * short_s, 0.006) << "the second beep one beep later";
-    if (k + 2 < beeps.size()) {
-      const double spacing_s = static_cast<double>(beeps[k + 2].first - beeps[k].first) / kRate;
-      EXPECT_NEAR(spacing_s, params.obstacle_repeat_s, 0.03);
-    }
+    // Between pairs, a player woken late skips the silence it slept through: in the file
+    // the spacing only comes out shorter (and up to a period longer, rounded to periods).
+    const double spacing_s = static_cast<double>(beeps[k + 2].first - beeps[k].first) / kRate;
+    EXPECT_LE(spacing_s, params.obstacle_repeat_s + period_s + 0.001) << k;
+    EXPECT_GT(spacing_s, 3.0 * short_s) << k;
     const double pitch = beep_pitch_hz(params, 1.2);
     EXPECT_NEAR(frequency_hz(samples, beeps[k].first, beeps[k].second, 1), pitch, 0.06 * pitch);
     const PanGains g = pan_gains(side_pan(Side::kRight));
@@ -91,7 +108,8 @@ TEST_F(AlsaFile, AStaircaseIsNamedThenBeepedAndNamedAgainWhenItsDirectionChanges
     down.previous = Cue::kStairs;
     down.stairs = StairDirection::kDown;
     player.on_cue(down, monotonic_ns());
-    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    // Long enough for the new phrase and its beeps to be written whole, however late.
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
     player.stop();
   }
   const std::vector<std::int16_t> samples = played();

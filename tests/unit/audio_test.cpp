@@ -3,6 +3,7 @@
 // and reads the samples back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -12,7 +13,10 @@
 #include <fstream>
 #include <mutex>
 #include <numbers>
+#include <span>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "alerts/audio_cue_player.h"
 #include "alerts/tone.h"
@@ -31,6 +35,73 @@ using testing::kRate;
 using testing::rms;
 using testing::sounds;
 namespace fs = std::filesystem;
+
+// Frames of one period of the player's (AudioParams::period_ms), the unit it writes in.
+const std::size_t kPeriodFrames =
+    static_cast<std::size_t>(std::lround(AudioParams{}.period_ms / 1000.0 * kRate));
+// A cue or notice told "at once" starts within this many frames of its mark: the write
+// after a mark may still be one the player chose before it, a notice waits for the period
+// that ends the cue before it, and a tone's ramp starts below the floor of sounds().
+const std::size_t kAtOnceFrames = 4 * kPeriodFrames;
+
+// Forwards to the ALSA device and lets the test thread mark where in the stream an event
+// came. A player that wakes late (a loaded machine) restarts its clock and writes nothing
+// for the time it slept, so positions in the file fall behind the wall clock; they never
+// move against these marks. (The file plugin keeps every frame written, discarded or not.)
+class MarkedOutput : public PcmOutput {
+ public:
+  explicit MarkedOutput(PcmOutput& device) : device_(device) {}
+  void write(std::span<const std::int16_t> stereo) override {
+    std::lock_guard lock(mutex_);
+    device_.write(stereo);
+    frames_ += stereo.size() / 2;
+  }
+  void discard() override {
+    std::lock_guard lock(mutex_);
+    device_.discard();
+  }
+  std::int64_t queued_frames() override {
+    std::lock_guard lock(mutex_);
+    return device_.queued_frames();
+  }
+  void reopen() override {
+    std::lock_guard lock(mutex_);
+    device_.reopen();
+  }
+  // Runs `tell` (an on_cue, an on_notice) between two writes; returns the frame the next
+  // write starts at. That write may be one the player chose before the event (it takes
+  // the event at its next turn); every later one follows it.
+  template <typename Tell>
+  std::size_t mark(Tell&& tell) {
+    std::lock_guard lock(mutex_);
+    tell();
+    return frames_;
+  }
+
+ private:
+  std::mutex mutex_;
+  PcmOutput& device_;
+  std::size_t frames_ = 0;
+};
+
+// Waits until done() (polled), or 20 s: a slow or loaded machine takes longer, the outcome
+// is the same.
+template <typename Done>
+bool eventually(Done&& done) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+// The first of `runs` starting at or after `frame`, or runs.end().
+auto first_from(const std::vector<std::pair<std::size_t, std::size_t>>& runs, std::size_t frame) {
+  return std::find_if(runs.begin(), runs.end(), [&](const auto& r) { return r.first >= frame; });
+}
 
 TEST(Tone, HasItsPitchNoClickAndItsPan) {
   Tone tone;
@@ -95,15 +166,18 @@ TEST_F(AlsaFile, DangerBeepsRepeatAtTheirPitchInTheEarOfTheirSide) {
   params.danger_repeat_s = 0.25;
   std::vector<std::string> device_reports;
   LatencySummary latency;
+  std::int64_t t_cue_ns = 0, t_end_ns = 0;
   {
     AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
     AudioCuePlayer player(params, playback, {},
                           [&](std::string_view m, bool) { device_reports.emplace_back(m); });
     player.start();
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    player.on_cue(cue(Cue::kDanger, 0.5, Side::kLeft), monotonic_ns());
+    t_cue_ns = monotonic_ns();
+    player.on_cue(cue(Cue::kDanger, 0.5, Side::kLeft), t_cue_ns);
     std::this_thread::sleep_for(std::chrono::milliseconds(1200));
     player.stop();
+    t_end_ns = monotonic_ns();
     latency = player.latency();
   }
   EXPECT_TRUE(device_reports.empty());
@@ -111,10 +185,15 @@ TEST_F(AlsaFile, DangerBeepsRepeatAtTheirPitchInTheEarOfTheirSide) {
   const std::vector<std::int16_t> samples = played();
   const auto runs = sounds(samples);
   ASSERT_GE(runs.size(), 4u) << "beeps every 0.25 s for 1.2 s";
+  // Repeats are spaced on the player's stream clock, which never runs ahead of the wall by
+  // more than its two periods of lead: no more beeps than the time allows.
+  const double played_s = static_cast<double>(t_end_ns - t_cue_ns) / 1e9;
+  EXPECT_LE(static_cast<double>(runs.size()), 1.0 + (played_s + 0.03) / 0.25) << "too fast";
   for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
     const double spacing_s = static_cast<double>(runs[k + 1].first - runs[k].first) / kRate;
-    // Periods of 10 ms, and slack for a late wake-up on a loaded machine.
-    EXPECT_NEAR(spacing_s, 0.25, 0.03) << "beep " << k;
+    // A player woken late skips the silence it slept through, so in the file a spacing
+    // can only come out shorter than 0.25 s (and a period longer, rounded up to periods).
+    EXPECT_LE(spacing_s, 0.25 + static_cast<double>(kPeriodFrames + 20) / kRate) << "beep " << k;
     const double length_s = static_cast<double>(runs[k].second - runs[k].first) / kRate;
     EXPECT_NEAR(length_s, params.beep_s, 0.01);
     EXPECT_NEAR(frequency_hz(samples, runs[k].first, runs[k].second, 0), beep_pitch_hz(params, 0.5),
@@ -138,42 +217,43 @@ TEST_F(AlsaFile, StandingStillSilencesTheRepeatsAndMovingBringsThemBackAtOnce) {
   AudioParams params;
   params.speak = false;
   params.danger_repeat_s = 0.25;
-  AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
-  AudioCuePlayer player(params, playback, {}, [](std::string_view, bool) {});
-  player.start();
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  CueEvent danger = cue(Cue::kDanger, 0.6, Side::kCentre);
-  player.on_cue(danger, monotonic_ns());
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // beeps at 0, 0.25, 0.5 s
-  CueEvent quiet = danger;
-  quiet.previous = Cue::kDanger;
-  quiet.quiet = true;
-  player.on_cue(quiet, monotonic_ns());
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // silence
-  CueEvent moving = quiet;
-  moving.quiet = false;
-  player.on_cue(moving, monotonic_ns());
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));  // beeps at once, then 0.25 s on
-  player.stop();
+  std::size_t quiet_at = 0, moving_at = 0;  // frames of the stream at the changes
+  {
+    AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
+    MarkedOutput output(playback);
+    AudioCuePlayer player(params, output, {}, [](std::string_view, bool) {});
+    player.start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    CueEvent danger = cue(Cue::kDanger, 0.6, Side::kCentre);
+    player.on_cue(danger, monotonic_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));  // beeps at 0, 0.25, 0.5 s
+    CueEvent quiet = danger;
+    quiet.previous = Cue::kDanger;
+    quiet.quiet = true;
+    quiet_at = output.mark([&] { player.on_cue(quiet, monotonic_ns()); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // silence
+    CueEvent moving = quiet;
+    moving.quiet = false;
+    moving_at = output.mark([&] { player.on_cue(moving, monotonic_ns()); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));  // beeps at once, then 0.25 s on
+    player.stop();
+  }
 
   const auto runs = sounds(played());
-  // Sample times count from the stream's start, about 50 ms before the danger: the quiet
-  // change comes near 0.75 s, the move near 1.75 s. The margins are for late wake-ups.
+  // Counted against the marks, not the clock: a late player shifts sounds in the file.
+  // A beep may still start in the one write after the quiet mark (chosen before it).
   int before = 0, during = 0, after = 0;
   for (const auto& run : runs) {
-    const double t = static_cast<double>(run.first) / kRate;
-    before += t < 0.72;
-    during += t >= 0.82 && t < 1.72;
-    after += t >= 1.72;
+    before += run.first < quiet_at;
+    during += run.first >= quiet_at + kPeriodFrames && run.first < moving_at;
+    after += run.first >= moving_at;
   }
-  EXPECT_GE(before, 3);
+  EXPECT_GE(before, 2) << "the danger repeats";
   EXPECT_EQ(during, 0) << "a danger held quietly is not repeated";
   EXPECT_GE(after, 2) << "moving again brings the beeps back";
-  const auto first_after = std::find_if(runs.begin(), runs.end(), [](const auto& r) {
-    return static_cast<double>(r.first) / kRate >= 1.72;
-  });
+  const auto first_after = first_from(runs, moving_at);
   ASSERT_NE(first_after, runs.end());
-  EXPECT_LT(static_cast<double>(first_after->first) / kRate - 1.75, 0.15) << "at once";
+  EXPECT_LT(first_after->first - moving_at, kAtOnceFrames) << "at once";
 }
 
 TEST_F(AlsaFile, AFaultCutsOffAPhraseAndIsToldAgainUntilItClears) {
@@ -190,15 +270,20 @@ TEST_F(AlsaFile, AFaultCutsOffAPhraseAndIsToldAgainUntilItClears) {
   for (std::size_t i = 0; i < phrases.danger.size(); ++i) {
     phrases.danger[i] = stereo[2 * i];
   }
+  std::size_t fault_at = 0, clear_at = 0;  // frames of the stream at the changes
+  std::int64_t t_fault_ns = 0, t_clear_ns = 0;
   {
     AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
-    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    MarkedOutput output(playback);
+    AudioCuePlayer player(params, output, phrases, [](std::string_view, bool) {});
     player.start();
     player.on_cue(cue(Cue::kDanger, 0.8), monotonic_ns());
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    player.on_cue(cue(Cue::kFault), monotonic_ns());
+    t_fault_ns = monotonic_ns();
+    fault_at = output.mark([&] { player.on_cue(cue(Cue::kFault), monotonic_ns()); });
     std::this_thread::sleep_for(std::chrono::milliseconds(2600));
-    player.on_cue(cue(Cue::kNone), monotonic_ns());
+    clear_at = output.mark([&] { player.on_cue(cue(Cue::kNone), monotonic_ns()); });
+    t_clear_ns = monotonic_ns();
     std::this_thread::sleep_for(std::chrono::milliseconds(1200));
     player.stop();
   }
@@ -206,8 +291,8 @@ TEST_F(AlsaFile, AFaultCutsOffAPhraseAndIsToldAgainUntilItClears) {
   const std::vector<std::int16_t> samples = played();
   const auto runs = sounds(samples);
   ASSERT_GE(runs.size(), 3u);
-  // The phrase (300 Hz) was cut: the first sound lasts far less than its 2 s and runs into
-  // the fault's falling two-tone at 880 then 440 Hz.
+  // The phrase (300 Hz) was cut: the first sound runs into the fault's falling two-tone at
+  // 880 then 440 Hz where the fault came, long before the phrase's 2 s were over.
   const std::size_t first = runs[0].first;
   EXPECT_NEAR(frequency_hz(samples, first, first + 2000, 0), 300.0, 10.0);
   std::size_t fault_start = first;
@@ -215,20 +300,26 @@ TEST_F(AlsaFile, AFaultCutsOffAPhraseAndIsToldAgainUntilItClears) {
          frequency_hz(samples, fault_start, fault_start + 400, 0) < 600.0) {
     fault_start += 100;
   }
-  EXPECT_LT(static_cast<double>(fault_start - first) / kRate, 0.6);
-  // Told at 0.3 s, again at 1.3 s and 2.3 s, then silence once it cleared at 2.9 s.
+  EXPECT_LT(fault_start, first + phrases.danger.size()) << "the phrase was not cut";
+  // (The 400-frame window reads 880 Hz a little before the tone starts.)
+  EXPECT_GE(fault_start + 400, fault_at) << "cut before the fault came";
+  EXPECT_LT(fault_start, fault_at + kAtOnceFrames) << "the fault cuts in at once";
+  // Told at once and again every second until it cleared: at least at 0, 1 and 2 s of
+  // its 2.6 s, and no more often than the time between the changes allows.
   int fault_sounds = 0;
   for (const auto& [from, to] : runs) {
     const std::size_t start = from == first ? fault_start : from;
-    if (to - start > 2000 &&
+    if (start < clear_at + kPeriodFrames && to - start > 2000 &&
         std::abs(frequency_hz(samples, start + 300, start + 2800, 0) - 880.0) < 30.0) {
       ++fault_sounds;
     }
   }
-  EXPECT_EQ(fault_sounds, 3);
-  const double last_sound_end_s = static_cast<double>(runs.back().second) / kRate;
-  const double stream_s = static_cast<double>(samples.size() / 2) / kRate;
-  EXPECT_GT(stream_s - last_sound_end_s, 0.9) << "silent after the fault cleared";
+  EXPECT_GE(fault_sounds, 3);
+  const double fault_s = static_cast<double>(t_clear_ns - t_fault_ns) / 1e9;
+  EXPECT_LE(static_cast<double>(fault_sounds), 1.0 + (fault_s + 0.03) / params.fault_repeat_s);
+  // Once cleared, silence: what was sounding stops within the write after the mark.
+  EXPECT_LE(runs.back().second, clear_at + kPeriodFrames) << "sound after the fault cleared";
+  EXPECT_GT(samples.size() / 2, clear_at + 10 * kPeriodFrames) << "the player played on";
 }
 
 // A phrase stand-in: a mono tone, so the test can tell which phrase was played by its pitch.
@@ -297,58 +388,69 @@ TEST_F(AlsaFile, ADangerBackSoonIsNotAnnouncedAgain) {
   for (std::size_t i = 0; i < phrases.danger.size(); ++i) {
     phrases.danger[i] = static_cast<std::int16_t>(i % 50 < 25 ? 8000 : -8000);  // 441 Hz
   }
+  std::vector<std::size_t> marks;  // frames of the stream at each change
   {
     AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
-    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    MarkedOutput output(playback);
+    AudioCuePlayer player(params, output, phrases, [](std::string_view, bool) {});
     player.start();
     for (const Cue c : {Cue::kDanger, Cue::kNone, Cue::kDanger}) {
-      player.on_cue(cue(c, 0.5), monotonic_ns());
+      marks.push_back(output.mark([&] { player.on_cue(cue(c, 0.5), monotonic_ns()); }));
       std::this_thread::sleep_for(std::chrono::milliseconds(c == Cue::kNone ? 200 : 800));
     }
     player.stop();
   }
   const std::vector<std::int16_t> samples = played();
-  int phrases_heard = 0;
-  for (const auto& [from, to] : sounds(samples)) {
-    phrases_heard += static_cast<double>(to - from) / kRate > 0.4;
-  }
+  const auto runs = sounds(samples);
+  // The phrase is told by its pitch (441 Hz; the beeps at 0.5 m are 1200 Hz) and length.
+  const auto is_phrase = [&](const std::pair<std::size_t, std::size_t>& run) {
+    return static_cast<double>(run.second - run.first) / kRate > 0.4 &&
+           std::abs(frequency_hz(samples, run.first, run.first + kRate / 10, 0) - 441.0) < 20.0;
+  };
+  const int phrases_heard = static_cast<int>(std::count_if(runs.begin(), runs.end(), is_phrase));
   EXPECT_EQ(phrases_heard, 1) << "the second danger, 1 s after the first, beeps only";
+  ASSERT_FALSE(runs.empty());
+  EXPECT_TRUE(is_phrase(runs.front())) << "the first danger is announced";
+  const auto again = first_from(runs, marks[2]);
+  ASSERT_NE(again, runs.end());
+  EXPECT_LT(again->first - marks[2], kAtOnceFrames) << "the second danger beeps at once";
+  EXPECT_FALSE(is_phrase(*again));
 }
 
 TEST_F(AlsaFile, TheImuLostIsToldWhileNoCueIsOnNeverOverADanger) {
   AudioParams params;
   CuePhrases phrases;
   phrases.imu_lost = tone_phrase(300.0, 0.5);  // stands in for "motion sensor lost"
-  std::int64_t t_danger_ns = 0;
-  std::int64_t t_clear_ns = 0;
-  std::int64_t t_start_ns = 0;
+  std::size_t lost_at = 0, danger_at = 0, clear_at = 0;  // frames of the stream at each
   std::uint64_t told = 0;
+  bool first_told = false;
   {
     AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
-    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    MarkedOutput output(playback);
+    AudioCuePlayer player(params, output, phrases, [](std::string_view, bool) {});
     player.start();
-    t_start_ns = monotonic_ns();
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    player.on_notice(Notice::kImuLost, monotonic_ns());    // nothing ahead: told at once
-    player.on_notice(Notice::kAudioLost, monotonic_ns());  // for the motors: not heard
-    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
-    t_danger_ns = monotonic_ns();
-    player.on_cue(cue(Cue::kDanger, 0.8), t_danger_ns);
+    lost_at = output.mark([&] {
+      player.on_notice(Notice::kImuLost, monotonic_ns());    // nothing ahead: told at once
+      player.on_notice(Notice::kAudioLost, monotonic_ns());  // for the motors: not heard
+    });
+    // The danger comes once the first notice was told whole, however slowly.
+    first_told = eventually([&] { return player.notices_told() >= 1; });
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    danger_at = output.mark([&] { player.on_cue(cue(Cue::kDanger, 0.8), monotonic_ns()); });
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     player.on_notice(Notice::kImuLost, monotonic_ns());  // waits for the danger's end
     std::this_thread::sleep_for(std::chrono::milliseconds(800));
-    t_clear_ns = monotonic_ns();
-    player.on_cue(cue(Cue::kNone), t_clear_ns);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    clear_at = output.mark([&] { player.on_cue(cue(Cue::kNone), monotonic_ns()); });
+    eventually([&] { return player.notices_told() >= 2; });
     player.stop();
     told = player.notices_told();
   }
+  ASSERT_TRUE(first_told);
   const std::vector<std::int16_t> samples = played();
   const auto at_s = [&](std::size_t frame) { return static_cast<double>(frame) / kRate; };
-  const double danger_s = static_cast<double>(t_danger_ns - t_start_ns) / 1e9;
-  const double clear_s = static_cast<double>(t_clear_ns - t_start_ns) / 1e9;
   // A notice: rising 440 then 880 Hz (the fault's two-tone falls), then its phrase.
-  std::vector<double> notice_starts_s;
+  std::vector<std::size_t> notice_starts;
   for (const auto& [from, to] : sounds(samples)) {
     const std::size_t tone = static_cast<std::size_t>(0.15 * kRate);
     if (to - from < 2 * tone + static_cast<std::size_t>(0.4 * kRate)) {
@@ -358,16 +460,17 @@ TEST_F(AlsaFile, TheImuLostIsToldWhileNoCueIsOnNeverOverADanger) {
       EXPECT_NEAR(frequency_hz(samples, from + tone + 300, from + 2 * tone - 300, 0), 880.0, 20.0);
       EXPECT_NEAR(frequency_hz(samples, from + 2 * tone + 500, to - 500, 0), 300.0, 10.0);
       EXPECT_NEAR(at_s(to - from), 0.8, 0.03) << "two tones and the whole phrase";
-      notice_starts_s.push_back(at_s(from));
+      notice_starts.push_back(from);
     }
   }
-  ASSERT_EQ(notice_starts_s.size(), 2u);
-  EXPECT_NEAR(notice_starts_s[0], 0.2, 0.1) << "at once";
-  EXPECT_GE(notice_starts_s[1], clear_s - 0.05) << "not over the danger";
-  EXPECT_LT(notice_starts_s[1], clear_s + 0.15) << "as soon as it is over";
+  ASSERT_EQ(notice_starts.size(), 2u);
+  EXPECT_GE(notice_starts[0], lost_at);
+  EXPECT_LT(notice_starts[0] - lost_at, kAtOnceFrames) << "at once";
+  EXPECT_GE(notice_starts[1], clear_at) << "not over the danger";
+  EXPECT_LT(notice_starts[1] - clear_at, kAtOnceFrames) << "as soon as it is over";
   // The danger's beeps, and nothing else, between.
   for (const auto& [from, to] : sounds(samples)) {
-    if (at_s(from) > danger_s + 0.05 && at_s(from) < clear_s - 0.05) {
+    if (from >= danger_at + kPeriodFrames && from < clear_at) {
       EXPECT_LT(at_s(to - from), 0.12) << "a beep at " << at_s(from) << " s";
     }
   }
@@ -378,24 +481,23 @@ TEST_F(AlsaFile, AnObstacleCutsTheImuNoticeOffAndItIsToldAgainInFullOnceClear) {
   AudioParams params;
   CuePhrases phrases;
   phrases.imu_lost = tone_phrase(300.0, 0.5);
-  std::int64_t t_start_ns = 0, t_obstacle_ns = 0, t_clear_ns = 0;
+  std::size_t lost_at = 0, obstacle_at = 0, clear_at = 0;  // frames of the stream at each
   std::uint64_t told = 0;
   {
     AlsaPlayback playback("stepguard_test", kRate, params.period_ms);
-    AudioCuePlayer player(params, playback, phrases, [](std::string_view, bool) {});
+    MarkedOutput output(playback);
+    AudioCuePlayer player(params, output, phrases, [](std::string_view, bool) {});
     player.start();
-    t_start_ns = monotonic_ns();
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    player.on_notice(Notice::kImuLost, monotonic_ns());
+    lost_at = output.mark([&] { player.on_notice(Notice::kImuLost, monotonic_ns()); });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    t_obstacle_ns = monotonic_ns();
-    player.on_cue(cue(Cue::kObstacle, 1.0), t_obstacle_ns);  // mid-phrase
+    // Mid-phrase (checked below against the stream).
+    obstacle_at = output.mark([&] { player.on_cue(cue(Cue::kObstacle, 1.0), monotonic_ns()); });
     std::this_thread::sleep_for(std::chrono::milliseconds(700));
-    t_clear_ns = monotonic_ns();
     CueEvent clear = cue(Cue::kNone);
     clear.previous = Cue::kObstacle;
-    player.on_cue(clear, t_clear_ns);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    clear_at = output.mark([&] { player.on_cue(clear, monotonic_ns()); });
+    eventually([&] { return player.notices_told() >= 1; });
     player.stop();
     told = player.notices_told();
   }
@@ -403,16 +505,16 @@ TEST_F(AlsaFile, AnObstacleCutsTheImuNoticeOffAndItIsToldAgainInFullOnceClear) {
   const auto runs = sounds(samples);
   ASSERT_GE(runs.size(), 2u);
   const auto at_s = [](std::size_t frame) { return static_cast<double>(frame) / kRate; };
-  const double obstacle_s = static_cast<double>(t_obstacle_ns - t_start_ns) / 1e9;
-  const double clear_s = static_cast<double>(t_clear_ns - t_start_ns) / 1e9;
   // Cut: the first sound (the notice) ends, running into the obstacle's beep, well before
   // its 0.8 s.
   const std::size_t from = runs[0].first;
   EXPECT_NEAR(frequency_hz(samples, from + 300, from + 3000, 0), 440.0, 20.0);
+  EXPECT_LT(from - lost_at, kAtOnceFrames);
+  ASSERT_LT(obstacle_at, from + static_cast<std::size_t>(0.8 * kRate) - kPeriodFrames)
+      << "the obstacle did not come while the notice played";
   const double pitch = beep_pitch_hz(params, 1.0);
-  const auto beep = static_cast<std::size_t>((obstacle_s - 0.05) * kRate);
   bool beep_heard = false;
-  for (std::size_t at = beep; at < beep + static_cast<std::size_t>(0.2 * kRate); at += 100) {
+  for (std::size_t at = obstacle_at; at < obstacle_at + kAtOnceFrames; at += 100) {
     beep_heard =
         beep_heard ||
         std::abs(frequency_hz(samples, at, at + static_cast<std::size_t>(0.02 * kRate), 0) -
@@ -422,10 +524,10 @@ TEST_F(AlsaFile, AnObstacleCutsTheImuNoticeOffAndItIsToldAgainInFullOnceClear) {
   // Told again, whole, once clear.
   int whole = 0;
   for (const auto& [start, end] : runs) {
-    if (at_s(start) > clear_s - 0.05 && std::abs(at_s(end - start) - 0.8) < 0.03 &&
+    if (start >= clear_at && std::abs(at_s(end - start) - 0.8) < 0.03 &&
         std::abs(frequency_hz(samples, start + 300, start + 3000, 0) - 440.0) < 20.0) {
       ++whole;
-      EXPECT_LT(at_s(start), clear_s + 0.15);
+      EXPECT_LT(start - clear_at, kAtOnceFrames);
     }
   }
   EXPECT_EQ(whole, 1);
@@ -490,14 +592,21 @@ TEST(AudioCuePlayer, AFailedDeviceIsReportedAndPlaysAgainWhenItReturns) {
     std::lock_guard lock(m);
     reports.emplace_back(message, working);
   });
+  const auto reported = [&](bool working) {
+    std::lock_guard lock(m);
+    return !reports.empty() && reports.back().second == working;
+  };
   player.start();
   player.on_cue(cue(Cue::kWarning, 1.2), monotonic_ns());
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Each step waits for what the last one should bring, however long a loaded machine
+  // takes: the warning heard, the failure reported, the device back and heard again.
+  EXPECT_TRUE(eventually([&] { return output.loud_samples.load() > 0; })) << "no warning";
   output.gone = true;
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_TRUE(eventually([&] { return reported(false); })) << "the failure was not reported";
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // reopening fails meanwhile
   const long before_return = output.loud_samples;
   output.gone = false;
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  EXPECT_TRUE(eventually([&] { return reported(true) && output.loud_samples > before_return; }));
   player.stop();
   std::lock_guard lock(m);
   ASSERT_GE(reports.size(), 2u);

@@ -32,7 +32,7 @@ const std::vector<FieldProbe>& field_probes() {
   static const std::vector<FieldProbe> probes = {
       STEPGUARD_FIELD(source, type), STEPGUARD_FIELD(source, path),
       STEPGUARD_FIELD(source, calibration_file), STEPGUARD_FIELD(source, realtime),
-      STEPGUARD_FIELD(source, loop),
+      STEPGUARD_FIELD(source, loop), STEPGUARD_FIELD(source, keep_every_frame),
       STEPGUARD_FIELD(recording, pair_tolerance_ms), STEPGUARD_FIELD(recording, on_bad_frame),
       STEPGUARD_FIELD(camera, left_device), STEPGUARD_FIELD(camera, right_device),
       STEPGUARD_FIELD(camera, layout), STEPGUARD_FIELD(camera, pixel_format),

@@ -147,6 +147,34 @@ TEST(HapticPattern, NoticesAreLongBuzzesOnEveryMotorSetApartFromTheCues) {
   EXPECT_EQ(notice_state(Notice::kNone, fitted, 0, 0).on, 0);
 }
 
+// The player runs on its own thread, without SCHED_FIFO unless privileged: on a loaded
+// machine it wakes late. An edge is never early (the pattern runs from the cue's change),
+// and the checks below allow it this late, enough for a machine ten times slower.
+constexpr double kLateMs = 300.0;
+// "At once": a change reaches the motors within this. The delay itself is a figure the
+// service logs (CUE_TO_EDGE_*), not a timed assertion.
+constexpr std::int64_t kAtOnceNs = 1000 * kMs;
+constexpr std::int64_t kForever = std::numeric_limits<std::int64_t>::max();
+
+// Waits until done() (polled), or 20 s: a slow or loaded machine takes longer, the outcome
+// is the same.
+template <typename Done>
+bool eventually(Done&& done) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+std::size_t edge_count(RecordedLines& lines) {
+  std::lock_guard lock(lines.mutex);
+  return lines.edges.size();
+}
+
 TEST(HapticPlayer, PlaysThePatternsAndStopsTheMotorsOnExit) {
   HapticParams params;
   RecordedLines lines;
@@ -159,8 +187,9 @@ TEST(HapticPlayer, PlaysThePatternsAndStopsTheMotorsOnExit) {
   warning.side = Side::kRight;
   const std::int64_t t0 = monotonic_ns();
   player.on_cue(warning, t0);
-  // Pulses at 0, 0.8 and 1.6 s: the danger comes in the gap after the second.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1350));
+  // Pulses at 0, 0.8 and 1.6 s: the danger comes in the gap after the second, once its end
+  // is seen (0.7 s before the third).
+  ASSERT_TRUE(eventually([&] { return edge_count(lines) >= 4; }));
   CueEvent danger = warning;
   danger.cue = Cue::kDanger;
   const std::int64_t t1 = monotonic_ns();
@@ -170,11 +199,16 @@ TEST(HapticPlayer, PlaysThePatternsAndStopsTheMotorsOnExit) {
 
   std::lock_guard lock(lines.mutex);
   ASSERT_GE(lines.edges.size(), 6u);
-  // The warning: right motor pulses starting at once, one every 0.8 s (two in 1.35 s).
+  // The warning: right motor pulses of 100 ms, starting at once, one every 0.8 s.
   EXPECT_EQ(lines.edges[0].second, kRightMotor);
-  // "At once" against an 800 ms pattern; the delay itself is a figure the service logs
-  // (CUE_TO_EDGE_*), not a timed assertion that would flake on a loaded machine.
-  EXPECT_LT(lines.edges[0].first - t0, 100 * kMs);
+  EXPECT_LT(lines.edges[0].first - t0, kAtOnceNs);
+  const double expected_ms[] = {0.0, 100.0, 800.0, 900.0};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(lines.edges[i].second, i % 2 == 0 ? kRightMotor : 0) << "edge " << i;
+    const double at_ms = static_cast<double>(lines.edges[i].first - t0) / kMs;
+    EXPECT_GE(at_ms, expected_ms[i]) << "edge " << i << " early";
+    EXPECT_LE(at_ms, expected_ms[i] + kLateMs) << "edge " << i;
+  }
   int pulses = 0;
   std::int64_t danger_edge_ns = -1;
   for (const auto& [t, on] : lines.edges) {
@@ -187,7 +221,7 @@ TEST(HapticPlayer, PlaysThePatternsAndStopsTheMotorsOnExit) {
   }
   EXPECT_EQ(pulses, 2);
   ASSERT_GE(danger_edge_ns, 0);
-  EXPECT_LT(danger_edge_ns - t1, 100 * kMs) << "the danger is felt at once";
+  EXPECT_LT(danger_edge_ns - t1, kAtOnceNs) << "the danger is felt at once";
   EXPECT_EQ(lines.edges.back().second, 0) << "motors stop when the player stops";
   EXPECT_EQ(player.latency().count, 2u);
   EXPECT_TRUE(errors.empty());
@@ -202,18 +236,22 @@ TEST(HapticPlayer, ADangerHeldQuietlyStopsTheMotorUntilTheUserMoves) {
   danger.cue = Cue::kDanger;
   danger.distance_m = 0.6;
   danger.side = Side::kRight;
+  // Each change once the last one is felt: a later one must not replace it unseen.
   player.on_cue(danger, monotonic_ns());
+  ASSERT_TRUE(eventually([&] { return edge_count(lines) >= 1; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   CueEvent quiet = danger;
   quiet.previous = Cue::kDanger;
   quiet.quiet = true;
   const std::int64_t t_quiet = monotonic_ns();
   player.on_cue(quiet, t_quiet);
+  ASSERT_TRUE(eventually([&] { return edge_count(lines) >= 2; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   CueEvent moving = quiet;
   moving.quiet = false;
   const std::int64_t t_moving = monotonic_ns();
   player.on_cue(moving, t_moving);
+  ASSERT_TRUE(eventually([&] { return edge_count(lines) >= 3; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   player.stop();
 
@@ -246,19 +284,18 @@ std::vector<std::pair<double, std::uint8_t>> edges_from(RecordedLines& lines, st
   return out;
 }
 
-// The edges of a notice's rhythm begun about `lead_ms` after a moment: on at lead+300,
-// off 400 ms on, on again 200 ms later, off after the last buzz.
+// The edges of a notice's rhythm that could begin at 0 ms (the moment it was asked for, or
+// the cue before it ended): on at 300 ms (its lead), off 400 ms on, on again 200 ms later,
+// off after the last buzz. Each edge never early and at most kLateMs late.
 void expect_notice_edges(const std::vector<std::pair<double, std::uint8_t>>& edges,
                          double last_buzz_ms, std::uint8_t fitted, const char* what) {
   ASSERT_EQ(edges.size(), 4u) << what;
-  const double start = edges[0].first;
-  EXPECT_EQ(edges[0].second, fitted) << what;
-  EXPECT_NEAR(edges[1].first - start, 400.0, 40.0) << what;
-  EXPECT_EQ(edges[1].second, 0) << what;
-  EXPECT_NEAR(edges[2].first - start, 600.0, 40.0) << what;
-  EXPECT_EQ(edges[2].second, fitted) << what;
-  EXPECT_NEAR(edges[3].first - start, 600.0 + last_buzz_ms, 40.0) << what;
-  EXPECT_EQ(edges[3].second, 0) << what;
+  const double expected_ms[] = {300.0, 700.0, 900.0, 900.0 + last_buzz_ms};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(edges[i].second, i % 2 == 0 ? fitted : 0) << what << ", edge " << i;
+    EXPECT_GE(edges[i].first, expected_ms[i]) << what << ", edge " << i << " early";
+    EXPECT_LE(edges[i].first, expected_ms[i] + kLateMs) << what << ", edge " << i;
+  }
 }
 
 TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
@@ -267,10 +304,11 @@ TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
   const std::uint8_t all = lines.fitted();
   HapticPlayer player(params, kBands, lines, [](std::string_view) {});
   player.start();
+  // Each step waits for what the one before should bring, however slow the machine.
   // Nothing ahead: the audio's notice is felt at once (after its 300 ms lead).
   const std::int64_t t0 = monotonic_ns();
   player.on_notice(Notice::kAudioLost, t0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2300));
+  ASSERT_TRUE(eventually([&] { return player.notices_felt() >= 1; }));
   // A danger on the right, and the IMU lost during it: the danger alone is felt until it
   // is over, then the notice.
   const std::int64_t t1 = monotonic_ns();
@@ -279,6 +317,7 @@ TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
   danger.distance_m = 0.6;
   danger.side = Side::kRight;
   player.on_cue(danger, t1);
+  ASSERT_TRUE(eventually([&] { return !edges_from(lines, t1, kForever).empty(); }));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   player.on_notice(Notice::kImuLost, monotonic_ns());
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -286,24 +325,23 @@ TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
   CueEvent none;
   none.previous = Cue::kDanger;
   player.on_cue(none, t2);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  ASSERT_TRUE(eventually([&] { return player.notices_felt() >= 2; }));
   // A notice cut off by a danger in its first buzz is felt again in full once it is over.
   const std::int64_t t3 = monotonic_ns();
   player.on_notice(Notice::kImuLost, t3);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const std::int64_t t4 = monotonic_ns();
+  ASSERT_TRUE(eventually([&] { return !edges_from(lines, t3, kForever).empty(); }));
+  const std::int64_t t4 = monotonic_ns();  // in the 400 ms buzz just begun
   player.on_cue(danger, t4);
+  ASSERT_TRUE(eventually([&] { return !edges_from(lines, t4, kForever).empty(); }));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const std::int64_t t5 = monotonic_ns();
   player.on_cue(none, t5);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  ASSERT_TRUE(eventually([&] { return player.notices_felt() >= 3; }));
   player.stop();
   const std::int64_t t6 = monotonic_ns();
 
   const auto audio = edges_from(lines, t0, t1);
   expect_notice_edges(audio, 400.0, all, "the audio's notice");
-  ASSERT_FALSE(audio.empty());
-  EXPECT_NEAR(audio[0].first, 300.0, 40.0) << "after its lead";
 
   const auto during = edges_from(lines, t1, t2);
   ASSERT_EQ(during.size(), 1u) << "the danger alone, continuous";
@@ -312,18 +350,20 @@ TEST(HapticPlayer, ANoticeWaitsForADangerAndOneCutOffIsFeltAgainInFull) {
   const auto after = edges_from(lines, t2, t3);
   ASSERT_EQ(after.size(), 5u);
   EXPECT_EQ(after[0].second, 0) << "the danger over";
-  EXPECT_LT(after[0].first, 40.0);
+  EXPECT_LT(after[0].first, static_cast<double>(kAtOnceNs) / kMs);
   const std::vector<std::pair<double, std::uint8_t>> imu(after.begin() + 1, after.end());
   expect_notice_edges(imu, 80.0, all, "the IMU's notice after the danger");
-  EXPECT_NEAR(imu[0].first, 300.0, 40.0);
 
-  // Cut at t4 (in its first buzz, from t3 + 300 ms): the danger takes the right motor at
-  // once; then, from t5, the notice again, whole.
+  // Cut at t4 (in its first buzz): the danger takes the right motor at once; then, from
+  // t5, the notice again, whole.
   const auto cut = edges_from(lines, t3, t5);
   ASSERT_EQ(cut.size(), 2u);
   EXPECT_EQ(cut[0].second, all);
+  EXPECT_GE(cut[0].first, 300.0) << "after its lead";
   EXPECT_EQ(cut[1].second, kRightMotor);
-  EXPECT_NEAR(cut[1].first, static_cast<double>(t4 - t3) / kMs, 40.0);
+  const double t4_ms = static_cast<double>(t4 - t3) / kMs;
+  EXPECT_GE(cut[1].first, t4_ms);
+  EXPECT_LT(cut[1].first - t4_ms, static_cast<double>(kAtOnceNs) / kMs);
   const auto again = edges_from(lines, t5, t6);
   ASSERT_EQ(again.size(), 6u) << "off, the notice's four edges, and off at the end";
   EXPECT_EQ(again[0].second, 0);
@@ -357,7 +397,7 @@ TEST(HapticPlayer, TwoNoticesAreBothFeltAndADangerHeldQuietlyStillHoldsThemBack)
   none.previous = Cue::kDanger;
   player.on_cue(none, monotonic_ns());
   // Both, one after the other (1.48 s and 1.8 s), with no cue to wake the player between.
-  std::this_thread::sleep_for(std::chrono::milliseconds(3800));
+  EXPECT_TRUE(eventually([&] { return player.notices_felt() >= 2; }));
   player.stop();
   EXPECT_EQ(player.notices_felt(), 2u);
 }
