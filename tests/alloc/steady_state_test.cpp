@@ -177,6 +177,9 @@ std::uint64_t threaded_allocations(const Walk& walk, MatcherEngine engine, int f
   Config config;
   config.source.realtime = false;
   config.matcher.engine = engine;
+  // Faults are not under test: a slow start (a loaded machine) would raise "frames
+  // stopped", and its recovery's log line allocates inside the counted frames.
+  config.arbiter.fault_after_s = 30.0;
   Logger logger(LogLevel::kError);
   std::FILE* json = std::fopen("/dev/null", "w");
   EXPECT_NE(json, nullptr);

@@ -60,6 +60,19 @@ class NotifySocket {
     }
     return false;
   }
+  // Messages until `n` of them start with `prefix` (counting those seen already), or the
+  // time is up.
+  bool wait_for_count(const std::string& prefix, int n, double seconds) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    while (count(prefix) < n && Clock::now() < deadline) {
+      char buffer[4096];
+      const ssize_t n_read = ::recv(fd_, buffer, sizeof buffer, 0);
+      if (n_read > 0) {
+        seen_.emplace_back(buffer, static_cast<std::size_t>(n_read));
+      }
+    }
+    return count(prefix) >= n;
+  }
   int count(const std::string& prefix) const {
     int n = 0;
     for (const std::string& m : seen_) {
@@ -116,22 +129,22 @@ TEST(ServiceNotify, ReadyWatchdogReloadAndStopAsSystemdSeesThem) {
   ASSERT_TRUE(systemd.wait_for("READY=1", 60.0)) << read_file(log);
   EXPECT_NE(read_file(log).find("ready (SOURCE="), std::string::npos) << read_file(log);
   systemd.forget();
-  ASSERT_TRUE(systemd.wait_for("STATUS=", 3.0));
+  // Waits are bounds for a hang, not timings: a slow or loaded machine takes longer.
+  ASSERT_TRUE(systemd.wait_for("STATUS=", 30.0));
   EXPECT_NE(systemd.seen().back().find("frames/s, cue "), std::string::npos)
       << systemd.seen().back();
-  systemd.wait_for("never", 1.5);
-  // Half of WatchdogSec: a ping every 0.2 s.
-  EXPECT_GE(systemd.count("WATCHDOG=1"), 5) << "the watchdog was not fed";
+  // Half of WatchdogSec: a ping every 0.2 s. Counted, not timed.
+  EXPECT_TRUE(systemd.wait_for_count("WATCHDOG=1", 5, 30.0)) << "the watchdog was not fed";
 
   // A file with an error: refused by name, line and column; the service goes on.
   write_file(config, good + "mount:\n  tilt_deg: 400\n");
   systemd.forget();
   ::kill(child, SIGHUP);
-  ASSERT_TRUE(systemd.wait_for("RELOADING=1", 5.0));
-  ASSERT_TRUE(systemd.wait_for("READY=1", 5.0));
+  ASSERT_TRUE(systemd.wait_for("RELOADING=1", 30.0));
+  ASSERT_TRUE(systemd.wait_for("READY=1", 30.0));
   systemd.forget();
-  systemd.wait_for("never", 1.0);
-  EXPECT_GE(systemd.count("WATCHDOG=1"), 3) << "the service stopped after a bad reload";
+  EXPECT_TRUE(systemd.wait_for_count("WATCHDOG=1", 3, 30.0))
+      << "the service stopped after a bad reload";
   const std::string refused = read_file(log);
   EXPECT_NE(refused.find("reload refused, the running configuration is kept"), std::string::npos)
       << refused;
@@ -144,7 +157,7 @@ TEST(ServiceNotify, ReadyWatchdogReloadAndStopAsSystemdSeesThem) {
   write_file(config, good + "rectifier:\n  width_px: 160\n  height_px: 120\n");
   systemd.forget();
   ::kill(child, SIGHUP);
-  ASSERT_TRUE(systemd.wait_for("RELOADING=1", 5.0));
+  ASSERT_TRUE(systemd.wait_for("RELOADING=1", 30.0));
   // The rebuild sends no pings: the watchdog is given 30 s for it, and WatchdogSec= back
   // with the READY=1 after it.
   EXPECT_NE(systemd.seen().back().find("\nWATCHDOG_USEC=30000000"), std::string::npos)
@@ -162,11 +175,10 @@ TEST(ServiceNotify, ReadyWatchdogReloadAndStopAsSystemdSeesThem) {
   write_file(config, source + "  calibration_file: /nonexistent/stereo.yaml\n" + outputs_off);
   systemd.forget();
   ::kill(child, SIGHUP);
-  ASSERT_TRUE(systemd.wait_for("RELOADING=1", 5.0));
+  ASSERT_TRUE(systemd.wait_for("RELOADING=1", 30.0));
   ASSERT_TRUE(systemd.wait_for("READY=1", 30.0)) << read_file(log);
   systemd.forget();
-  systemd.wait_for("never", 1.0);
-  EXPECT_GE(systemd.count("WATCHDOG=1"), 3)
+  EXPECT_TRUE(systemd.wait_for_count("WATCHDOG=1", 3, 30.0))
       << "the service stopped after a reload it could not run";
   const std::string restored = read_file(log);
   EXPECT_NE(restored.find("the reloaded configuration cannot run, the one before is restored"),
@@ -176,7 +188,7 @@ TEST(ServiceNotify, ReadyWatchdogReloadAndStopAsSystemdSeesThem) {
 
   systemd.forget();
   ::kill(child, SIGTERM);
-  EXPECT_TRUE(systemd.wait_for("STOPPING=1", 5.0));
+  EXPECT_TRUE(systemd.wait_for("STOPPING=1", 30.0));
   int status = 0;
   ASSERT_EQ(::waitpid(child, &status, 0), child);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file(log);

@@ -177,8 +177,9 @@ TEST(Walks, DemoWalkCuesFollowEveryLabelledChangeWithinASecond) {
 namespace stepguard::testing {
 namespace {
 
-// Delivers a walk's first frames, then goes silent for longer than fault_after_s (a camera
-// gone, a stalled stage), then delivers frames again.
+// Delivers a walk's first frames, then goes silent for 3 s, three times fault_after_s (a
+// camera gone, a stalled stage): a margin for a slow or loaded machine, whose pipeline may
+// still be busy with the last frames when the silence begins. Then it delivers frames again.
 class StallingSource : public FrameSource {
  public:
   StallingSource(const std::filesystem::path& walk, int before, int after)
@@ -188,7 +189,7 @@ class StallingSource : public FrameSource {
 
   bool read(StereoFrame& frame) override {
     if (delivered_ == before_) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+      std::this_thread::sleep_for(std::chrono::milliseconds(3000));
     }
     if (delivered_ == before_ + after_ || !replay_.read(frame)) {
       return false;
@@ -211,6 +212,9 @@ TEST(Walks, APipelineThatStopsDeliveringIsAFaultAndRecovers) {
   Config config;
   config.source.path = walk.string();
   config.source.realtime = true;
+  // Every frame is processed, late if the machine is slow: recovery needs a fresh window
+  // of frames after the silence, which dropped frames could leave unfilled.
+  config.source.keep_every_frame = true;
   char* text = nullptr;
   std::size_t size = 0;
   std::FILE* console = open_memstream(&text, &size);
@@ -221,6 +225,7 @@ TEST(Walks, APipelineThatStopsDeliveringIsAFaultAndRecovers) {
     StallingSource source(walk, 20, 30);
     StereoPipeline pipeline(source, alerts,
                             pipeline_params(config, calibration_for(config.source)));
+    alerts.start_clock(monotonic_ns());
     pipeline.start();
     pipeline.wait();
   }
@@ -228,22 +233,36 @@ TEST(Walks, APipelineThatStopsDeliveringIsAFaultAndRecovers) {
   const std::string lines(text, size);
   std::free(text);
   std::printf("%s", lines.c_str());
-  const auto fault = lines.find("FAULT");
+  // The silence's fault, not one of a slow start (a first frame later than fault_after_s on
+  // a loaded machine): it names a frame from the tenth on, the last before the silence.
+  std::size_t fault = std::string::npos;
+  for (std::size_t at = lines.find("FAULT"); at != std::string::npos && fault == std::string::npos;
+       at = lines.find("FAULT", at + 1)) {
+    const std::size_t line_start = lines.rfind('\n', at) + 1;  // npos + 1 == 0: the first line
+    double t_s = 0.0;
+    unsigned long long frame = 0;
+    if (std::sscanf(lines.c_str() + line_start, "[%lf s] frame %llu", &t_s, &frame) == 2 &&
+        frame >= 10) {
+      fault = at;
+    }
+  }
   ASSERT_NE(fault, std::string::npos) << "a silent pipeline was not told to the user";
   EXPECT_NE(lines.find("clear", fault), std::string::npos) << "no recovery after the stall";
 }
 
-// A sink that blocks for 1.5 s on the first report of a frame from `block_from` on, as an
+// A sink that blocks for 3 s on the first report of a frame from `block_from` on, as an
 // alert stage stuck in a device call. By frame, not by report count: a loaded machine (a
 // sanitizer build beside other tests) drops frames the runtime cannot keep up with, and
 // then a 20th report may never come.
 class BlockingSink : public ReportSink {
  public:
+  static constexpr double kBlockS = 3.0;
+
   explicit BlockingSink(std::uint64_t block_from) : block_from_(block_from) {}
   void on_report(const HazardReport& report) override {
     if (!blocked_ && report.frame_index >= block_from_) {
       blocked_ = true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+      std::this_thread::sleep_for(std::chrono::duration<double>(kBlockS));
     }
   }
 
@@ -253,9 +272,9 @@ class BlockingSink : public ReportSink {
 };
 
 TEST(Walks, AStageStuckOnOneFrameIsNamedButWaitingForFramesIsNot) {
-  // The source goes silent for 1.5 s after 10 frames (waiting for a camera: alive), and
-  // the sink blocks for 1.5 s on the first report from frame 19 on (stuck: the watchdog
-  // must stop).
+  // The source goes silent for 3 s after 10 frames (waiting for a camera: alive), and the
+  // sink blocks for 3 s on the first report from frame 19 on (stuck: the watchdog must
+  // stop).
   const auto walk = generated_walk("flat-floor", 640, 480);
   Config config;
   config.source.path = walk.string();
@@ -263,7 +282,9 @@ TEST(Walks, AStageStuckOnOneFrameIsNamedButWaitingForFramesIsNot) {
   StallingSource source(walk, 10, 20);
   StereoPipeline pipeline(source, sink, pipeline_params(config, calibration_for(config.source)));
   pipeline.start();
-  constexpr std::int64_t kLimitNs = 500'000'000;
+  // Half the block: no other stage works 1.5 s on one frame, even under a sanitizer on a
+  // loaded machine; the silence of the source is twice as long.
+  constexpr std::int64_t kLimitNs = 1'500'000'000;
   std::map<PipelineStage, double> longest;
   while (!pipeline.finished()) {
     if (const std::optional<StageStall> stall = pipeline.stalled(monotonic_ns(), kLimitNs)) {
@@ -275,10 +296,13 @@ TEST(Walks, AStageStuckOnOneFrameIsNamedButWaitingForFramesIsNot) {
   for (const auto& [stage, busy_s] : longest) {
     std::printf("stalled: %s, busy %.2f s\n", std::string(to_string(stage)).c_str(), busy_s);
   }
-  ASSERT_EQ(longest.size(), 1U) << "only the stuck stage may be called stalled";
-  EXPECT_EQ(longest.begin()->first, PipelineStage::kAlert);
-  EXPECT_GT(longest.begin()->second, 1.0);
-  EXPECT_LT(longest.begin()->second, 2.0);
+  EXPECT_EQ(longest.count(PipelineStage::kCapture), 0U) << "waiting for frames is no stall";
+  ASSERT_EQ(longest.count(PipelineStage::kAlert), 1U) << "the stuck stage was not named";
+  EXPECT_EQ(longest.size(), 1U) << "only the stuck stage may be called stalled";
+  // Seen busy for most of its block (polled every 20 ms, late on a loaded machine) and
+  // not counted from before it: a generous upper bound, the block and as much again.
+  EXPECT_GT(longest[PipelineStage::kAlert], BlockingSink::kBlockS - 1.0);
+  EXPECT_LT(longest[PipelineStage::kAlert], 2.0 * BlockingSink::kBlockS);
 }
 
 }  // namespace

@@ -420,7 +420,7 @@ TEST_F(AlsaFile, ADangerBackSoonIsNotAnnouncedAgain) {
 TEST_F(AlsaFile, TheImuLostIsToldWhileNoCueIsOnNeverOverADanger) {
   AudioParams params;
   CuePhrases phrases;
-  phrases.imu_lost = tone_phrase(300.0, 0.5);  // stands in for "motion sensor lost"
+  phrases.imu_lost = tone_phrase(300.0, 0.5);            // stands in for "motion sensor lost"
   std::size_t lost_at = 0, danger_at = 0, clear_at = 0;  // frames of the stream at each
   std::uint64_t told = 0;
   bool first_told = false;

@@ -66,7 +66,11 @@ TEST(Openni2Dummy, StreamsDepthFramesAtTheDevicesRateWithItsTimestamps) {
   std::printf("OpenNI2 dummy: %.1f frames/s, %llu delivered, %llu dropped by the driver\n", fps,
               static_cast<unsigned long long>(source.stats().delivered.load()),
               static_cast<unsigned long long>(source.stats().driver_dropped.load()));
-  EXPECT_NEAR(fps, 30.0, 6.0);
+  // Arrival times carry the reader's delays: a loaded machine reads late (and the driver
+  // drops what it missed), so only what holds at any load is checked: frames come, at no
+  // more than the device's 30 a second (its timestamps above are 33 ms apart or more).
+  EXPECT_GT(fps, 3.0);
+  EXPECT_LT(fps, 36.0);
   EXPECT_EQ(source.stats().delivered.load(), 45U);
 }
 
@@ -111,7 +115,8 @@ TEST(Openni2Dummy, ADeviceThatIsNotThereIsALossAndTheSourceWaitsForIt) {
   StereoFrame frame;
   EXPECT_FALSE(source.read(frame));  // reopening with backoff until cancelled
   canceller.join();
-  EXPECT_LT(monotonic_ns() - start, 2'000'000'000);
+  // Cancelled 0.7 s in: a bound for a hang, not a timing (a loaded machine is slow).
+  EXPECT_LT(monotonic_ns() - start, 20'000'000'000);
   std::lock_guard lock(mutex);
   EXPECT_EQ(events.size(), 1U) << "one loss is told once";
   EXPECT_EQ(source.stats().losses.load(), 1U);

@@ -184,7 +184,8 @@ TEST_F(ReplaySourceTest, CancelWakesAPacedReadWaitingForAFarFrame) {
   const auto start = std::chrono::steady_clock::now();
   EXPECT_FALSE(source.read(frame));
   stopper.join();
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  // Cancelled 0.1 s in, an hour before the frame: a bound for a hang, not a timing.
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
 }
 
 TEST_F(ReplaySourceTest, MissingIndexIsAnError) {
