@@ -169,9 +169,8 @@ if(NOT STEPGUARD_SANITIZE)
                                   $<TARGET_FILE:stepguard_integration_tests>
                                   $<TARGET_FILE:stepguard> ${CMAKE_CURRENT_BINARY_DIR}/vm)
   # The guest sees the host's tree read-only: the walk it replays (the curb walk, in
-  # HapticWalk) must be rendered first. It runs after the audio walk, which replays the
-  # same walk, as before the fixture.
-  set_tests_properties(device_vm PROPERTIES TIMEOUT 3000 LABELS "integration;vm"
-                                          FIXTURES_REQUIRED generated_walks
-                                          DEPENDS AudioWalk.SoundsFollowTheLabelsOfACurbWalk)
+  # HapticWalk) must be rendered first (the fixture). The longest test, it starts first
+  # (COST), and the other suites share the second core meanwhile.
+  set_tests_properties(device_vm PROPERTIES TIMEOUT 3000 LABELS "integration;vm" COST 10000
+                                          FIXTURES_REQUIRED generated_walks)
 endif()
