@@ -313,8 +313,8 @@ int main_with_exceptions(int argc, char** argv) {
     return app.exit(e);
   }
 
-  const bool takes_signals =
-      run->parsed() || replay->parsed() || record->parsed() || bench->parsed();
+  // bench measures and ends; Ctrl-C ends it at once, as it does the offline verbs.
+  const bool takes_signals = run->parsed() || replay->parsed() || record->parsed();
   if (!takes_signals) {
     unblock_stop_signals();
   }

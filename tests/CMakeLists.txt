@@ -83,9 +83,12 @@ message(STATUS "Generated walks: ${STEPGUARD_GENERATED_DIR}")
 # folder of that name, an older tree's, is left alone.
 set(generated_link ${PROJECT_SOURCE_DIR}/build/generated)
 if(IS_SYMLINK ${generated_link} OR NOT EXISTS ${generated_link})
-  file(MAKE_DIRECTORY ${STEPGUARD_GENERATED_DIR})
+  file(MAKE_DIRECTORY ${STEPGUARD_GENERATED_DIR} ${PROJECT_SOURCE_DIR}/build)
   file(REMOVE ${generated_link})
-  file(CREATE_LINK ${STEPGUARD_GENERATED_DIR} ${generated_link} SYMBOLIC)
+  file(CREATE_LINK ${STEPGUARD_GENERATED_DIR} ${generated_link} RESULT link_result SYMBOLIC)
+  if(NOT link_result EQUAL 0)
+    message(WARNING "build/generated: ${link_result}")
+  endif()
 endif()
 
 # The walk fixture, compiled once for the three programs that render or replay walks.

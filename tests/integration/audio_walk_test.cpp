@@ -113,8 +113,10 @@ TEST(AudioWalk, SoundsFollowTheLabelsOfACurbWalk) {
   // then beeps, higher than the warning's: the edge is nearer;
   ASSERT_NE(phrase + 1, runs.end());
   EXPECT_GT(zero_crossing_hz(stereo, *(phrase + 1), rate), warning_hz);
-  // and silence once the cue has cleared: the stream goes on after the last sound.
-  EXPECT_GT(stereo.size() / 2, runs.back().end) << "silence at the walk's end";
+  // and silence once the cue has cleared: the walk runs on for seconds after it, so the
+  // stream holds more than 0.3 s of silence after the last sound even when the player was
+  // woken late.
+  EXPECT_GT(at_s(stereo.size() / 2 - runs.back().end), 0.3) << "silence at the walk's end";
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,6 +55,7 @@ class NotifySocket {
         continue;
       }
       seen_.emplace_back(buffer, static_cast<std::size_t>(n));
+      seen_at_.push_back(Clock::now());
       if (seen_.back().rfind(want, 0) == 0) {
         return true;
       }
@@ -69,6 +71,7 @@ class NotifySocket {
       const ssize_t n_read = ::recv(fd_, buffer, sizeof buffer, 0);
       if (n_read > 0) {
         seen_.emplace_back(buffer, static_cast<std::size_t>(n_read));
+        seen_at_.push_back(Clock::now());
       }
     }
     return count(prefix) >= n;
@@ -80,13 +83,36 @@ class NotifySocket {
     }
     return n;
   }
-  void forget() { seen_.clear(); }
+  // The median time between messages starting with `prefix`, s (-1 with fewer than two).
+  double median_gap_s(const std::string& prefix) const {
+    std::vector<double> gaps;
+    std::optional<Clock::time_point> last;
+    for (std::size_t i = 0; i < seen_.size(); ++i) {
+      if (seen_[i].rfind(prefix, 0) == 0) {
+        if (last) {
+          gaps.push_back(std::chrono::duration<double>(seen_at_[i] - *last).count());
+        }
+        last = seen_at_[i];
+      }
+    }
+    if (gaps.empty()) {
+      return -1.0;
+    }
+    std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2),
+                     gaps.end());
+    return gaps[gaps.size() / 2];
+  }
+  void forget() {
+    seen_.clear();
+    seen_at_.clear();
+  }
   const std::vector<std::string>& seen() const { return seen_; }
 
  private:
   fs::path path_;
   int fd_ = -1;
   std::vector<std::string> seen_;
+  std::vector<Clock::time_point> seen_at_;  // when each of seen_ came
 };
 
 std::string read_file(const fs::path& path) {
@@ -133,8 +159,14 @@ TEST(ServiceNotify, ReadyWatchdogReloadAndStopAsSystemdSeesThem) {
   ASSERT_TRUE(systemd.wait_for("STATUS=", 30.0));
   EXPECT_NE(systemd.seen().back().find("frames/s, cue "), std::string::npos)
       << systemd.seen().back();
-  // Half of WatchdogSec: a ping every 0.2 s. Counted, not timed.
+  // Half of WatchdogSec: a ping every 0.2 s. Counted, and their rate bounded loosely (the
+  // service's loop wakes every 50 ms): a service pinging at WatchdogSec (0.4 s) or slower
+  // would be killed by systemd under the least load, and fails here.
   EXPECT_TRUE(systemd.wait_for_count("WATCHDOG=1", 5, 30.0)) << "the watchdog was not fed";
+  const double gap_s = systemd.median_gap_s("WATCHDOG=1");
+  std::printf("watchdog pings: median %.3f s apart\n", gap_s);
+  EXPECT_GT(gap_s, 0.0);
+  EXPECT_LT(gap_s, 0.4) << "pings no more often than WatchdogSec";
 
   // A file with an error: refused by name, line and column; the service goes on.
   write_file(config, good + "mount:\n  tilt_deg: 400\n");

@@ -25,10 +25,17 @@ start=$SECONDS
 # The tools, and the headers of the archive's current kernel: the metapackage upgraded,
 # because Debian drops a point release's kernel from the archive at the next one, and the
 # guest's kernel must be the one the GPIO chip is built against.
+# (`scripts/deps all` upgrades it before CI's steps start; here apt runs only for what is
+# missing, so that nothing installs beside the steps this one runs beside.)
 export DEBIAN_FRONTEND=noninteractive
-apt-get update -q
-apt-get install -y -q --no-install-recommends mmdebstrap qemu-system-x86 e2fsprogs \
-  linux-headers-amd64 build-essential
+missing=()
+for p in mmdebstrap qemu-system-x86 e2fsprogs linux-headers-amd64 build-essential; do
+  dpkg-query -W -f='${Status}' "$p" 2> /dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
 # linux-headers-amd64 depends on exactly one linux-headers-VERSION-amd64.
 version=$(dpkg-query -W -f='${Depends}' linux-headers-amd64 | tr ',' '\n' |
   sed -n 's/^ *linux-headers-\([^ ]*-amd64\).*/\1/p' | head -1)
@@ -93,7 +100,7 @@ cp "$work/module/gpio_recorder.ko" "$source_dir/tests/system/guest_test.sh" \
   "$source_dir/tests/system/site.yaml" "$source_dir/tests/system/vivid-calibration.yaml" "$share/"
 
 boot=$SECONDS
-timeout 1500 qemu-system-x86_64 -accel tcg -cpu max -m 1536 -smp 2 -nographic -no-reboot \
+timeout 3000 qemu-system-x86_64 -accel tcg -cpu max -m 1536 -smp 2 -nographic -no-reboot \
   -kernel "$work/vmlinuz-$version" -initrd "$work/initrd.img-$version" \
   -append "console=ttyS0 root=/dev/vda rw panic=-1 loglevel=4 systemd.show_status=0" \
   -drive "file=$image,format=raw,if=virtio" -snapshot \

@@ -269,7 +269,6 @@ TEST(V4l2Vivid, NegotiatesTheAskedFormatAndRefusesOneTheDriverLacksByName) {
 TEST(V4l2Vivid, PairsTwoDevicesAtTheirFrameRateWithDriverTimestamps) {
   SKIP_WITHOUT_VIVID();
   for (const CameraPixelFormat format : {CameraPixelFormat::kGrey, CameraPixelFormat::kYuyv}) {
-    const std::int64_t opened = now_ns();
     V4l2StereoSource source(vivid_pair(format), {});
     ASSERT_TRUE(source.streaming());
     StereoFrame frame;
@@ -317,10 +316,9 @@ TEST(V4l2Vivid, PairsTwoDevicesAtTheirFrameRateWithDriverTimestamps) {
     // as it starts filling it: its stamps run up to one period ahead of the clock, so these
     // figures are negative.)
     EXPECT_LT(std::abs(latency_ms[latency_ms.size() / 2]), 1000.0);
-    // A frame is dropped unpaired at most once: no more than the two devices delivered
-    // while streaming (a few buffers of slack).
-    const double streamed_s = static_cast<double>(now_ns() - opened) * 1e-9;
-    EXPECT_LE(static_cast<double>(stats.unpaired.load()), 2.0 * 30.0 * streamed_s + 8.0);
+    // Most frames pair: no more dropped unpaired than pairs delivered (under load 38 of
+    // about 190 frames were; a pairing that fails drops nearly all of them).
+    EXPECT_LE(stats.unpaired.load(), static_cast<std::uint64_t>(kPairs));
   }
 }
 
