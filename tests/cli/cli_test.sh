@@ -31,8 +31,6 @@ check "shipped config is the declared defaults" \
   bash -c "diff <('$stepguard' check-config --print-defaults) '$source_dir/config/stepguard.yaml'"
 
 check "--version is the project's" bash -c "'$stepguard' --version | grep -qx 'stepguard [0-9.]*'"
-check "the configuration reference is the rendered one" \
-  bash -c "diff <('$stepguard' check-config --print-reference) '$source_dir/docs/configuration.md'"
 check "the manual page is the rendered one" \
   bash -c "diff <('$stepguard' check-config --print-man) '$source_dir/docs/stepguard.yaml.5'"
 

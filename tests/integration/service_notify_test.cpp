@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "support/test_paths.h"
 #include "walk_fixture.h"
 
 namespace stepguard::testing {

@@ -1,4 +1,5 @@
 #include "pipeline/block_matcher.h"
+#include "support/test_paths.h"
 
 #include <gtest/gtest.h>
 

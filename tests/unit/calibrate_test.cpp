@@ -23,6 +23,7 @@
 #include "drivers/jpeg_file.h"
 #include "drivers/replay_source.h"
 #include "pipeline/stereo_calibrator.h"
+#include "support/test_paths.h"
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/sequence.h"
 

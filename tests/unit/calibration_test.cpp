@@ -14,6 +14,7 @@
 #include "drivers/calibration_io.h"
 #include "drivers/recording_error.h"
 #include "pipeline/stereo_rectifier.h"
+#include "support/test_paths.h"
 
 namespace stepguard {
 namespace {

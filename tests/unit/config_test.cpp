@@ -11,6 +11,7 @@
 #include "config/config_loader.h"
 #include "config/config_render.h"
 #include "config/parameters.h"
+#include "support/test_paths.h"
 
 namespace stepguard {
 namespace {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "pipeline/gait_model.h"
+#include "support/test_paths.h"
 
 namespace stepguard {
 namespace {

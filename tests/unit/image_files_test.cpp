@@ -1,4 +1,5 @@
 #include "drivers/image_files.h"
+#include "support/test_paths.h"
 
 #include <gtest/gtest.h>
 

@@ -7,6 +7,7 @@
 
 #include "pipeline/classification_metrics.h"
 #include "pipeline/disparity_metrics.h"
+#include "support/test_paths.h"
 
 namespace stepguard {
 namespace {
