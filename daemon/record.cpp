@@ -1,4 +1,5 @@
 #include "daemon/record.h"
+#include "daemon/service.h"
 
 #include <atomic>
 #include <chrono>
@@ -121,13 +122,9 @@ RecordStats record_session(const Config& config, const RecordRequest& request, L
     }
   });
 
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
   const timespec poll{0, 50'000'000};
   while (!capture_done.load()) {
-    const int signal = sigtimedwait(&set, nullptr, &poll);
+    const int signal = wait_stop_signal(poll);
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (signal == SIGINT || signal == SIGTERM ||

@@ -1,5 +1,6 @@
 #include "daemon/service.h"
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -24,25 +25,70 @@
 
 namespace stepguard {
 
-void block_stop_signals() {
+namespace {
+
+// A stop signal taken by a thread that does not block it: one that a runtime or a library
+// started before main (ThreadSanitizer's does), where the default action would end the
+// process uncleanly. The handler keeps it for the service's loop; a stop outranks a reload.
+std::atomic<int> caught_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the handler stores without a lock");
+
+extern "C" void keep_stop_signal(int signal) {
+  if (signal != SIGHUP || caught_signal.load() == 0) {
+    caught_signal.store(signal);
+  }
+}
+
+sigset_t stop_signals() {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGHUP);
+  return set;
+}
+
+}  // namespace
+
+void block_stop_signals() {
+  struct sigaction action = {};
+  action.sa_handler = &keep_stop_signal;
+  sigemptyset(&action.sa_mask);
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    sigaction(signal, &action, nullptr);
+  }
+  const sigset_t set = stop_signals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
 void unblock_stop_signals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGHUP);
+  struct sigaction action = {};
+  action.sa_handler = SIG_DFL;
+  sigemptyset(&action.sa_mask);
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    sigaction(signal, &action, nullptr);
+  }
+  const sigset_t set = stop_signals();
   pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
 }
 
+int wait_stop_signal(const timespec& timeout) {
+  if (const int caught = caught_signal.exchange(0); caught != 0) {
+    return caught;
+  }
+  const sigset_t set = stop_signals();
+  const int signal = sigtimedwait(&set, nullptr, &timeout);
+  if (signal > 0) {
+    return signal;
+  }
+  return caught_signal.exchange(0);
+}
+
 int take_pending_stop_signal() {
+  if (const int caught = caught_signal.load(); caught == SIGINT || caught == SIGTERM) {
+    caught_signal.store(0);
+    return caught;
+  }
   sigset_t pending;
   sigemptyset(&pending);
   sigpending(&pending);
@@ -330,11 +376,6 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   }
   alerts.start_clock(monotonic_ns());
   pipeline.start();
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGHUP);
   const timespec poll{0, 50'000'000};
   RunEnd end;
   bool ready = false;
@@ -343,7 +384,7 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   std::int64_t status_ns = monotonic_ns();
   std::uint64_t status_reports = 0;
   while (!pipeline.finished()) {
-    const int signal = sigtimedwait(&set, nullptr, &poll);
+    const int signal = wait_stop_signal(poll);
     if (signal == SIGINT || signal == SIGTERM) {
       logger.info("stopping on signal", {{"SIGNAL", std::to_string(signal)}});
       notifier.stopping();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <string>
 
@@ -40,8 +41,13 @@ void apply_process_settings(const Config& config);
 
 // Blocks SIGINT, SIGTERM and SIGHUP in the calling thread and those it creates. main()
 // calls it first, before any thread and any slow initialisation, so that a stop or a
-// reload at any moment of startup waits, pending, for the service to take it.
+// reload at any moment of startup waits, pending, for the service to take it. A thread
+// that existed before (a runtime's) takes them through a handler that keeps them for
+// wait_stop_signal, instead of their default action.
 void block_stop_signals();
+
+// Waits up to `timeout` for SIGINT, SIGTERM or SIGHUP; returns it, or 0 or -1 for none.
+int wait_stop_signal(const timespec& timeout);
 
 // Undoes block_stop_signals, for the verbs that take no signals of their own (a pending
 // one then acts as it would have: Ctrl-C ends an evaluation).
