@@ -374,6 +374,7 @@ TEST(ConfigLoad, NonDefaultFileLoadsEveryValue) {
   calibration_file: "cal/stereo rig.yaml"
   realtime: false
   loop: true
+  keep_every_frame: true
 recording: {pair_tolerance_ms: 5.5, on_bad_frame: skip}
 camera:
   left_device: /dev/v4l/by-path/left
