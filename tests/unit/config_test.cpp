@@ -528,7 +528,8 @@ log: {level: debug}
   // clang-format off
   Config expected;
   expected.source = {.type = SourceType::kV4l2, .path = "/data/MH_01_easy",
-                     .calibration_file = "cal/stereo rig.yaml", .realtime = false, .loop = true};
+                     .calibration_file = "cal/stereo rig.yaml", .realtime = false, .loop = true,
+                     .keep_every_frame = true};
   expected.recording = {.pair_tolerance_ms = 5.5, .on_bad_frame = BadFramePolicy::kSkip};
   expected.camera = {.left_device = "/dev/v4l/by-path/left",
                      .right_device = "/dev/v4l/by-path/right", .layout = CameraLayout::kSideBySide,
