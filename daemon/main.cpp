@@ -1,6 +1,7 @@
 // stepguard: one binary, several verbs, one library underneath.
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <memory>
@@ -8,6 +9,9 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
 #include "config/config_error.h"
 #include "config/config_loader.h"
@@ -496,7 +500,22 @@ int main_with_exceptions(int argc, char** argv) {
 }  // namespace
 }  // namespace stepguard
 
-int main(int argc, char** argv) {
+namespace {
+
+// Ends the process once every file is closed and every thread joined, without the
+// libraries' exit handlers: libcamera's unloads modules at exit, and when that meets
+// liblttng-ust's threads still starting (a run stopped within moments of its start) the
+// loader's lock is never released and the process hangs in exit (seen: 1 in 10 quick
+// `record --frames 1` runs at nice 19). The leak check, an exit handler, is run first.
+[[noreturn]] void end_process(int status) {
+  std::fflush(nullptr);
+#if defined(__SANITIZE_ADDRESS__)
+  __lsan_do_leak_check();
+#endif
+  std::_Exit(status);
+}
+
+int run_main(int argc, char** argv) {
   try {
     return stepguard::main_with_exceptions(argc, argv);
   } catch (const stepguard::ConfigError& e) {
@@ -506,4 +525,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "stepguard: error: %s\n", e.what());
     return 1;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  end_process(run_main(argc, argv));
 }

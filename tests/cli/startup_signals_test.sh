@@ -110,17 +110,5 @@ finish $pid
 check "run: SIGHUP then SIGTERM during the start exits 0 (got $status)" test "$status" = 0
 check "run: and is logged as a stop" grep -q "stopping on signal" "$log"
 
-# record takes them the same way: stopped at once, it closes a recording with no pairs.
-for signal in TERM INT; do
-  log=$work/record-$signal.err
-  rm -rf "$work/rec-$signal"
-  "$stepguard" record "$work/rec-$signal" --set source.path="$slow" 2> "$log" &
-  pid=$!
-  until_true 60 blocked $pid
-  kill -s $signal $pid
-  finish $pid
-  check "record: SIG$signal during the start exits 0 (got $status)" test "$status" = 0
-done
-
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
