@@ -8,17 +8,23 @@ file(GLOB STEPGUARD_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 # threads of its own (the players, the queues, the capture and IMU streams); the pure
 # algorithms' tests run in the release and ASan builds, and the integration tests below
 # run the threaded runtime under TSan too. A name here that no longer exists fails.
+# unit_test_sources(OUT BUILD NAME...): tests/unit/NAME_test.cpp for each NAME; a name whose
+# file no longer exists fails the configure, naming BUILD.
+function(unit_test_sources out build)
+  set(sources "")
+  foreach(name IN LISTS ARGN)
+    set(source ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}_test.cpp)
+    if(NOT EXISTS ${source})
+      message(FATAL_ERROR "tests/CMakeLists.txt: no ${source} for ${build}")
+    endif()
+    list(APPEND sources ${source})
+  endforeach()
+  set(${out} ${sources} PARENT_SCOPE)
+endfunction()
 if(STEPGUARD_SANITIZE STREQUAL "thread")
   set(threaded frame_queue haptics audio audio_obstacle iio_imu gpio_chip alsa_loopback
                replay_source v4l2_capture libcamera_capture openni2_capture)
-  set(STEPGUARD_UNIT_TEST_SOURCES "")
-  foreach(name IN LISTS threaded)
-    set(source ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}_test.cpp)
-    if(NOT EXISTS ${source})
-      message(FATAL_ERROR "tests/CMakeLists.txt: no ${source} for the TSan build")
-    endif()
-    list(APPEND STEPGUARD_UNIT_TEST_SOURCES ${source})
-  endforeach()
+  unit_test_sources(STEPGUARD_UNIT_TEST_SOURCES "the TSan build" ${threaded})
 endif()
 # The board's cross build tests the code that runs on the board and is not bound to a
 # device the emulator lacks: the algorithms (the NEON kernels above all), the alert logic,
@@ -31,14 +37,7 @@ if(CMAKE_CROSSCOMPILING)
             ground_plane_fitter ground_tracker ground_tracker_gyro gyro hazard_report
             height_tally iio_imu image_files low_light obstacle_detector plane_normal
             recorded_gyro replay_source search_bands staircase_scene stereo_pairing)
-  set(STEPGUARD_UNIT_TEST_SOURCES "")
-  foreach(name IN LISTS board)
-    set(source ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}_test.cpp)
-    if(NOT EXISTS ${source})
-      message(FATAL_ERROR "tests/CMakeLists.txt: no ${source} for the board's build")
-    endif()
-    list(APPEND STEPGUARD_UNIT_TEST_SOURCES ${source})
-  endforeach()
+  unit_test_sources(STEPGUARD_UNIT_TEST_SOURCES "the board's build" ${board})
 endif()
 add_executable(stepguard_unit_tests ${STEPGUARD_UNIT_TEST_SOURCES} support/mount_truth.cpp)
 target_link_libraries(stepguard_unit_tests PRIVATE stepguard_daemon stepguard_scenegen GTest::gtest_main)
