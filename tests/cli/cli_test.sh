@@ -203,15 +203,7 @@ check "broken image names file, row and frame" \
 check "skip policy goes on" test $? -eq 0
 check "skip policy loses only that frame" test "$(wc -l < "$work/skip.jsonl")" -eq $((frames - 1))
 
-# until_true SECONDS COMMAND...: polls COMMAND every 50 ms; false if SECONDS pass first.
-# Deadlines only catch a hang: nothing here checks after a fixed sleep.
-until_true() {
-  local deadline=$((SECONDS + $1)); shift
-  until "$@"; do
-    [ $SECONDS -lt $deadline ] || return 1
-    sleep 0.05
-  done
-}
+source "$(dirname "$0")/until_true.sh"
 # Signals once the service runs (tests/cli/startup_signals_test.sh sends them during the
 # start): a clean stop, logged.
 for signal in INT TERM; do

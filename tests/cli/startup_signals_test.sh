@@ -42,14 +42,7 @@ blocked() {
   mask=$(awk '/^SigBlk:/ { print $2 }' "/proc/$1/status" 2> /dev/null) || return 1
   [ -n "$mask" ] && (( (0x$mask & 0x4003) == 0x4003 ))
 }
-# until_true SECONDS COMMAND...: polls COMMAND every 10 ms; false if SECONDS pass first.
-until_true() {
-  local deadline=$((SECONDS + $1)); shift
-  until "$@"; do
-    [ $SECONDS -lt $deadline ] || return 1
-    sleep 0.01
-  done
-}
+source "$(dirname "$0")/until_true.sh"
 alive() { kill -0 "$1" 2> /dev/null; }
 # finish PID: waits for the process (a hang is killed after 120 s); its exit status in
 # $status ("hung" if it had to be killed).

@@ -24,6 +24,7 @@
 #include "drivers/alsa_playback.h"
 #include "drivers/speech_synth.h"
 #include "pipeline/clock.h"
+#include "tests/support/eventually.h"
 
 namespace stepguard {
 namespace {
@@ -84,19 +85,7 @@ class MarkedOutput : public PcmOutput {
   std::size_t frames_ = 0;
 };
 
-// Waits until done() (polled), or 20 s: a slow or loaded machine takes longer, the outcome
-// is the same.
-template <typename Done>
-bool eventually(Done&& done) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
+using testing::eventually;
 
 // The first of `runs` starting at or after `frame`, or runs.end().
 auto first_from(const std::vector<std::pair<std::size_t, std::size_t>>& runs, std::size_t frame) {

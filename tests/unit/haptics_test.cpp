@@ -11,6 +11,7 @@
 #include "drivers/gpiod_motor_lines.h"
 #include "pipeline/clock.h"
 #include "recorded_lines.h"
+#include "tests/support/eventually.h"
 
 namespace stepguard {
 namespace {
@@ -156,19 +157,7 @@ constexpr double kLateMs = 300.0;
 constexpr std::int64_t kAtOnceNs = 1000 * kMs;
 constexpr std::int64_t kForever = std::numeric_limits<std::int64_t>::max();
 
-// Waits until done() (polled), or 20 s: a slow or loaded machine takes longer, the outcome
-// is the same.
-template <typename Done>
-bool eventually(Done&& done) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
-}
+using testing::eventually;
 
 std::size_t edge_count(RecordedLines& lines) {
   std::lock_guard lock(lines.mutex);
