@@ -8,7 +8,7 @@ mkdir -p "$work"
 passed=0 failed=0
 check() {  # check NAME COMMAND...: the command must succeed
   local name=$1; shift
-  if "$@"; then passed=$((passed + 1)); echo "ok   $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
+  if "$@"; then passed=$((passed + 1)); echo "ok   $name"; else failed=$((failed + 1)); echo "FAIL $name"; return 1; fi
 }
 
 # The walks (PNG views, as a user's recording has) are rendered into the generated walks'
@@ -207,6 +207,10 @@ source "$(dirname "$0")/until_true.sh"
 # Signals once the service runs (tests/cli/startup_signals_test.sh sends them during the
 # start): a clean stop, logged.
 for signal in INT TERM; do
+  # Emptied first: the shell opens the file for the replay only after it has forked, and
+  # the last replay's "ready" must not be taken for this one's (a signal sent before the
+  # process runs kills it: exit 143).
+  : > "$work/signal.err"
   "$stepguard" replay --loop -q "$walk" 2> "$work/signal.err" &
   pid=$!
   check "SIG$signal: the replay gets ready" until_true 120 grep -q "info: ready (" "$work/signal.err"
@@ -216,7 +220,8 @@ for signal in INT TERM; do
   until_true 90 bash -c "! kill -0 $pid 2> /dev/null" || kill -KILL $pid
   wait $pid
   status=$?
-  check "SIG$signal exits 0" test $status -eq 0
+  check "SIG$signal exits 0 (exit status $status)" test $status -eq 0 ||
+    sed 's/^/  | /' "$work/signal.err"
   check "SIG$signal stops within 90 s ($((SECONDS - start)) s)" test $((SECONDS - start)) -lt 90
   check "SIG$signal is logged" grep -q "stopping on signal" "$work/signal.err"
 done
@@ -256,9 +261,14 @@ check "record keeps how the IMU sits (imu0/sensor.yaml's T_BS)" \
 # Paced like a camera and cut short by SIGINT: every queued pair is written, every row has
 # its images, and the cut recording replays.
 rm -rf "$work/cut"
+: > "$work/cut.err"
 "$stepguard" record "$work/cut" --set source.path="$walk" 2> "$work/cut.err" &
 pid=$!
-rows() { [ "$(grep -vc '^#' "$work/cut/mav0/cam0/data.csv" 2> /dev/null)" -gt "$1" ]; }
+rows() {  # rows N: the cut recording's data.csv has more than N rows (none before it exists)
+  local n
+  n=$(grep -vc '^#' "$work/cut/mav0/cam0/data.csv" 2> /dev/null)
+  [ "${n:-0}" -gt "$1" ]
+}
 check "record writes pairs while it runs" until_true 120 rows 5
 kill -INT $pid
 wait $pid

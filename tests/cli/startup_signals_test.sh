@@ -58,6 +58,7 @@ for verb in replay run; do
   for signal in TERM INT; do
     for delay in 0 0.05 0.2 0.5 1 2; do
       log=$work/$verb-$signal-$delay.err
+      : > "$log"  # emptied first: the shell opens it for the process only once it has forked
       if [ $verb = replay ]; then
         "$stepguard" replay --loop -q "$slow" 2> "$log" &
       else
@@ -79,6 +80,7 @@ done
 # and stops cleanly on SIGTERM. A SIGHUP and then a SIGTERM during the start: a stop.
 for delay in 0 0.2 1; do
   log=$work/run-HUP-$delay.err
+  : > "$log"
   "$stepguard" run -c "$work/slow.yaml" 2> "$log" &
   pid=$!
   until_true 60 blocked $pid
@@ -94,6 +96,7 @@ for delay in 0 0.2 1; do
   check "run: SIGTERM after the reload exits 0 (got $status)" test "$status" = 0
 done
 log=$work/run-HUP-TERM.err
+: > "$log"
 "$stepguard" run -c "$work/slow.yaml" 2> "$log" &
 pid=$!
 until_true 60 blocked $pid
