@@ -71,10 +71,8 @@ Config load(const CommonOptions& common, bool use_default_file) {
 }
 
 int main_with_exceptions(int argc, char** argv) {
-  // First, before the command line is parsed and before any thread: a SIGTERM, SIGINT or
-  // SIGHUP at any moment of startup stays pending until the service takes it (a clean
-  // stop, or a reload once running). The verbs that take none get them back below.
-  block_stop_signals();
+  // The stop signals were blocked before main (block_early below); the verbs that take
+  // none get them back once the command line is parsed.
   CLI::App app{"stepguard: warns of descending stairs, curbs and drop-offs from a stereo camera"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "stepguard " STEPGUARD_VERSION);
@@ -514,6 +512,19 @@ namespace {
 #endif
   std::_Exit(status);
 }
+
+// First of all, before the shared libraries' constructors (liblttng-ust's, pulled in by
+// libcamera, start threads and block every signal around it) and before main: a SIGTERM,
+// SIGINT or SIGHUP at any moment of startup stays pending until the service takes it (a
+// clean stop, or a reload once running), where it used to end the process by the default
+// action (exit 143). The loader runs the executable's .preinit_array before any library's
+// initialiser; the sanitizers' runtimes put theirs ahead of it.
+void block_early(int /*argc*/, char** /*argv*/, char** /*envp*/) {
+  stepguard::block_stop_signals();
+}
+using PreinitFunction = void (*)(int, char**, char**);
+[[gnu::section(".preinit_array"), gnu::used]] const PreinitFunction block_early_entry =
+    &block_early;
 
 int run_main(int argc, char** argv) {
   try {

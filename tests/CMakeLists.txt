@@ -52,7 +52,18 @@ file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/support/test_paths.h CONTENT
 #define STEPGUARD_BINARY \"$<TARGET_FILE:stepguard>\"
 ")
 target_include_directories(stepguard_unit_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-gtest_discover_tests(stepguard_unit_tests DISCOVERY_TIMEOUT 60)
+if(STEPGUARD_SANITIZE OR CMAKE_CROSSCOMPILING)
+  # Two processes, each running half of the tests (gtest's sharding), rather than a process
+  # per test: a sanitizer's or qemu-arm's start costs about half a second a process, which
+  # over 300 tests was a quarter of the ASan run. gtest names each failure in the output.
+  foreach(shard RANGE 1)
+    add_test(NAME unit_tests_shard${shard} COMMAND stepguard_unit_tests)
+    set_tests_properties(unit_tests_shard${shard} PROPERTIES TIMEOUT 1800
+                         ENVIRONMENT "GTEST_TOTAL_SHARDS=2;GTEST_SHARD_INDEX=${shard}")
+  endforeach()
+else()
+  gtest_discover_tests(stepguard_unit_tests DISCOVERY_TIMEOUT 60)
+endif()
 
 # A cross build (scripts/test armhf) runs the unit tests on the emulated board; the walks,
 # the CLI, the report and the VM tests run on the host's build.
@@ -154,10 +165,17 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TAR
 set_tests_properties(cli PROPERTIES TIMEOUT 1800 LABELS integration)
 
 # SIGTERM, SIGINT and SIGHUP at several moments of a slow start: a clean stop, or a reload.
+# The sanitizers' builds index a recording several times slower: a tenth of the rows gives
+# them a start as long.
+if(STEPGUARD_SANITIZE)
+  set(slow_start_rows 40000)
+else()
+  set(slow_start_rows 400000)
+endif()
 add_test(NAME startup_signals
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/startup_signals_test.sh
                  $<TARGET_FILE:stepguard> $<TARGET_FILE:stepguard-scenegen>
-                 ${CMAKE_CURRENT_BINARY_DIR}/startup_signals)
+                 ${CMAKE_CURRENT_BINARY_DIR}/startup_signals ${slow_start_rows})
 set_tests_properties(startup_signals PROPERTIES TIMEOUT 1800 LABELS integration)
 
 # The evaluation report, opened in headless Chromium (single-threaded: not under TSan).

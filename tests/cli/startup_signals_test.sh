@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # SIGTERM, SIGINT and SIGHUP at several moments of a slow start: each is a clean stop (exit
 # 0, "stopping on signal" in the log) or, for SIGHUP, a reload once the service runs.
-# The recording's index is made long (each camera lists 400k rows), so that the start
-# takes a while; the signals are sent once the process has blocked them (its first act in
-# main: before that only the loader runs, which no program can make take signals) and
+# The recording's index is made long (each camera lists ROWS rows, 400k by default), so
+# that the start takes a while; the signals are sent once the process has blocked them
+# (its first act, before the libraries' constructors: before that only the loader runs,
+# which no program can make take signals) and
 # then at later moments of the start. The verdicts hold at any speed: nothing here waits
 # for a fixed time before it checks, and the deadlines only catch a hang.
-#   startup_signals_test.sh STEPGUARD SCENEGEN WORK_DIR
+#   startup_signals_test.sh STEPGUARD SCENEGEN WORK_DIR [ROWS]
 set -uo pipefail
-stepguard=$1 scenegen=$2 work=$3
+stepguard=$1 scenegen=$2 work=$3 rows=${4:-400000}
 mkdir -p "$work"
 passed=0 failed=0
 check() {  # check NAME COMMAND...: the command must succeed
@@ -29,18 +30,24 @@ for cam in cam0 cam1; do
   mapfile -t names < <(grep -v '^#' "$walk/mav0/$cam/data.csv" | cut -d, -f2)
   first=$(grep -v '^#' "$walk/mav0/$cam/data.csv" | head -1 | cut -d, -f1)
   { echo "#timestamp [ns],filename"
-    awk -v n=400000 -v t0="$first" -v k=${#names[@]} -v list="${names[*]}" \
+    awk -v n="$rows" -v t0="$first" -v k=${#names[@]} -v list="${names[*]}" \
       'BEGIN { split(list, f, " "); for (i = 0; i < n; i++) printf "%.0f,%s\n", t0 + i * 50000000, f[i % k + 1] }'
   } > "$csv"
 done
 printf 'source: {type: replay, path: %s, loop: true}\naudio: {enabled: false}\nhaptics: {enabled: false}\n' \
   "$slow" > "$work/slow.yaml"
 
-# blocked PID: the process has SIGHUP, SIGINT and SIGTERM (bits 0, 1 and 14) blocked.
+# blocked PID: the process has SIGHUP, SIGINT and SIGTERM (bits 0, 1 and 14) blocked and
+# its handler for them installed: stepguard's first act, before the libraries'
+# constructors (liblttng-ust's blocks every signal for a moment while it starts threads:
+# the mask alone would be that moment, and a signal sent then ends the process).
 blocked() {
-  local mask
-  mask=$(awk '/^SigBlk:/ { print $2 }' "/proc/$1/status" 2> /dev/null) || return 1
-  [ -n "$mask" ] && (( (0x$mask & 0x4003) == 0x4003 ))
+  local status
+  status=$(cat "/proc/$1/status" 2> /dev/null) || return 1
+  local blk cgt
+  blk=$(awk '/^SigBlk:/ { print $2 }' <<< "$status")
+  cgt=$(awk '/^SigCgt:/ { print $2 }' <<< "$status")
+  [ -n "$blk" ] && [ -n "$cgt" ] && (( (0x$blk & 0x4003) == 0x4003 && (0x$cgt & 0x4003) == 0x4003 ))
 }
 source "$(dirname "$0")/until_true.sh"
 alive() { kill -0 "$1" 2> /dev/null; }
@@ -105,6 +112,22 @@ kill -TERM $pid
 finish $pid
 check "run: SIGHUP then SIGTERM during the start exits 0 (got $status)" test "$status" = 0
 check "run: and is logged as a stop" grep -q "stopping on signal" "$log"
+
+# record takes them the same way: stopped at once, it closes a recording with no pairs.
+for signal in TERM INT; do
+  for delay in 0 0.5; do
+    log=$work/record-$signal-$delay.err
+    : > "$log"
+    rm -rf "$work/rec-$signal"
+    "$stepguard" record "$work/rec-$signal" --set source.path="$slow" 2> "$log" &
+    pid=$!
+    until_true 60 blocked $pid
+    sleep "$delay"
+    kill -s $signal $pid
+    finish $pid
+    check "record: SIG$signal $delay s into the start exits 0 (got $status)" test "$status" = 0
+  done
+done
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
