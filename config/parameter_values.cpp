@@ -16,7 +16,7 @@ namespace stepguard {
 
 namespace {
 
-std::string quoted(std::string_view text) {
+std::string quote_text(std::string_view text) {
   return text.empty() ? std::string("nothing") : "'" + std::string(text) + "'";
 }
 
@@ -91,7 +91,7 @@ std::optional<ParamValue> parse_value(const ParameterSpec& spec, std::string_vie
       }
       if (!value)
         *error = "expects a real number, got " +
-                 (plain ? quoted(text) : "the string \"" + std::string(text) + "\"");
+                 (plain ? quote_text(text) : "the string \"" + std::string(text) + "\"");
       break;
     case ParamType::kInteger: {
       std::string_view digits = text;
@@ -108,7 +108,7 @@ std::optional<ParamValue> parse_value(const ParameterSpec& spec, std::string_vie
       } else if (whole && ec == std::errc{}) {
         value = integer_value;
       } else {
-        *error = "expects an integer, got " + quoted(text);
+        *error = "expects an integer, got " + quote_text(text);
       }
       break;
     }
@@ -118,7 +118,7 @@ std::optional<ParamValue> parse_value(const ParameterSpec& spec, std::string_vie
         value = text == "true";
       else
         *error = "expects true or false, got " +
-                 (plain ? quoted(text) : "the string \"" + std::string(text) + "\"");
+                 (plain ? quote_text(text) : "the string \"" + std::string(text) + "\"");
       break;
     case ParamType::kEnum:
     case ParamType::kPath:
@@ -151,7 +151,7 @@ std::string check_value(const ParameterSpec& spec, const ParamValue& value) {
       for (std::string_view choice : spec.choices)
         known = known || choice == name;
       if (!known)
-        return "unknown value " + quoted(name) + "; expected one of: " + choices_text(spec);
+        return "unknown value " + quote_text(name) + "; expected one of: " + choices_text(spec);
       break;
     }
     case ParamType::kBoolean:

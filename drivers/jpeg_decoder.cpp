@@ -7,15 +7,16 @@
 
 namespace stepguard {
 
-namespace {
-
 // libjpeg reports errors through a callback that must not return: it jumps back into the
-// call below, which keeps no C++ object with a destructor alive across the setjmp.
+// call below, which keeps no C++ object with a destructor alive across the setjmp. Not in
+// the anonymous namespace: JpegDecoder::State, which has external linkage, holds one.
 struct JpegErrors {
   jpeg_error_mgr manager;  // first: libjpeg's err pointer is this struct's address
   std::jmp_buf resume;
   char message[JMSG_LENGTH_MAX];
 };
+
+namespace {
 
 [[noreturn]] void on_jpeg_error(j_common_ptr info) {
   // Through void*: jpeg_error_mgr is less aligned than the struct holding it (a jmp_buf

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "pipeline/angles.h"
 #include "pipeline/ground_geometry.h"
 
 namespace stepguard {
@@ -12,7 +13,6 @@ namespace stepguard {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr double kDegrees = 180.0 / std::numbers::pi;
 
 }  // namespace
 
@@ -77,7 +77,7 @@ float AccessibleSection::deviation(const Sums& s, int pixels, const Mount& floor
   // Eq. 3's orientation, against the floor's own gradient direction: the angle between
   // the two gradients from their cross and dot products (one atan2 a block).
   const double angle = std::atan2(a * floor_b_ - b * floor_a_, a * floor_a_ + b * floor_b_);
-  const double angle_dev = std::abs(angle) * kDegrees / params_.angle_tolerance_deg;
+  const double angle_dev = std::abs(angle) * kDegreesPerRadian / params_.angle_tolerance_deg;
   const double magnitude_sq = (a * a + b * b) * inv_floor_gradient_sq_;
   const double magnitude_dev = magnitude_sq > 0.0
                                    ? std::abs(0.5 * std::log(magnitude_sq)) * inv_log_ratio_
@@ -250,7 +250,7 @@ FreePath AccessibleSection::compute(const cv::Mat& disparity16, const cv::Rect& 
     ++top_row;
   }
   const GroundPoint far = floor_point((best_col + 0.5) * fine_px_, top_row * fine_px_);
-  path.bearing_deg = std::atan2(far.lateral_m, far.forward_m) * kDegrees;
+  path.bearing_deg = std::atan2(far.lateral_m, far.forward_m) * kDegreesPerRadian;
   // Width: the run of accessible blocks through the free path's column, in the block row
   // width_at_m ahead (or the furthest row it reaches, if nearer).
   const double v_width = row_for_floor_distance(params_.width_at_m, geometry_, floor);

@@ -5,15 +5,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "pipeline/angles.h"
 #include "pipeline/ground_geometry.h"
 
 namespace stepguard {
-
-namespace {
-
-constexpr double kDegrees = 180.0 / std::numbers::pi;
-
-}  // namespace
 
 ObstacleDetector::ObstacleDetector(const ObstacleParams& params, const RectifiedGeometry& geometry)
     : params_(params), geometry_(geometry) {
@@ -31,7 +26,7 @@ ObstacleDetector::ObstacleDetector(const ObstacleParams& params, const Rectified
   for (int c = 0; c <= columns_; ++c) {
     const double bearing = -half + params_.field_deg * c / columns_;
     column_tan_edges_[static_cast<std::size_t>(c)] =
-        static_cast<float>(std::tan(bearing / kDegrees));
+        static_cast<float>(std::tan(bearing / kDegreesPerRadian));
   }
   const auto cells = static_cast<std::size_t>(rings_) * static_cast<std::size_t>(columns_);
   cells_.resize(cells);
@@ -203,7 +198,7 @@ void ObstacleDetector::cluster(ObstacleReport& report) {
       total += area;
       if (points > 0.0 && total >= near_area) {
         sector.distance_m = range_sum / points;
-        sector.bearing_deg = std::atan(tan_sum / points) * kDegrees;
+        sector.bearing_deg = std::atan(tan_sum / points) * kDegreesPerRadian;
         sector.height_m = static_cast<double>(height);
       }
     }

@@ -7,11 +7,12 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/angles.h"
+
 namespace stepguard {
 
 namespace {
 
-constexpr double kDegrees = 180.0 / std::numbers::pi;
 constexpr int kMaxLines = 64;
 
 // A segment as the normalised line a x + b y + c = 0, its angle from the horizontal and
@@ -47,7 +48,7 @@ StairEdgeResult StairEdgeCue::detect(const cv::Mat& grey) {
     const double dx = s[2] - s[0], dy = s[3] - s[1];
     Line l;
     l.length = std::hypot(dx, dy);
-    l.angle_deg = std::atan(dy / (dx == 0.0 ? 1e-9 : dx)) * kDegrees;
+    l.angle_deg = std::atan(dy / (dx == 0.0 ? 1e-9 : dx)) * kDegreesPerRadian;
     if (std::abs(l.angle_deg) > 60.0) {
       continue;
     }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "pipeline/angles.h"
 #include "pipeline/ground_geometry.h"
 #include "pipeline/plane_normal.h"
 
@@ -12,7 +13,6 @@ namespace stepguard {
 
 namespace {
 
-constexpr double kDegrees = 180.0 / std::numbers::pi;
 // A band of a step's width needs this many pixels for its edge to count.
 constexpr std::uint32_t kMinBandPixels = 12;
 
@@ -159,8 +159,8 @@ void StaircaseDetector::fit_cells(const Mount& /*floor*/) {
   // horizontal_deg of up, horizontal (floor, step or a table top: the levels decide);
   // within vertical_deg of level, vertical (a wall, or a riser: "walls" in the paper's
   // sense, a vertical plane); planar but neither, or not planar, an obstacle.
-  const double max_slope = std::tan(params_.horizontal_deg / kDegrees);
-  const double sin_vertical = std::sin(params_.vertical_deg / kDegrees);
+  const double max_slope = std::tan(params_.horizontal_deg / kDegreesPerRadian);
+  const double sin_vertical = std::sin(params_.vertical_deg / kDegreesPerRadian);
   const double max_off_plane = params_.level_tolerance_m * params_.level_tolerance_m / 4.0;
   const double min_points = 0.5 * cell_px_ * cell_px_;
   for (std::size_t i = 0; i < cells_.size(); ++i) {
@@ -523,8 +523,8 @@ StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out) const {
       model.distance_m = floor_end;  // else no floor beside the flight: its first strip
     }
   }
-  model.bearing_deg = std::atan2(first_level.lateral_m, first_level.forward_m) * kDegrees;
-  model.yaw_deg = std::atan2(dir_l, dir_f) * kDegrees;
+  model.bearing_deg = std::atan2(first_level.lateral_m, first_level.forward_m) * kDegreesPerRadian;
+  model.yaw_deg = std::atan2(dir_l, dir_f) * kDegreesPerRadian;
   std::copy_n(chain, n, out.levels.begin());
   out.n = n;
   return model;

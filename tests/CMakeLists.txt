@@ -1,3 +1,6 @@
+# The tests are compiled file by file in every build: CMAKE_UNITY_BUILD (the sanitizers'
+# and the board's presets) joins only the project's libraries.
+set(CMAKE_UNITY_BUILD OFF)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

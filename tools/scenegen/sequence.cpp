@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string number(double v) {
+std::string number_text(double v) {
   char buf[64];
   const auto result = std::to_chars(buf, buf + sizeof(buf), v);
   return std::string(buf, result.ptr);
@@ -146,16 +146,16 @@ std::string sensor_yaml(const Scene& scene, int camera) {
       << "T_BS:\n"
       << "  cols: 4\n"
       << "  rows: 4\n"
-      << "  data: [1.0, 0.0, 0.0, " << number(tx) << ",\n"
+      << "  data: [1.0, 0.0, 0.0, " << number_text(tx) << ",\n"
       << "         0.0, 1.0, 0.0, 0.0,\n"
       << "         0.0, 0.0, 1.0, 0.0,\n"
       << "         0.0, 0.0, 0.0, 1.0]\n\n"
       << "# Camera specific definitions.\n"
-      << "rate_hz: " << number(rig.rate_hz) << "\n"
+      << "rate_hz: " << number_text(rig.rate_hz) << "\n"
       << "resolution: [" << rig.width << ", " << rig.height << "]\n"
       << "camera_model: pinhole\n"
-      << "intrinsics: [" << number(rig.focal_px) << ", " << number(rig.focal_px) << ", "
-      << number(rig.cx()) << ", " << number(rig.cy()) << "] #fu, fv, cu, cv\n"
+      << "intrinsics: [" << number_text(rig.focal_px) << ", " << number_text(rig.focal_px) << ", "
+      << number_text(rig.cx()) << ", " << number_text(rig.cy()) << "] #fu, fv, cu, cv\n"
       << "distortion_model: radial-tangential\n"
       << "distortion_coefficients: [0.0, 0.0, 0.0, 0.0]\n";
   return out.str();
