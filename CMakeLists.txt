@@ -58,7 +58,7 @@ pkg_check_modules(OPENNI2 IMPORTED_TARGET libopenni2)
 find_path(READERWRITERQUEUE_INCLUDE_DIR readerwriterqueue/readerwriterqueue.h REQUIRED)
 
 # Headers are included by their path from the repository root:
-# #include "pipeline/dropoff_classifier.h".
+# #include "pipeline/hazards/dropoff_classifier.h".
 include_directories(${PROJECT_SOURCE_DIR})
 # One version for `stepguard --version`, the manual pages and the package
 # (packaging/debian/changelog must name the same: the package build's smoke test checks

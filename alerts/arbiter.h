@@ -6,7 +6,7 @@
 
 #include "alerts/arbiter_params.h"
 #include "alerts/cue.h"
-#include "pipeline/hazard_report.h"
+#include "pipeline/hazards/hazard_report.h"
 
 namespace stepguard {
 

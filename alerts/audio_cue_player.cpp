@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "alerts/tone.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 

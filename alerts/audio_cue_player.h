@@ -14,7 +14,7 @@
 #include "alerts/cue.h"
 #include "alerts/cue_output.h"
 #include "alerts/pcm_output.h"
-#include "pipeline/latency_recorder.h"
+#include "pipeline/runtime/latency_recorder.h"
 
 namespace stepguard {
 

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "pipeline/hazard_report.h"
+#include "pipeline/hazards/hazard_report.h"
 
 namespace stepguard {
 

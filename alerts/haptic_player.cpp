@@ -6,7 +6,7 @@
 #include <chrono>
 #include <limits>
 
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 

@@ -14,7 +14,7 @@
 #include "alerts/haptic_params.h"
 #include "alerts/haptic_pattern.h"
 #include "alerts/motor_lines.h"
-#include "pipeline/latency_recorder.h"
+#include "pipeline/runtime/latency_recorder.h"
 
 namespace stepguard {
 

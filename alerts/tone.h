@@ -5,7 +5,7 @@
 #include <span>
 
 #include "alerts/audio_params.h"
-#include "pipeline/hazard_report.h"
+#include "pipeline/hazards/hazard_report.h"
 
 namespace stepguard {
 

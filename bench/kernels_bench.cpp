@@ -13,14 +13,14 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/area_reducer.h"
-#include "pipeline/block_kernels.h"
-#include "pipeline/block_matcher.h"
-#include "pipeline/depth_to_disparity.h"
-#include "pipeline/dropoff_classifier.h"
-#include "pipeline/ground_geometry.h"
-#include "pipeline/search_bands.h"
-#include "pipeline/stereo_matcher.h"
+#include "pipeline/geometry/ground_geometry.h"
+#include "pipeline/hazards/dropoff_classifier.h"
+#include "pipeline/stereo/area_reducer.h"
+#include "pipeline/stereo/block_kernels.h"
+#include "pipeline/stereo/block_matcher.h"
+#include "pipeline/stereo/depth_to_disparity.h"
+#include "pipeline/stereo/search_bands.h"
+#include "pipeline/stereo/stereo_matcher.h"
 
 namespace stepguard {
 namespace {

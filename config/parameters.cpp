@@ -9,7 +9,7 @@
 #include <type_traits>
 
 #include "config/imu_axes.h"
-#include "pipeline/obstacle_report.h"
+#include "pipeline/hazards/obstacle_report.h"
 
 namespace stepguard {
 

@@ -3,7 +3,7 @@
 #include <cinttypes>
 #include <string>
 
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 

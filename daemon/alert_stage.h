@@ -9,7 +9,7 @@
 #include "alerts/cue_output.h"
 #include "alerts/device_notices.h"
 #include "daemon/logger.h"
-#include "pipeline/report_sink.h"
+#include "pipeline/runtime/report_sink.h"
 
 namespace stepguard {
 

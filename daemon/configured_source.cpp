@@ -6,7 +6,7 @@
 #include "config/config_error.h"
 #include "daemon/service.h"
 #include "drivers/calibration_io.h"
-#include "pipeline/depth_to_disparity.h"
+#include "pipeline/stereo/depth_to_disparity.h"
 
 namespace stepguard {
 

@@ -12,7 +12,7 @@
 #include "drivers/replay_source.h"
 #include "drivers/tum_rgbd_source.h"
 #include "drivers/v4l2_stereo_source.h"
-#include "pipeline/stereo_calibration.h"
+#include "pipeline/geometry/stereo_calibration.h"
 
 namespace stepguard {
 
@@ -75,7 +75,7 @@ std::unique_ptr<ImuStream> open_configured_imu(const Config& config, const Confi
 StereoCalibration configured_calibration(const Config& config);
 
 // A depth camera as the pipeline sees it: the depth section's pinhole camera, undistorted,
-// paired with a twin kDepthCameraBaselineM to its right (pipeline/depth_to_disparity.h).
+// paired with a twin kDepthCameraBaselineM to its right (pipeline/stereo/depth_to_disparity.h).
 StereoCalibration depth_camera_calibration(const DepthParams& depth);
 
 }  // namespace stepguard

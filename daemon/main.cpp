@@ -16,15 +16,15 @@
 #include "config/config_error.h"
 #include "config/config_loader.h"
 #include "config/config_render.h"
-#include "daemon/bench.h"
-#include "daemon/calibrate.h"
 #include "daemon/configured_source.h"
-#include "daemon/eval.h"
 #include "daemon/logger.h"
-#include "daemon/record.h"
 #include "daemon/service.h"
-#include "daemon/stage_bench.h"
-#include "daemon/train.h"
+#include "daemon/tools/bench.h"
+#include "daemon/tools/calibrate.h"
+#include "daemon/tools/eval.h"
+#include "daemon/tools/record.h"
+#include "daemon/tools/stage_bench.h"
+#include "daemon/tools/train.h"
 
 namespace stepguard {
 namespace {
@@ -514,10 +514,9 @@ namespace {
 }
 
 // First of all, before the shared libraries' constructors (liblttng-ust's, pulled in by
-// libcamera, start threads and block every signal around it) and before main: a SIGTERM,
-// SIGINT or SIGHUP at any moment of startup stays pending until the service takes it (a
-// clean stop, or a reload once running), where it used to end the process by the default
-// action (exit 143). The loader runs the executable's .preinit_array before any library's
+// libcamera, start threads) and before main: a SIGTERM, SIGINT or SIGHUP at any moment of
+// startup stays pending until the service takes it (a clean stop, or a reload once
+// running). The loader runs the executable's .preinit_array before any library's
 // initialiser; the sanitizers' runtimes put theirs ahead of it.
 void block_early(int /*argc*/, char** /*argv*/, char** /*envp*/) {
   stepguard::block_stop_signals();

@@ -21,7 +21,7 @@
 #include "drivers/imu_frame_source.h"
 #include "drivers/replay_source.h"
 #include "drivers/speech_synth.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 

@@ -7,7 +7,7 @@
 
 #include "config/config.h"
 #include "daemon/logger.h"
-#include "pipeline/stereo_pipeline.h"
+#include "pipeline/runtime/stereo_pipeline.h"
 
 namespace stepguard {
 

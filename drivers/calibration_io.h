@@ -5,7 +5,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "pipeline/stereo_calibration.h"
+#include "pipeline/geometry/stereo_calibration.h"
 
 namespace stepguard {
 

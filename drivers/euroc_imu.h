@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/imu_sample.h"
+#include "pipeline/ground/imu_sample.h"
 
 namespace stepguard {
 

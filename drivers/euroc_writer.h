@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "drivers/euroc_imu.h"
-#include "pipeline/stereo_calibration.h"
+#include "pipeline/geometry/stereo_calibration.h"
 
 namespace stepguard {
 

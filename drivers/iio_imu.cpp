@@ -16,7 +16,7 @@
 #include <sstream>
 
 #include "drivers/device_error.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 

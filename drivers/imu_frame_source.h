@@ -3,8 +3,8 @@
 #include <opencv2/core.hpp>
 
 #include "drivers/imu_stream.h"
-#include "pipeline/frame_source.h"
-#include "pipeline/gyro_integrator.h"
+#include "pipeline/ground/gyro_integrator.h"
+#include "pipeline/runtime/frame_source.h"
 
 namespace stepguard {
 

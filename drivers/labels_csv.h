@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/hazard_report.h"
+#include "pipeline/hazards/hazard_report.h"
 
 namespace stepguard {
 

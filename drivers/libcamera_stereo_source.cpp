@@ -12,8 +12,8 @@
 #include <libcamera/libcamera.h>
 
 #include "drivers/device_error.h"
-#include "pipeline/clock.h"
-#include "pipeline/live_pairing.h"
+#include "pipeline/runtime/clock.h"
+#include "pipeline/runtime/live_pairing.h"
 
 namespace stepguard {
 

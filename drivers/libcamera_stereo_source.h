@@ -15,7 +15,7 @@
 #include "drivers/camera_health.h"
 #include "drivers/camera_params.h"
 #include "drivers/grey_converter.h"
-#include "pipeline/frame_source.h"
+#include "pipeline/runtime/frame_source.h"
 
 namespace libcamera {
 class Camera;

@@ -5,7 +5,7 @@
 #include <thread>
 
 #include "drivers/device_error.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 #if STEPGUARD_HAVE_OPENNI2
 #include <OpenNI.h>

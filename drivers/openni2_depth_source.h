@@ -11,7 +11,7 @@
 #include "drivers/camera_health.h"
 #include "drivers/camera_params.h"
 #include "drivers/depth_params.h"
-#include "pipeline/frame_source.h"
+#include "pipeline/runtime/frame_source.h"
 
 namespace stepguard {
 

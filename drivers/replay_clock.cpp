@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 

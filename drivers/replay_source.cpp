@@ -6,7 +6,7 @@
 #include "drivers/calibration_io.h"
 #include "drivers/image_files.h"
 #include "drivers/recording_error.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 

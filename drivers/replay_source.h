@@ -10,9 +10,9 @@
 #include "drivers/euroc_index.h"
 #include "drivers/recording_params.h"
 #include "drivers/replay_clock.h"
-#include "pipeline/frame_source.h"
-#include "pipeline/gyro_integrator.h"
-#include "pipeline/stereo_pairing.h"
+#include "pipeline/ground/gyro_integrator.h"
+#include "pipeline/runtime/frame_source.h"
+#include "pipeline/runtime/stereo_pairing.h"
 
 namespace stepguard {
 

@@ -4,7 +4,7 @@
 
 #include "drivers/image_files.h"
 #include "drivers/recording_error.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 

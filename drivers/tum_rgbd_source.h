@@ -11,7 +11,7 @@
 #include "drivers/replay_clock.h"
 #include "drivers/replay_source.h"
 #include "drivers/tum_index.h"
-#include "pipeline/frame_source.h"
+#include "pipeline/runtime/frame_source.h"
 
 namespace stepguard {
 

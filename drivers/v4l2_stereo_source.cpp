@@ -11,8 +11,8 @@
 #include <utility>
 
 #include "drivers/device_error.h"
-#include "pipeline/clock.h"
-#include "pipeline/live_pairing.h"
+#include "pipeline/runtime/clock.h"
+#include "pipeline/runtime/live_pairing.h"
 
 namespace stepguard {
 

@@ -12,7 +12,7 @@
 #include "drivers/camera_params.h"
 #include "drivers/grey_converter.h"
 #include "drivers/v4l2_camera.h"
-#include "pipeline/frame_source.h"
+#include "pipeline/runtime/frame_source.h"
 
 namespace stepguard {
 

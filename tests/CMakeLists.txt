@@ -43,7 +43,7 @@ if(CMAKE_CROSSCOMPILING)
   unit_test_sources(STEPGUARD_UNIT_TEST_SOURCES "the board's build" ${board})
 endif()
 add_executable(stepguard_unit_tests ${STEPGUARD_UNIT_TEST_SOURCES} support/mount_truth.cpp)
-target_link_libraries(stepguard_unit_tests PRIVATE stepguard_daemon stepguard_scenegen GTest::gtest_main)
+target_link_libraries(stepguard_unit_tests PRIVATE stepguard_tools stepguard_scenegen GTest::gtest_main)
 # Where the tests find the repository, ../shared/data and the binary: a header of the build
 # folder rather than compile definitions, so that only the sources that include it name the
 # clone's folder, and ccache serves the others to any clone.
@@ -74,7 +74,7 @@ if(CMAKE_CROSSCOMPILING)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
     add_test(NAME ArmBaselineHasNoNeon
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/armhf/baseline_has_no_neon.sh
-                     ${CMAKE_OBJDUMP} $<TARGET_FILE:stepguard_pipeline>)
+                     ${CMAKE_OBJDUMP} $<TARGET_FILE:stepguard_stereo>)
   endif()
   return()
 endif()
@@ -114,7 +114,7 @@ endif()
 
 # The walk fixture, compiled once for the three programs that render or replay walks.
 add_library(stepguard_walk_fixture OBJECT integration/walk_fixture.cpp)
-target_link_libraries(stepguard_walk_fixture PUBLIC stepguard_daemon stepguard_scenegen GTest::gtest)
+target_link_libraries(stepguard_walk_fixture PUBLIC stepguard_tools stepguard_scenegen GTest::gtest)
 target_compile_definitions(stepguard_walk_fixture PRIVATE
   STEPGUARD_GENERATED_DIR="${STEPGUARD_GENERATED_DIR}")
 
@@ -128,7 +128,7 @@ add_executable(stepguard_integration_tests
   integration/walk_test.cpp
   support/mount_truth.cpp
 )
-target_link_libraries(stepguard_integration_tests PRIVATE stepguard_walk_fixture stepguard_daemon
+target_link_libraries(stepguard_integration_tests PRIVATE stepguard_walk_fixture stepguard_tools
                                                           stepguard_scenegen GTest::gtest_main)
 target_include_directories(stepguard_integration_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(stepguard_integration_tests stepguard)
@@ -140,7 +140,7 @@ gtest_discover_tests(stepguard_integration_tests DISCOVERY_TIMEOUT 60
 # (integration/render_walks.cpp): two tests starting on the same list under ctest -j would
 # each render it.
 add_executable(stepguard_render_walks integration/render_walks.cpp)
-target_link_libraries(stepguard_render_walks PRIVATE stepguard_walk_fixture stepguard_daemon
+target_link_libraries(stepguard_render_walks PRIVATE stepguard_walk_fixture stepguard_tools
                                                      stepguard_scenegen GTest::gtest)
 add_test(NAME render_walks COMMAND stepguard_render_walks)
 set_tests_properties(render_walks PROPERTIES TIMEOUT 1800 LABELS integration
@@ -154,12 +154,16 @@ if(NOT STEPGUARD_SANITIZE)
     alloc/steady_state_test.cpp
   )
   target_include_directories(stepguard_alloc_tests PRIVATE integration)
-  target_link_libraries(stepguard_alloc_tests PRIVATE stepguard_walk_fixture stepguard_daemon
+  target_link_libraries(stepguard_alloc_tests PRIVATE stepguard_walk_fixture stepguard_tools
                                                       stepguard_scenegen GTest::gtest_main)
   gtest_discover_tests(stepguard_alloc_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 900 LABELS integration
                                   FIXTURES_REQUIRED generated_walks)
 endif()
+
+# The dependencies go down the layers (docs/design.md), checked on the includes.
+add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layers.sh
+                             ${PROJECT_SOURCE_DIR})
 
 # The binary as a user runs it.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:stepguard>

@@ -22,10 +22,10 @@
 #include "drivers/grey_converter.h"
 #include "drivers/replay_source.h"
 #include "drivers/tum_rgbd_source.h"
-#include "pipeline/clock.h"
-#include "pipeline/ground_geometry.h"
-#include "pipeline/search_bands.h"
-#include "pipeline/stereo_pipeline.h"
+#include "pipeline/geometry/ground_geometry.h"
+#include "pipeline/runtime/clock.h"
+#include "pipeline/runtime/stereo_pipeline.h"
+#include "pipeline/stereo/search_bands.h"
 #include "walk_fixture.h"
 
 namespace stepguard::testing {

@@ -33,6 +33,8 @@ check "shipped config is the declared defaults" \
 check "--version is the project's" bash -c "'$stepguard' --version | grep -qx 'stepguard [0-9.]*'"
 check "the manual page is the rendered one" \
   bash -c "diff <('$stepguard' check-config --print-man) '$source_dir/docs/stepguard.yaml.5'"
+check "the data flow diagram is the rendered one (scripts/render-config)" \
+  bash -c "diff <(dot -Tsvg '$source_dir/docs/dataflow.dot') '$source_dir/docs/dataflow.svg'"
 
 # The shipped file replays no recording: the service refuses it as a configuration error
 # (exit 2: systemd does not restart it), by key; live cameras need a calibration.

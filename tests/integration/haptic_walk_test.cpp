@@ -14,7 +14,7 @@
 
 #include "daemon/logger.h"
 #include "daemon/service.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 #include "walk_fixture.h"
 
 namespace stepguard::testing {

@@ -17,7 +17,7 @@
 #include "daemon/service.h"
 #include "drivers/replay_source.h"
 #include "drivers/tum_rgbd_source.h"
-#include "pipeline/stereo_pipeline.h"
+#include "pipeline/runtime/stereo_pipeline.h"
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/sequence.h"
 

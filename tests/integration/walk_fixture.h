@@ -8,8 +8,8 @@
 
 #include "config/config.h"
 #include "drivers/labels_csv.h"
-#include "pipeline/hazard_report.h"
-#include "pipeline/report_sink.h"
+#include "pipeline/hazards/hazard_report.h"
+#include "pipeline/runtime/report_sink.h"
 #include "tools/scenegen/scene.h"
 
 namespace stepguard::testing {

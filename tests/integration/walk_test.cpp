@@ -16,8 +16,8 @@
 #include "daemon/alert_stage.h"
 #include "daemon/service.h"
 #include "drivers/replay_source.h"
-#include "pipeline/clock.h"
-#include "pipeline/stereo_pipeline.h"
+#include "pipeline/runtime/clock.h"
+#include "pipeline/runtime/stereo_pipeline.h"
 #include "walk_fixture.h"
 
 namespace stepguard::testing {

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <map>
 
-#include "pipeline/mount.h"
+#include "pipeline/geometry/mount.h"
 
 namespace stepguard::testing {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/classification_metrics.h"
-#include "pipeline/operating_curve.h"
+#include "pipeline/evaluation/classification_metrics.h"
+#include "pipeline/evaluation/operating_curve.h"
 #include "rendered_stages.h"
 #include "tools/scenegen/truth_masks.h"
 

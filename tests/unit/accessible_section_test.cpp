@@ -1,10 +1,10 @@
-#include "pipeline/accessible_section.h"
+#include "pipeline/hazards/accessible_section.h"
 
 #include <gtest/gtest.h>
 
 #include <numbers>
 
-#include "pipeline/ground_geometry.h"
+#include "pipeline/geometry/ground_geometry.h"
 #include "synthetic_disparity.h"
 
 namespace stepguard {

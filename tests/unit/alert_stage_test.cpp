@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 namespace {

@@ -18,7 +18,7 @@
 #include "alerts/audio_cue_player.h"
 #include "daemon/alert_stage.h"
 #include "drivers/alsa_playback.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 namespace {

@@ -1,4 +1,4 @@
-#include "pipeline/area_reducer.h"
+#include "pipeline/stereo/area_reducer.h"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include "alerts/tone.h"
 #include "alsa_file_fixture.h"
 #include "drivers/alsa_playback.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 namespace {

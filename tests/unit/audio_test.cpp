@@ -23,7 +23,7 @@
 #include "alsa_file_fixture.h"
 #include "drivers/alsa_playback.h"
 #include "drivers/speech_synth.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 #include "tests/support/eventually.h"
 
 namespace stepguard {

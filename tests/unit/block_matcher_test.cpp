@@ -1,4 +1,4 @@
-#include "pipeline/block_matcher.h"
+#include "pipeline/stereo/block_matcher.h"
 #include "support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -11,9 +11,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/disparity_metrics.h"
-#include "pipeline/search_bands.h"
-#include "pipeline/stereo_matcher.h"
+#include "pipeline/evaluation/disparity_metrics.h"
+#include "pipeline/stereo/search_bands.h"
+#include "pipeline/stereo/stereo_matcher.h"
 
 #if defined(__arm__)
 #include <asm/hwcap.h>

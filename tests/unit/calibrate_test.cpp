@@ -17,12 +17,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "config/config_loader.h"
-#include "daemon/calibrate.h"
+#include "daemon/tools/calibrate.h"
 #include "drivers/calibration_io.h"
 #include "drivers/image_files.h"
 #include "drivers/jpeg_file.h"
 #include "drivers/replay_source.h"
-#include "pipeline/stereo_calibrator.h"
+#include "pipeline/calibration/stereo_calibrator.h"
 #include "support/test_paths.h"
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/sequence.h"
@@ -129,7 +129,7 @@ TEST(CalibrateStereo, OpenCvSamplePairsGiveTheRigBack) {
   // 0.18 px, rows 0.106 px mean and 0.61 px at worst, the worst view 0.30 px), with about
   // 50 % of margin. OpenCV's stereo_calib sample reports 0.4-0.5 px on the same images:
   // its 11x11 cornerSubPix window pulls the rim corners of the tilted views
-  // (pipeline/chessboard_corners.h); with it this code measured 0.447 px and rows up to
+  // (pipeline/calibration/chessboard_corners.h); with it this code measured 0.447 px and rows up to
   // 3.6 px off, so these bounds would catch that regression.
   EXPECT_LT(r.stereo_rms_px, 0.3);
   EXPECT_LT(r.left_rms_px, 0.3);

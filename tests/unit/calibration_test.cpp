@@ -13,7 +13,7 @@
 
 #include "drivers/calibration_io.h"
 #include "drivers/recording_error.h"
-#include "pipeline/stereo_rectifier.h"
+#include "pipeline/stereo/stereo_rectifier.h"
 #include "support/test_paths.h"
 
 namespace stepguard {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 namespace {

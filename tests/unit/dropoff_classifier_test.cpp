@@ -1,4 +1,4 @@
-#include "pipeline/dropoff_classifier.h"
+#include "pipeline/hazards/dropoff_classifier.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "pipeline/frame_queue.h"
+#include "pipeline/runtime/frame_queue.h"
 
 #include <gtest/gtest.h>
 

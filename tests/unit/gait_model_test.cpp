@@ -1,4 +1,4 @@
-#include "pipeline/gait_model.h"
+#include "pipeline/ground/gait_model.h"
 
 #include <gtest/gtest.h>
 

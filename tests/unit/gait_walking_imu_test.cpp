@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/gait_model.h"
+#include "pipeline/ground/gait_model.h"
 #include "support/test_paths.h"
 
 namespace stepguard {

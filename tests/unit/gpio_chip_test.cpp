@@ -23,7 +23,7 @@
 #include "alerts/haptic_player.h"
 #include "daemon/alert_stage.h"
 #include "drivers/gpiod_motor_lines.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 namespace {

@@ -1,4 +1,4 @@
-#include "pipeline/ground_geometry.h"
+#include "pipeline/geometry/ground_geometry.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "pipeline/ground_plane_fitter.h"
+#include "pipeline/ground/ground_plane_fitter.h"
 
 #include <gtest/gtest.h>
 

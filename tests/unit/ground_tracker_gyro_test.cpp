@@ -7,8 +7,8 @@
 #include <numbers>
 #include <random>
 
-#include "pipeline/ground_tracker.h"
-#include "pipeline/gyro_integrator.h"
+#include "pipeline/ground/ground_tracker.h"
+#include "pipeline/ground/gyro_integrator.h"
 
 namespace stepguard {
 namespace {

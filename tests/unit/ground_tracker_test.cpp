@@ -1,4 +1,4 @@
-#include "pipeline/ground_tracker.h"
+#include "pipeline/ground/ground_tracker.h"
 
 #include <gtest/gtest.h>
 

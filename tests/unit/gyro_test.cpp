@@ -9,8 +9,8 @@
 #include <opencv2/calib3d.hpp>
 
 #include "config/imu_axes.h"
-#include "pipeline/ground_geometry.h"
-#include "pipeline/gyro_integrator.h"
+#include "pipeline/geometry/ground_geometry.h"
+#include "pipeline/ground/gyro_integrator.h"
 
 namespace stepguard {
 namespace {

@@ -9,7 +9,7 @@
 #include "alerts/haptic_pattern.h"
 #include "alerts/haptic_player.h"
 #include "drivers/gpiod_motor_lines.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 #include "recorded_lines.h"
 #include "tests/support/eventually.h"
 

@@ -1,4 +1,4 @@
-#include "pipeline/hazard_report.h"
+#include "pipeline/hazards/hazard_report.h"
 
 #include <gtest/gtest.h>
 

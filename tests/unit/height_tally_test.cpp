@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "pipeline/height_tally.h"
+#include "pipeline/hazards/height_tally.h"
 
 namespace stepguard {
 namespace {

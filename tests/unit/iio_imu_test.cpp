@@ -23,7 +23,7 @@
 #include "drivers/iio_scan.h"
 #include "drivers/imu_frame_source.h"
 #include "drivers/imu_stream.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 #include "recorded_lines.h"
 
 namespace stepguard {

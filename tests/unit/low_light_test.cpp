@@ -6,7 +6,7 @@
 
 #include "alerts/arbiter.h"
 #include "daemon/service.h"
-#include "pipeline/stereo_stages.h"
+#include "pipeline/runtime/stereo_stages.h"
 #include "rig_calibration.h"
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/render.h"

@@ -5,8 +5,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/classification_metrics.h"
-#include "pipeline/disparity_metrics.h"
+#include "pipeline/evaluation/classification_metrics.h"
+#include "pipeline/evaluation/disparity_metrics.h"
 #include "support/test_paths.h"
 
 namespace stepguard {

@@ -1,4 +1,4 @@
-#include "pipeline/obstacle_detector.h"
+#include "pipeline/hazards/obstacle_detector.h"
 
 #include <random>
 

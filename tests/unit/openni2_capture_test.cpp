@@ -13,7 +13,7 @@
 
 #include "drivers/device_error.h"
 #include "drivers/openni2_depth_source.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard {
 namespace {

@@ -1,4 +1,4 @@
-#include "pipeline/operating_curve.h"
+#include "pipeline/evaluation/operating_curve.h"
 
 #include <gtest/gtest.h>
 

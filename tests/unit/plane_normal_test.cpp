@@ -1,4 +1,4 @@
-#include "pipeline/plane_normal.h"
+#include "pipeline/geometry/plane_normal.h"
 
 #include <gtest/gtest.h>
 

@@ -14,7 +14,7 @@
 
 #include "drivers/calibration_io.h"
 #include "drivers/replay_source.h"
-#include "pipeline/ground_geometry.h"
+#include "pipeline/geometry/ground_geometry.h"
 #include "tests/support/mount_truth.h"
 #include "tools/scenegen/imu.h"
 #include "tools/scenegen/presets.h"

@@ -10,7 +10,7 @@
 
 #include "alerts/haptic_pattern.h"
 #include "alerts/motor_lines.h"
-#include "pipeline/clock.h"
+#include "pipeline/runtime/clock.h"
 
 namespace stepguard::testing {
 

@@ -4,7 +4,7 @@
 
 #include "config/config.h"
 #include "daemon/service.h"
-#include "pipeline/stereo_stages.h"
+#include "pipeline/runtime/stereo_stages.h"
 #include "rig_calibration.h"
 #include "tools/scenegen/render.h"
 

@@ -4,9 +4,9 @@
 #include <fstream>
 #include <string>
 
-#include "daemon/eval_report.h"
-#include "daemon/svg_plot.h"
-#include "daemon/worst_frames.h"
+#include "daemon/tools/eval_report.h"
+#include "daemon/tools/svg_plot.h"
+#include "daemon/tools/worst_frames.h"
 
 namespace stepguard {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "pipeline/stereo_calibration.h"
+#include "pipeline/geometry/stereo_calibration.h"
 #include "tools/scenegen/scene.h"
 
 namespace stepguard::testing {

@@ -16,7 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "drivers/replay_source.h"
-#include "pipeline/ground_geometry.h"
+#include "pipeline/geometry/ground_geometry.h"
 #include "tools/scenegen/labels.h"
 #include "tools/scenegen/motion.h"
 #include "tools/scenegen/presets.h"

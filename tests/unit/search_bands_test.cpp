@@ -1,9 +1,9 @@
-#include "pipeline/search_bands.h"
+#include "pipeline/stereo/search_bands.h"
 
 #include <gtest/gtest.h>
 
-#include "pipeline/disparity_range.h"
-#include "pipeline/ground_geometry.h"
+#include "pipeline/geometry/ground_geometry.h"
+#include "pipeline/stereo/disparity_range.h"
 
 namespace stepguard {
 namespace {

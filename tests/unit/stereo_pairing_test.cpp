@@ -1,4 +1,4 @@
-#include "pipeline/stereo_pairing.h"
+#include "pipeline/runtime/stereo_pairing.h"
 
 #include <gtest/gtest.h>
 

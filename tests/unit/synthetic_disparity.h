@@ -8,8 +8,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "pipeline/mount.h"
-#include "pipeline/rectified_geometry.h"
+#include "pipeline/geometry/mount.h"
+#include "pipeline/geometry/rectified_geometry.h"
 
 namespace stepguard::testing {
 

@@ -1,4 +1,4 @@
-#include "pipeline/threshold_training.h"
+#include "pipeline/evaluation/threshold_training.h"
 
 #include <gtest/gtest.h>
 

@@ -26,7 +26,7 @@
 #include "drivers/grey_converter.h"
 #include "drivers/v4l2_camera.h"
 #include "drivers/v4l2_stereo_source.h"
-#include "pipeline/live_pairing.h"
+#include "pipeline/runtime/live_pairing.h"
 
 namespace stepguard {
 namespace {
