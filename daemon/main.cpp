@@ -503,8 +503,8 @@ namespace {
 // Ends the process once every file is closed and every thread joined, without the
 // libraries' exit handlers: libcamera's unloads modules at exit, and when that meets
 // liblttng-ust's threads still starting (a run stopped within moments of its start) the
-// loader's lock is never released and the process hangs in exit (seen: 1 in 10 quick
-// `record --frames 1` runs at nice 19). The leak check, an exit handler, is run first.
+// loader's lock is never released and the process hangs in exit. The leak check, an exit
+// handler, is run first.
 [[noreturn]] void end_process(int status) {
   std::fflush(nullptr);
 #if defined(__SANITIZE_ADDRESS__)

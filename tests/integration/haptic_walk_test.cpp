@@ -41,8 +41,8 @@ std::vector<std::pair<double, int>> centre_motor_edges(const char* chip, bool au
   config.audio.device = "stepguard_no_such_pcm";
   config.audio.speak = false;
   // Under the VM's emulation (no KVM) the first frame can take longer than the board's
-  // 1 s before "frames stopped" is told (seen: 1.09 s with the host loaded by the other
-  // tests), and its fault's buzzes would come before the walk's first cue. Here the motors'
+  // 1 s before "frames stopped" is told, and its fault's buzzes would come before the walk's
+  // first cue. Here the motors'
   // order and shape are under test; the fault has its own (ArbiterTest, Walks).
   config.arbiter.fault_after_s = 30.0;
   RunOutputs outputs;
