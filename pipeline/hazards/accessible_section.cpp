@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include "pipeline/geometry/angles.h"
 #include "pipeline/geometry/ground_geometry.h"
