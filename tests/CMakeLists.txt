@@ -1,6 +1,7 @@
-# The tests are compiled file by file in every build: CMAKE_UNITY_BUILD (the sanitizers'
-# and the board's presets) joins only the project's libraries.
-set(CMAKE_UNITY_BUILD OFF)
+# CMAKE_UNITY_BUILD (the sanitizers' and the board's presets) joins the tests' sources too,
+# eight to a unit: gtest's and OpenCV's headers are parsed once a unit, not once a file. So a
+# test file's helpers need names of their own (a file's anonymous namespace is shared with
+# its unit's other files).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -153,6 +154,8 @@ if(NOT STEPGUARD_SANITIZE)
     alloc/allocation_counter.cpp
     alloc/steady_state_test.cpp
   )
+  # The replaced allocator entry points must not see the other file's includes.
+  set_source_files_properties(alloc/allocation_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   target_include_directories(stepguard_alloc_tests PRIVATE integration)
   target_link_libraries(stepguard_alloc_tests PRIVATE stepguard_walk_fixture stepguard_tools
                                                       stepguard_scenegen GTest::gtest_main)

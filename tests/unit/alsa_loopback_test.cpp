@@ -23,7 +23,7 @@
 namespace stepguard {
 namespace {
 
-constexpr int kRate = 22050;
+constexpr int kLoopbackRate = 22050;
 
 TEST(AlsaLoopback, ReportToFirstSoundOnARealCard) {
   const char* card = std::getenv("STEPGUARD_ALSA_LOOPBACK");
@@ -35,7 +35,7 @@ TEST(AlsaLoopback, ReportToFirstSoundOnARealCard) {
   snd_pcm_t* capture = nullptr;
   ASSERT_EQ(snd_pcm_open(&capture, capture_device.c_str(), SND_PCM_STREAM_CAPTURE, 0), 0);
   ASSERT_EQ(snd_pcm_set_params(capture, SND_PCM_FORMAT_S16_LE, SND_PCM_ACCESS_RW_INTERLEAVED, 2,
-                               kRate, 0, 40000),
+                               kLoopbackRate, 0, 40000),
             0);
   // snd_pcm_set_params leaves the start threshold at the whole buffer, which reads of 5 ms
   // never reach: start the capture by hand.
@@ -70,10 +70,10 @@ TEST(AlsaLoopback, ReportToFirstSoundOnARealCard) {
         if (sound && !loud) {
           const std::int64_t behind = (n - i) + delay;  // frames captured after this one
           std::lock_guard lock(mutex);
-          onsets_ns.push_back(now - behind * 1'000'000'000 / kRate);
+          onsets_ns.push_back(now - behind * 1'000'000'000 / kLoopbackRate);
         }
         quiet_frames = sound ? 0 : quiet_frames + 1;
-        loud = sound || (loud && quiet_frames < kRate / 20);
+        loud = sound || (loud && quiet_frames < kLoopbackRate / 20);
       }
     }
   });
@@ -81,7 +81,7 @@ TEST(AlsaLoopback, ReportToFirstSoundOnARealCard) {
   AudioParams params;
   params.speak = false;
   params.warning_repeat_s = 5.0;  // one beep per cue
-  AlsaPlayback playback(playback_device, kRate, params.period_ms);
+  AlsaPlayback playback(playback_device, kLoopbackRate, params.period_ms);
   std::string failure;
   AudioCuePlayer player(params, playback, {}, [&](std::string_view m, bool working) {
     if (!working) {
@@ -122,7 +122,7 @@ TEST(AlsaLoopback, ReportToFirstSoundOnARealCard) {
   snd_pcm_close(capture);
   ASSERT_TRUE(failure.empty()) << failure;
   std::printf("captured %lld frames (%.1f s), %lld read errors (first: %s), peak %d, %zu onsets\n",
-              static_cast<long long>(frames_read), static_cast<double>(frames_read) / kRate,
+              static_cast<long long>(frames_read), static_cast<double>(frames_read) / kLoopbackRate,
               static_cast<long long>(read_errors), first_error ? snd_strerror(first_error) : "-",
               peak, onsets_ns.size());
 

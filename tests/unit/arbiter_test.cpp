@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-namespace stepguard {
+namespace stepguard::arbiter_test {
 namespace {
 
 constexpr std::int64_t kFrameNs = 50'000'000;  // 20 Hz
@@ -461,4 +461,4 @@ TEST(Arbiter, ANewCueIsToldInFullEvenToAUserStandingStill) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::arbiter_test

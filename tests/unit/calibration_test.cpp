@@ -16,7 +16,7 @@
 #include "pipeline/stereo/stereo_rectifier.h"
 #include "support/test_paths.h"
 
-namespace stepguard {
+namespace stepguard::calibration_test {
 namespace {
 
 const std::string kData = STEPGUARD_SHARED_DATA_DIR "/calib/opencv-chessboard";
@@ -181,4 +181,4 @@ TEST(Calibration, EurocSensorFilesGiveTheBaseline) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::calibration_test

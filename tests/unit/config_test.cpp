@@ -601,7 +601,7 @@ log: {level: debug}
   expect_config_eq(config, expected);
   // Every field moved off its default.
   EXPECT_EQ(differing_fields(config, Config{}).size(), field_probes().size())
-      << testing::PrintToString(differing_fields(config, Config{}));
+      << ::testing::PrintToString(differing_fields(config, Config{}));
 }
 
 TEST(ConfigLoad, AbsentKeysKeepDefaults) {
@@ -611,7 +611,7 @@ TEST(ConfigLoad, AbsentKeysKeepDefaults) {
 }
 
 TEST(ConfigErrors, UnreadableFileIsNamed) {
-  const std::string missing = testing::TempDir() + "stepguard-missing.yaml";
+  const std::string missing = ::testing::TempDir() + "stepguard-missing.yaml";
   try {
     load_config_file(missing);
     FAIL() << "loaded a missing file";
@@ -620,7 +620,7 @@ TEST(ConfigErrors, UnreadableFileIsNamed) {
     ASSERT_EQ(error.issues().size(), 1u);
     EXPECT_EQ(error.issues()[0].line, 0);
   }
-  EXPECT_THROW(load_config_file(testing::TempDir()), ConfigError);
+  EXPECT_THROW(load_config_file(::testing::TempDir()), ConfigError);
 }
 
 TEST(ConfigErrors, SyntaxErrorHasItsPosition) {

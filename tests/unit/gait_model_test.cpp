@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-namespace stepguard {
+namespace stepguard::gait_model_test {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -124,4 +124,4 @@ TEST(GaitModel, NothingIsToldBeforeASecondOfMotion) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::gait_model_test

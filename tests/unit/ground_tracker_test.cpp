@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-namespace stepguard {
+namespace stepguard::ground_tracker_test {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -186,4 +186,4 @@ TEST_F(GroundTrackerTest, OffMeansTheConfiguredMount) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::ground_tracker_test

@@ -12,7 +12,7 @@
 #include "pipeline/geometry/ground_geometry.h"
 #include "pipeline/ground/gyro_integrator.h"
 
-namespace stepguard {
+namespace stepguard::gyro_test {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
@@ -134,4 +134,4 @@ TEST(AttitudeRates, MatchTheMountOfACameraTurnedByTheRate) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::gyro_test
