@@ -15,7 +15,7 @@
 #include "rendered_stages.h"
 #include "tools/scenegen/truth_masks.h"
 
-namespace stepguard {
+namespace stepguard::accessible_scene_test {
 namespace {
 
 struct SceneCase {
@@ -170,4 +170,4 @@ TEST(AccessibleScene, PaperMeasuresOnGeneratedScenes) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::accessible_scene_test

@@ -7,7 +7,7 @@
 #include "pipeline/geometry/ground_geometry.h"
 #include "synthetic_disparity.h"
 
-namespace stepguard {
+namespace stepguard::accessible_section_test {
 namespace {
 
 // A rollator mount looking 20 degrees down over a 320x240 disparity with depth in every
@@ -95,4 +95,4 @@ TEST_F(AccessibleSectionTest, ScoresOrderTheBlocksForAThresholdSweep) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::accessible_section_test

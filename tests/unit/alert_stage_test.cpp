@@ -8,7 +8,7 @@
 
 #include "pipeline/runtime/clock.h"
 
-namespace stepguard {
+namespace stepguard::alert_stage_test {
 namespace {
 
 constexpr std::int64_t kS = 1'000'000'000;
@@ -53,4 +53,4 @@ TEST(AlertStage, ADeviceLostIsToldToEveryOutputAndAgainUntilItReturns) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::alert_stage_test

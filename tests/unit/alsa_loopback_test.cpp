@@ -20,7 +20,7 @@
 #include "drivers/alsa_playback.h"
 #include "pipeline/runtime/clock.h"
 
-namespace stepguard {
+namespace stepguard::alsa_loopback_test {
 namespace {
 
 constexpr int kLoopbackRate = 22050;
@@ -148,4 +148,4 @@ TEST(AlsaLoopback, ReportToFirstSoundOnARealCard) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::alsa_loopback_test

@@ -5,7 +5,7 @@
 
 #include "alerts/arbiter.h"
 
-namespace stepguard {
+namespace stepguard::arbiter_obstacle_test {
 namespace {
 
 constexpr std::int64_t kFrameNs = 50'000'000;  // 20 Hz
@@ -326,4 +326,4 @@ TEST(ArbiterStairs, AModelCarriedOverSkippedFramesVotesOnce) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::arbiter_obstacle_test

@@ -4,7 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-namespace stepguard {
+namespace stepguard::area_reducer_test {
 namespace {
 
 // The reduction must be OpenCV's INTER_AREA (the paper's "pixel area relation"), give or
@@ -64,4 +64,4 @@ TEST(AreaReducer, WholeFactorsAreTheRoundedBlockMeanExactly) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::area_reducer_test

@@ -11,7 +11,7 @@
 #include "drivers/alsa_playback.h"
 #include "pipeline/runtime/clock.h"
 
-namespace stepguard {
+namespace stepguard::audio_obstacle_test {
 namespace {
 
 using testing::AlsaFile;
@@ -137,4 +137,4 @@ TEST_F(AlsaFile, AStaircaseIsNamedThenBeepedAndNamedAgainWhenItsDirectionChanges
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::audio_obstacle_test

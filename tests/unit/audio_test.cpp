@@ -26,7 +26,7 @@
 #include "pipeline/runtime/clock.h"
 #include "tests/support/eventually.h"
 
-namespace stepguard {
+namespace stepguard::audio_test {
 namespace {
 
 using testing::AlsaFile;
@@ -607,4 +607,4 @@ TEST(AudioCuePlayer, AFailedDeviceIsReportedAndPlaysAgainWhenItReturns) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::audio_test

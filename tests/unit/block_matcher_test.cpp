@@ -20,7 +20,7 @@
 #include <sys/auxv.h>
 #endif
 
-namespace stepguard {
+namespace stepguard::block_matcher_test {
 namespace {
 
 struct MiddleburyPair {
@@ -381,4 +381,4 @@ TEST(BlockMatcher, RefusesWindowsItCannotSumInSixteenBits) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::block_matcher_test

@@ -9,7 +9,7 @@
 
 #include "pipeline/runtime/clock.h"
 
-namespace stepguard {
+namespace stepguard::camera_health_test {
 namespace {
 
 TEST(CameraHealth, ALossIsToldOnceItsReturnOnceAndTheBackoffDoublesToItsLimit) {
@@ -55,4 +55,4 @@ TEST(CameraHealth, ALossIsToldOnceItsReturnOnceAndTheBackoffDoublesToItsLimit) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::camera_health_test

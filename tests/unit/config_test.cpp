@@ -13,7 +13,7 @@
 #include "config/parameters.h"
 #include "support/test_paths.h"
 
-namespace stepguard {
+namespace stepguard::config_test {
 namespace {
 
 // Every field of Config, named here independently of the parameter table, so that the
@@ -855,9 +855,9 @@ TEST(ConfigValidate, ChecksAConfigBuiltInCode) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::config_test
 
-namespace stepguard {
+namespace stepguard::config_test {
 namespace {
 
 TEST(ConfigLayers, ALaterFileOverridesOnlyTheKeysItSets) {
@@ -871,4 +871,4 @@ TEST(ConfigLayers, ALaterFileOverridesOnlyTheKeysItSets) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::config_test

@@ -22,7 +22,7 @@
 #include "tools/scenegen/render.h"
 #include "tools/scenegen/sequence.h"
 
-namespace stepguard {
+namespace stepguard::depth_camera_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -314,4 +314,4 @@ TEST(DepthCameraStages, ARenderedDepthFrameGivesTheMountAndTheDrop) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::depth_camera_test

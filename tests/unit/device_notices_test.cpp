@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace stepguard {
+namespace stepguard::device_notices_test {
 namespace {
 
 constexpr std::int64_t kS = 1'000'000'000;
@@ -78,4 +78,4 @@ TEST(DeviceNotices, ALossReportedTwiceIsToldOnce) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::device_notices_test

@@ -4,7 +4,7 @@
 
 #include "synthetic_disparity.h"
 
-namespace stepguard {
+namespace stepguard::dropoff_classifier_test {
 namespace {
 
 class DropOffClassifierTest : public ::testing::Test {
@@ -216,9 +216,9 @@ TEST_F(DropOffClassifierTest, APoseThatLeavesNoBandIsRefusedAndTheLastKept) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::dropoff_classifier_test
 
-namespace stepguard {
+namespace stepguard::dropoff_classifier_test {
 namespace {
 
 // Binning heights is for training and evaluation: with it off the decision, ratios and
@@ -251,4 +251,4 @@ TEST_F(DropOffClassifierTest, HistogramsOnlyOnRequestAndTheDecisionTheSameEither
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::dropoff_classifier_test

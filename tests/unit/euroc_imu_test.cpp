@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-namespace stepguard {
+namespace stepguard::euroc_imu_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -42,4 +42,4 @@ TEST(EurocImu, AbsentImuIsNotAnError) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::euroc_imu_test

@@ -4,7 +4,7 @@
 
 #include <thread>
 
-namespace stepguard {
+namespace stepguard::frame_queue_test {
 namespace {
 
 struct Item {
@@ -128,4 +128,4 @@ TEST(FrameQueue, CancelWakesAWaitingConsumerAndProducer) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::frame_queue_test

@@ -19,7 +19,7 @@
 #include "pipeline/ground/gait_model.h"
 #include "support/test_paths.h"
 
-namespace stepguard {
+namespace stepguard::gait_walking_imu_test {
 namespace {
 
 const std::string kImu = STEPGUARD_SHARED_DATA_DIR "/imu/";
@@ -225,4 +225,4 @@ TEST(GaitOnRealWalks, HugadbShankLocksAndBeatsHoldingTheLastValue) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::gait_walking_imu_test

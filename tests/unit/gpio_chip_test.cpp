@@ -25,7 +25,7 @@
 #include "drivers/gpiod_motor_lines.h"
 #include "pipeline/runtime/clock.h"
 
-namespace stepguard {
+namespace stepguard::gpio_chip_test {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
@@ -343,4 +343,4 @@ TEST(GpioChip, ALineHeldByAnotherProgramIsAClearStartupError) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::gpio_chip_test

@@ -4,7 +4,7 @@
 
 #include "synthetic_disparity.h"
 
-namespace stepguard {
+namespace stepguard::ground_geometry_test {
 namespace {
 
 TEST(GroundGeometry, DepthFromDisparityIsEquationOne) {
@@ -117,4 +117,4 @@ TEST(GroundGeometry, ARolledFloorPointLiesAtTheCameraHeight) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::ground_geometry_test

@@ -6,7 +6,7 @@
 
 #include "synthetic_disparity.h"
 
-namespace stepguard {
+namespace stepguard::ground_plane_fitter_test {
 namespace {
 
 // Points of the floor seen from a mount, sampled at random pixels of the lower image,
@@ -137,4 +137,4 @@ TEST(GroundFit, FitsTheFloorOfADisparityImage) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::ground_plane_fitter_test

@@ -10,7 +10,7 @@
 #include "pipeline/ground/ground_tracker.h"
 #include "pipeline/ground/gyro_integrator.h"
 
-namespace stepguard {
+namespace stepguard::ground_tracker_gyro_test {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -233,4 +233,4 @@ TEST(GroundTrackerGyro, AnUnlearnedBiasWouldDriftTheGap) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::ground_tracker_gyro_test

@@ -13,7 +13,7 @@
 #include "recorded_lines.h"
 #include "tests/support/eventually.h"
 
-namespace stepguard {
+namespace stepguard::haptics_test {
 namespace {
 
 using testing::RecordedLines;
@@ -408,4 +408,4 @@ TEST(GpiodMotorLines, AMissingChipIsAnErrorNamingIt) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::haptics_test

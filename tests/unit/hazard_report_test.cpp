@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-namespace stepguard {
+namespace stepguard::hazard_report_test {
 namespace {
 
 TEST(HazardReport, StateNamesAreTheFieldsWords) {
@@ -14,4 +14,4 @@ TEST(HazardReport, StateNamesAreTheFieldsWords) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::hazard_report_test

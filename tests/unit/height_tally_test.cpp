@@ -6,7 +6,7 @@
 
 #include "pipeline/hazards/height_tally.h"
 
-namespace stepguard {
+namespace stepguard::height_tally_test {
 namespace {
 
 // The documented formula, pixel by pixel.
@@ -76,4 +76,4 @@ TEST(HeightTally, EqualsTheFormulaPixelByPixel) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::height_tally_test

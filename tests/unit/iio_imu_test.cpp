@@ -26,7 +26,7 @@
 #include "pipeline/runtime/clock.h"
 #include "recorded_lines.h"
 
-namespace stepguard {
+namespace stepguard::iio_imu_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -414,4 +414,4 @@ TEST_F(IioTree, LiveFramesCarryTheGyroscopeUpToTheirCaptureTime) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::iio_imu_test

@@ -21,7 +21,7 @@
 #include "drivers/device_error.h"
 #include "drivers/libcamera_stereo_source.h"
 
-namespace stepguard {
+namespace stepguard::libcamera_capture_test {
 namespace {
 
 TEST(LibcameraSource, AMissingCameraIsALossNamingTheCamerasThere) {
@@ -122,4 +122,4 @@ TEST(LibcameraVimc, RefusesAFormatTheCameraLacksByName) {
 // test (V4l2Vivid) covers the source's side of the contract.
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::libcamera_capture_test

@@ -11,7 +11,7 @@
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/render.h"
 
-namespace stepguard {
+namespace stepguard::low_light_test {
 namespace {
 
 // The curb walk's floor as the stages see it, lit as rendered or dimmed to `gain` of it
@@ -88,4 +88,4 @@ TEST(LowLight, DarkFramesTheMatcherCannotReadAreToldAsTooDark) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::low_light_test

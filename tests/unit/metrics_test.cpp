@@ -9,7 +9,7 @@
 #include "pipeline/evaluation/disparity_metrics.h"
 #include "support/test_paths.h"
 
-namespace stepguard {
+namespace stepguard::metrics_test {
 namespace {
 
 constexpr auto U = DropOffState::kUnknown;
@@ -125,4 +125,4 @@ TEST(DisparityMetrics, AgreeWithADirectComputationOnTsukuba) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::metrics_test

@@ -6,7 +6,7 @@
 
 #include "synthetic_disparity.h"
 
-namespace stepguard {
+namespace stepguard::obstacle_detector_test {
 namespace {
 
 // A rollator mount looking further ahead than the seed's (15 degrees down: the floor out
@@ -143,4 +143,4 @@ TEST_F(ObstacleDetectorTest, SectorCountComesFromTheParameters) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::obstacle_detector_test

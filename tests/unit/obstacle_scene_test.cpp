@@ -4,7 +4,7 @@
 
 #include "rendered_stages.h"
 
-namespace stepguard {
+namespace stepguard::obstacle_scene_test {
 namespace {
 
 // Obstacles rendered by the scene generator and seen through the real stages (matcher,
@@ -96,4 +96,4 @@ TEST_F(ObstacleScene, ALowBoxUnderTheThresholdIsNotAnObstacle) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::obstacle_scene_test

@@ -15,7 +15,7 @@
 #include "drivers/openni2_depth_source.h"
 #include "pipeline/runtime/clock.h"
 
-namespace stepguard {
+namespace stepguard::openni2_capture_test {
 namespace {
 
 #define SKIP_WITHOUT_OPENNI2()                                                                 \
@@ -123,4 +123,4 @@ TEST(Openni2Dummy, ADeviceThatIsNotThereIsALossAndTheSourceWaitsForIt) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::openni2_capture_test

@@ -6,7 +6,7 @@
 #include <random>
 #include <set>
 
-namespace stepguard {
+namespace stepguard::operating_curve_test {
 namespace {
 
 constexpr double kHeight = 0.78;
@@ -139,4 +139,4 @@ TEST(OperatingCurve, RatioGridRunsFromEverythingToNothing) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::operating_curve_test

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-namespace stepguard {
+namespace stepguard::plane_normal_test {
 namespace {
 
 // The covariance of points (f, l, h), as the staircase detector sums them per cell.
@@ -64,4 +64,4 @@ TEST(PlaneNormal, TellsATreadAWallAndASlopeApartAndHowFlatEachIs) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::plane_normal_test

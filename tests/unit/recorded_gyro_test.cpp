@@ -20,7 +20,7 @@
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/sequence.h"
 
-namespace stepguard {
+namespace stepguard::recorded_gyro_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -86,4 +86,4 @@ TEST(RecordedGyro, EachFrameTurnsTheRigAsTheGroundTruthSays) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::recorded_gyro_test

@@ -10,7 +10,7 @@
 
 #include "drivers/recording_error.h"
 
-namespace stepguard {
+namespace stepguard::replay_source_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -194,4 +194,4 @@ TEST_F(ReplaySourceTest, MissingIndexIsAnError) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::replay_source_test

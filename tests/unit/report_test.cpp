@@ -8,7 +8,7 @@
 #include "daemon/tools/svg_plot.h"
 #include "daemon/tools/worst_frames.h"
 
-namespace stepguard {
+namespace stepguard::report_test {
 namespace {
 
 int count(const std::string& text, const std::string& what) {
@@ -144,4 +144,4 @@ TEST(Report, PageHoldsTablesCurvesAndItsOwnCheck) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::report_test

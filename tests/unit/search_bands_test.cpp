@@ -5,7 +5,7 @@
 #include "pipeline/geometry/ground_geometry.h"
 #include "pipeline/stereo/disparity_range.h"
 
-namespace stepguard {
+namespace stepguard::search_bands_test {
 namespace {
 
 RectifiedGeometry geometry_320() {
@@ -82,4 +82,4 @@ TEST(SearchBands, ARiseToTheCameraSearchesUpToTheNearestDepth) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::search_bands_test

@@ -11,7 +11,7 @@
 
 #include "rendered_stages.h"
 
-namespace stepguard {
+namespace stepguard::staircase_scene_test {
 namespace {
 
 struct Seen {
@@ -251,4 +251,4 @@ TEST(StaircaseScene, StairEdgesInTheImageArePossibleStairsWhereDepthFails) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::staircase_scene_test

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-namespace stepguard {
+namespace stepguard::stereo_pairing_test {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
@@ -61,4 +61,4 @@ TEST(StereoPairing, NearestOfTwoCandidatesWins) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::stereo_pairing_test

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-namespace stepguard {
+namespace stepguard::threshold_training_test {
 namespace {
 
 constexpr double kHeight = 0.78;
@@ -100,4 +100,4 @@ TEST(ThresholdTraining, SparseBandsFollowTheClassifiersRule) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::threshold_training_test

@@ -28,7 +28,7 @@
 #include "drivers/v4l2_stereo_source.h"
 #include "pipeline/runtime/live_pairing.h"
 
-namespace stepguard {
+namespace stepguard::v4l2_capture_test {
 namespace {
 
 cv::Mat test_pattern(cv::Size size, int seed) {
@@ -390,4 +390,4 @@ TEST(V4l2Vivid, ACameraRemovedMidStreamIsReportedAtOnceAndStreamsAgainWhenItRetu
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::v4l2_capture_test
