@@ -25,6 +25,8 @@ else()
 endif()
 set(STEPGUARD_CACHE_DIR "${cache_default}" CACHE PATH "Cache of generated walks, outside the build")
 set(STEPGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
+# The fuzz preset: clang, every object instrumented for libFuzzer, the fuzz programs only.
+option(STEPGUARD_FUZZ "Build the libFuzzer programs of tests/fuzz (clang)" OFF)
 
 # Warnings as errors on every target of the project (not on third-party headers,
 # which come in as SYSTEM includes from Debian's packages).
@@ -34,9 +36,17 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-s
 if(STEPGUARD_WERROR)
   add_compile_options(-Werror)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # The fuzz preset's clang warns of every float widened to double, braced ones included,
+  # which g++ (the project's compiler) takes as meant.
+  add_compile_options(-Wno-double-promotion)
+endif()
 if(STEPGUARD_SANITIZE)
   add_compile_options(-fsanitize=${STEPGUARD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${STEPGUARD_SANITIZE})
+endif()
+if(STEPGUARD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # imgcodecs only for the scene generator and the tests: Debian's build links GDAL and a dozen
@@ -94,4 +104,7 @@ install(FILES docs/stepguard.yaml.5 DESTINATION ${CMAKE_INSTALL_MANDIR}/man5)
 if(STEPGUARD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(STEPGUARD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,5 +1,6 @@
 #include "config/config_loader.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -17,12 +18,57 @@
 #include <vector>
 
 #include "config/parameters.h"
+#include "drivers/file_io.h"
 
 namespace stepguard {
 
 namespace {
 
 constexpr const char* kCommandLine = "command line";
+
+// More values than any configuration has (the shipped one: about 200). yaml-cpp takes a few
+// hundred bytes a node: the 1 MB a config file may hold could become hundreds of MB.
+constexpr std::size_t kMaxYamlNodes = 10000;
+
+// The documents of a YAML text and its nodes, counted from the parser's events without
+// building them, and stopped at kMaxYamlNodes.
+class YamlCensus : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> documents;  // the first node of each
+  std::size_t nodes = 0;
+
+  void OnDocumentStart(const YAML::Mark& /*mark*/) override { starting_ = true; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                const std::string& /*value*/) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/,
+                       YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                  YAML::EmitterStyle::value /*style*/) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (starting_) {
+      documents.push_back(mark);
+      starting_ = false;
+    }
+    if (++nodes > kMaxYamlNodes) {
+      throw YAML::ParserException(mark, "more than " + std::to_string(kMaxYamlNodes) +
+                                            " values; a configuration holds a few hundred");
+    }
+  }
+  bool starting_ = false;
+};
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -150,9 +196,17 @@ void FileReader::add(const YAML::Mark& mark, std::string key, std::string messag
 }
 
 Config FileReader::read(const std::string& text) {
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
+  YamlCensus census;
   try {
-    documents = YAML::LoadAll(text);
+    // The first two documents' events only: yaml-cpp 0.7's LoadAll can loop for ever on a
+    // malformed text (57 bytes made 2.5 GB in 8 s: a fuzz finding, fixed upstream after
+    // 0.8 by jbeder/yaml-cpp#1319), and a second document is all there is to know of more.
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    for (int document = 0; document < 2 && parser.HandleNextDocument(census); ++document) {
+    }
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& error) {
     add(error.mark, "", error.msg);
     throw ConfigError(std::move(issues_));
@@ -160,10 +214,9 @@ Config FileReader::read(const std::string& text) {
     add(error.mark, "", error.msg);
     throw ConfigError(std::move(issues_));
   }
-  if (documents.size() > 1)
-    add(documents[1].Mark(), "", "a second YAML document starts here; the configuration is one");
-  if (!documents.empty())
-    read_root(documents.front());
+  if (census.documents.size() > 1)
+    add(census.documents[1], "", "a second YAML document starts here; the configuration is one");
+  read_root(root);
   check_rules();
   if (!issues_.empty()) {
     // Rules are checked last but belong where their key is, as a compiler lists errors.
@@ -257,8 +310,12 @@ void FileReader::read_value(const ParameterSpec& spec, const YAML::Mark& key_mar
   } else if (!value.IsScalar()) {
     error = "expects " + expectation(spec) + ", got " + node_kind(value);
   } else {
-    // yaml-cpp tags plain scalars "?"; quoted ones and explicit tags are strings.
-    parsed = parse_value(spec, value.Scalar(), value.Tag() == "?", &error);
+    // yaml-cpp tags plain scalars "?" and quoted ones "!": strings, as !!str is. The core
+    // schema's !!float, !!int and !!bool name what a plain scalar would be read as.
+    const std::string& tag = value.Tag();
+    const bool plain = tag == "?" || tag == "tag:yaml.org,2002:float" ||
+                       tag == "tag:yaml.org,2002:int" || tag == "tag:yaml.org,2002:bool";
+    parsed = parse_value(spec, value.Scalar(), plain, &error);
   }
   if (!parsed) {
     add(mark, key, error);
@@ -350,19 +407,11 @@ Config load_config_file(const std::string& path) {
 }
 
 Config load_config_file(const std::string& path, const Config& base) {
-  std::error_code ignored;
-  if (std::filesystem::is_directory(path, ignored))
-    throw ConfigError({{path, 0, 0, "", "cannot read: is a directory"}});
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw ConfigError({{path, 0, 0, "", "cannot read: " + std::generic_category().message(error)}});
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad())
-    throw ConfigError({{path, 0, 0, "", "cannot read: read error"}});
-  return FileReader(path, base).read(text.str());
+  std::string text;
+  std::string error;
+  if (!read_regular_file(path, kMaxConfigBytes, text, error))
+    throw ConfigError({{path, 0, 0, "", "cannot read: " + error}});
+  return FileReader(path, base).read(text);
 }
 
 Config parse_config(const std::string& yaml_text, const std::string& source_name) {

@@ -12,5 +12,5 @@ target_link_libraries(stepguard_daemon PUBLIC stepguard_config stepguard_drivers
 
 add_subdirectory(tools)
 
-add_executable(stepguard main.cpp)
+add_executable(stepguard main.cpp cli_checks.cpp)
 target_link_libraries(stepguard PRIVATE stepguard_tools stepguard_daemon CLI11::CLI11)

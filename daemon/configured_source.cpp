@@ -6,6 +6,7 @@
 #include "config/config_error.h"
 #include "daemon/service.h"
 #include "drivers/calibration_io.h"
+#include "pipeline/geometry/calibration_check.h"
 #include "pipeline/stereo/depth_to_disparity.h"
 
 namespace stepguard {
@@ -114,7 +115,14 @@ StereoCalibration depth_camera_calibration(const DepthParams& depth) {
 
 StereoCalibration configured_calibration(const Config& config) {
   if (is_depth_source(config.source.type)) {
-    return depth_camera_calibration(config.depth);
+    StereoCalibration calibration = depth_camera_calibration(config.depth);
+    if (const auto fault = check_stereo_calibration(calibration)) {
+      throw std::invalid_argument(
+          "depth.focal_px, depth.cx_px, depth.cy_px, depth.width_px, "
+          "depth.height_px: " +
+          fault->what);
+    }
+    return calibration;
   }
   if (config.source.type != SourceType::kReplay) {
     if (config.source.calibration_file.empty()) {

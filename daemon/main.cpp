@@ -16,6 +16,7 @@
 #include "config/config_error.h"
 #include "config/config_loader.h"
 #include "config/config_render.h"
+#include "daemon/cli_checks.h"
 #include "daemon/configured_source.h"
 #include "daemon/logger.h"
 #include "daemon/service.h"
@@ -25,6 +26,7 @@
 #include "daemon/tools/record.h"
 #include "daemon/tools/stage_bench.h"
 #include "daemon/tools/train.h"
+#include "drivers/file_io.h"
 
 namespace stepguard {
 namespace {
@@ -91,13 +93,16 @@ int main_with_exceptions(int argc, char** argv) {
   add_common(*record, common, false);
   record->add_option("out", record_request.out_dir, "folder to write (created; mav0/ inside)")
       ->required();
-  record->add_option("--frames", record_request.max_pairs, "stop after N pairs (default: none)");
-  record->add_option("--seconds", record_request.max_seconds,
-                     "stop after S seconds (default: at the source's end, or SIGINT)");
+  record->add_option("--frames", record_request.max_pairs, "stop after N pairs (default: none)")
+      ->check(number_in(0, 1e15));
+  record
+      ->add_option("--seconds", record_request.max_seconds,
+                   "stop after S seconds (default: at the source's end, or SIGINT)")
+      ->check(number_in(0, 1e9));
   record
       ->add_option("--queue", record_request.queue_frames,
                    "pairs that may wait for the writer before new ones are dropped")
-      ->check(CLI::Range(1, 256));
+      ->check(number_in(1, 256));
 
   // replay
   std::string recording, calibration, json_path;
@@ -119,10 +124,17 @@ int main_with_exceptions(int argc, char** argv) {
       ->add_option("--calibration", calibration,
                    "stereo calibration file (default: the recording's sensor.yaml)")
       ->check(CLI::ExistingFile);
-  replay->add_option("--camera-height", camera_height_m, "camera height above the floor, m");
-  replay->add_option("--tilt", tilt_deg, "camera tilt below the horizontal, degrees");
-  replay->add_option("--width", width, "working width, px");
-  replay->add_option("--height", height, "working height, px");
+  // Each sets its configuration key, checked against that key's declared range.
+  const CLI::Option* camera_height_given =
+      replay->add_option("--camera-height", camera_height_m, "camera height above the floor, m")
+          ->check(number_of("mount.camera_height_m"));
+  const CLI::Option* tilt_given =
+      replay->add_option("--tilt", tilt_deg, "camera tilt below the horizontal, degrees")
+          ->check(number_of("mount.tilt_deg"));
+  const CLI::Option* width_given = replay->add_option("--width", width, "working width, px")
+                                       ->check(number_of("rectifier.width_px"));
+  const CLI::Option* height_given = replay->add_option("--height", height, "working height, px")
+                                        ->check(number_of("rectifier.height_px"));
   replay->add_flag("-q,--quiet", quiet, "do not print cue changes");
   bool replay_audio = false, replay_haptics = false;
   replay->add_flag("--haptics", replay_haptics,
@@ -162,15 +174,22 @@ int main_with_exceptions(int argc, char** argv) {
                    "WxH to measure (repeatable; default "
                    "102x76 320x240 640x480)")
       ->allow_extra_args(false);
-  bench->add_option("--frames", bench_request.fast_frames, "frames of the fast pass (0 = all)");
-  bench->add_option("--audio-cues", bench_request.audio_cues,
-                    "then play N cue changes through audio.device and measure the delay from "
-                    "each to its first sample out");
-  bench->add_option("--haptic-cues", bench_request.haptic_cues,
-                    "then play N cue changes on the motors (haptics.chip and lines) and measure "
-                    "the delay from each to its first line edge");
-  bench->add_option("--paced-frames", bench_request.paced_frames,
-                    "frames of the paced pass (0 = skip it)");
+  bench->add_option("--frames", bench_request.fast_frames, "frames of the fast pass (0 = all)")
+      ->check(number_in(0, 1e12));
+  bench
+      ->add_option("--audio-cues", bench_request.audio_cues,
+                   "then play N cue changes through audio.device and measure the delay from "
+                   "each to its first sample out")
+      ->check(number_in(0, 1e6));
+  bench
+      ->add_option("--haptic-cues", bench_request.haptic_cues,
+                   "then play N cue changes on the motors (haptics.chip and lines) and measure "
+                   "the delay from each to its first line edge")
+      ->check(number_in(0, 1e6));
+  bench
+      ->add_option("--paced-frames", bench_request.paced_frames,
+                   "frames of the paced pass (0 = skip it)")
+      ->check(number_in(0, 1e12));
   bool bench_stages = false;
   std::vector<std::string> bench_engines;
   bench->add_flag("--stages", bench_stages,
@@ -191,7 +210,7 @@ int main_with_exceptions(int argc, char** argv) {
                    "with --stages: how many times slower the board is than this machine; each "
                    "stage's p99 times it is held to its budget on the board, and the exit status "
                    "is 1 when one is over (default 1 on the board, none elsewhere)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(1e-3, 1e9));
 
   // Repeatable options take one value per occurrence (allow_extra_args(false)), so
   // that a positional after them is not swallowed as another value.
@@ -222,8 +241,10 @@ int main_with_exceptions(int argc, char** argv) {
                    "a group of scenes, NAME=DIR[,DIR...] (repeatable): figures per group")
       ->allow_extra_args(false);
   int eval_width = 0, eval_height = 0;
-  eval->add_option("--width", eval_width, "working width, px");
-  eval->add_option("--height", eval_height, "working height, px");
+  eval->add_option("--width", eval_width, "working width, px")
+      ->check(number_of("rectifier.width_px"));
+  eval->add_option("--height", eval_height, "working height, px")
+      ->check(number_of("rectifier.height_px"));
 
   // train
   TrainRequest train_request;
@@ -269,17 +290,23 @@ int main_with_exceptions(int argc, char** argv) {
   calibrate_stereo
       ->add_option("--square-mm", stereo_request.square_mm,
                    "side of one chessboard square, mm (the baseline is written in metres)")
-      ->required();
-  calibrate_stereo->add_option("--every", stereo_request.every_s,
-                               "recordings and --live: one view at most every S seconds "
-                               "(default 2)");
-  calibrate_stereo->add_option(
-      "--views", stereo_request.views,
-      "recordings and --live: stop after N views with the board in both images (default 20; "
-      "0 = a recording's end)");
-  calibrate_stereo->add_option("--reject-outliers", stereo_request.outlier_factor,
-                               "reject views whose stereo RMS exceeds F x the median (and "
-                               "0.5 px), then solve again (default 0: keep every view)");
+      ->required()
+      ->check(number_in(0.1, 1000));
+  calibrate_stereo
+      ->add_option("--every", stereo_request.every_s,
+                   "recordings and --live: one view at most every S seconds (default 2)")
+      ->check(number_in(0, 3600));
+  calibrate_stereo
+      ->add_option(
+          "--views", stereo_request.views,
+          "recordings and --live: stop after N views with the board in both images (default 20; "
+          "0 = a recording's end)")
+      ->check(number_in(0, 100000));
+  calibrate_stereo
+      ->add_option("--reject-outliers", stereo_request.outlier_factor,
+                   "reject views whose stereo RMS exceeds F x the median (and 0.5 px), then "
+                   "solve again (default 0: keep every view)")
+      ->check(number_in(0, 1000));
   calibrate_stereo->add_flag("--refine-intrinsics", stereo_request.refine_intrinsics,
                              "refine both cameras' intrinsics with R and T in stereoCalibrate "
                              "(default: intrinsics fixed from each camera's own calibration)");
@@ -303,16 +330,26 @@ int main_with_exceptions(int argc, char** argv) {
                    "stereo calibration file (default: source.calibration_file, else the "
                    "recording's sensor.yaml)")
       ->check(CLI::ExistingFile);
-  calibrate_mount->add_option("--frames", mount_request.max_frames,
-                              "fit the first N frames (default 0: all)");
+  calibrate_mount
+      ->add_option("--frames", mount_request.max_frames, "fit the first N frames (default 0: all)")
+      ->check(number_in(0, 1e9));
   calibrate_mount->add_option("--write", mount_request.write_path,
                               "write mount.camera_height_m, tilt_deg and roll_deg as a config "
                               "overlay to FILE (-c site.yaml -c FILE)");
 
+  if (const std::string_view verb = unknown_verb(app, argc, argv); !verb.empty()) {
+    std::fprintf(stderr,
+                 "stepguard: '%.*s' is no verb: run, replay, record, check-config, bench, eval, "
+                 "train or calibrate (stepguard --help)\n",
+                 static_cast<int>(verb.size()), verb.data());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end with 0; a usage error with 2, as a configuration error does
+    // (CLI11's own codes, 101 to 116, mean nothing to a shell or to systemd).
+    return app.exit(e) == 0 ? 0 : 2;
   }
 
   // bench measures and ends; Ctrl-C ends it at once, as it does the offline verbs.
@@ -432,7 +469,7 @@ int main_with_exceptions(int argc, char** argv) {
 
   Config config = load(common, run->parsed());
   std::FILE* json = nullptr;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> json_file(nullptr, &std::fclose);
+  std::unique_ptr<OutputFile> json_file;
   if (replay->parsed()) {
     config.source.path = recording;
     // A folder holding only a TUM RGB-D sequence is a depth camera's; one holding both
@@ -448,28 +485,22 @@ int main_with_exceptions(int argc, char** argv) {
     if (!calibration.empty()) {
       config.source.calibration_file = calibration;
     }
-    if (camera_height_m > 0.0) {
+    if (*camera_height_given) {
       apply_override(config, "mount.camera_height_m=" + std::to_string(camera_height_m));
     }
-    if (tilt_deg >= 0.0) {
+    if (*tilt_given) {
       apply_override(config, "mount.tilt_deg=" + std::to_string(tilt_deg));
     }
-    if (width > 0) {
+    if (*width_given) {
       apply_override(config, "rectifier.width_px=" + std::to_string(width));
     }
-    if (height > 0) {
+    if (*height_given) {
       apply_override(config, "rectifier.height_px=" + std::to_string(height));
     }
-    if (json_path == "-") {
-      json = stdout;
-    } else if (!json_path.empty()) {
-      json_file.reset(std::fopen(json_path.c_str(), "w"));
-      if (!json_file) {
-        std::fprintf(stderr, "stepguard replay: --json %s: cannot open for writing\n",
-                     json_path.c_str());
-        return 2;
-      }
-      json = json_file.get();
+    if (!json_path.empty()) {
+      // Written whole at the end (or to stdout as it goes), every write checked.
+      json_file = std::make_unique<OutputFile>(json_path);
+      json = json_file->stream();
     }
   }
   Logger logger(config.log.level);
@@ -492,6 +523,9 @@ int main_with_exceptions(int argc, char** argv) {
     };
   }
   run_service(config, outputs, logger, reload);
+  if (json_file) {
+    json_file->finish();
+  }
   return 0;
 }
 

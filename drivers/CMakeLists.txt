@@ -9,6 +9,7 @@ add_library(stepguard_drivers STATIC
   libcamera_stereo_source.cpp
   euroc_index.cpp
   euroc_writer.cpp
+  file_io.cpp
   gpiod_motor_lines.cpp
   grey_converter.cpp
   iio_imu.cpp

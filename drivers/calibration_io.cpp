@@ -1,12 +1,14 @@
 #include "drivers/calibration_io.h"
 
+#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
+#include "drivers/file_io.h"
 #include "drivers/recording_error.h"
+#include "pipeline/geometry/calibration_check.h"
 
 namespace stepguard {
 
@@ -16,17 +18,21 @@ struct CameraSensor {
   CameraModel model;
   cv::Matx44d T_BS = cv::Matx44d::eye();
   cv::Size resolution;
+  // "FILE:LINE:COLUMN: KEY" of the values, for a fault found once both cameras are read.
+  std::string intrinsics_at, distortion_at, resolution_at, t_bs_at;
 };
+
+std::string where(const std::string& file, const YAML::Node& node, const std::string& key) {
+  std::string at = file;
+  if (node.IsDefined() && node.Mark().line >= 0) {
+    at += ":" + std::to_string(node.Mark().line + 1) + ":" + std::to_string(node.Mark().column + 1);
+  }
+  return at + ": " + key;
+}
 
 [[noreturn]] void fail(const std::string& file, const YAML::Node& node, const std::string& key,
                        const std::string& what) {
-  std::ostringstream message;
-  message << file;
-  if (node.IsDefined() && node.Mark().line >= 0) {
-    message << ":" << node.Mark().line + 1 << ":" << node.Mark().column + 1;
-  }
-  message << ": " << key << ": " << what;
-  throw RecordingError(message.str());
+  throw RecordingError(where(file, node, key) + ": " + what);
 }
 
 std::vector<double> numbers(const std::string& file, const YAML::Node& parent,
@@ -40,11 +46,17 @@ std::vector<double> numbers(const std::string& file, const YAML::Node& parent,
   }
   std::vector<double> values;
   for (const YAML::Node& item : node) {
+    double value = 0.0;
     try {
-      values.push_back(item.as<double>());
+      value = item.as<double>();
     } catch (const YAML::Exception&) {
       fail(file, item, key, "'" + item.Scalar() + "' is not a number");
     }
+    // yaml-cpp reads .nan and .inf as numbers; no geometry is made of them.
+    if (!std::isfinite(value)) {
+      fail(file, item, key, "'" + item.Scalar() + "' is not a finite number");
+    }
+    values.push_back(value);
   }
   return values;
 }
@@ -52,13 +64,11 @@ std::vector<double> numbers(const std::string& file, const YAML::Node& parent,
 // A sensor.yaml as a map: EuRoC's files begin with OpenCV's "%YAML:1.0" directive, which
 // is not YAML 1.2.
 YAML::Node load_sensor_yaml(const std::string& file, const std::string& what) {
-  std::ifstream in(file);
-  if (!in) {
-    throw RecordingError(file + ": cannot open the " + what + "'s sensor.yaml");
+  std::string yaml;
+  std::string error;
+  if (!read_regular_file(file, kMaxSensorYamlBytes, yaml, error)) {
+    throw RecordingError(file + ": cannot open the " + what + "'s sensor.yaml: " + error);
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
   if (yaml.rfind("%YAML:", 0) == 0) {
     yaml.replace(0, yaml.find('\n'), "");
   }
@@ -85,10 +95,29 @@ cv::Matx44d read_t_bs(const std::string& file, const YAML::Node& root) {
   for (int i = 0; i < 16; ++i) {
     m(i / 4, i % 4) = data[static_cast<std::size_t>(i)];
   }
+  if (m(3, 0) != 0.0 || m(3, 1) != 0.0 || m(3, 2) != 0.0 || m(3, 3) != 1.0) {
+    fail(file, t_bs["data"], "T_BS", "its last row is not 0, 0, 0, 1");
+  }
+  if (const auto why = check_rotation(m.get_minor<3, 3>(0, 0))) {
+    fail(file, t_bs["data"], "T_BS", "its rotation part is " + *why);
+  }
   return m;
 }
 
+CameraSensor read_sensor_fields(const std::string& file);
+
+// yaml-cpp throws its own exceptions for lookups in nodes of the wrong kind (a fuzz
+// finding): they become a RecordingError naming the file.
 CameraSensor read_sensor(const std::string& file) {
+  try {
+    return read_sensor_fields(file);
+  } catch (const YAML::Exception& e) {
+    throw RecordingError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                         std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+CameraSensor read_sensor_fields(const std::string& file) {
   const YAML::Node root = load_sensor_yaml(file, "camera");
   CameraSensor sensor;
   const YAML::Node model = root["camera_model"];
@@ -101,6 +130,10 @@ CameraSensor read_sensor(const std::string& file) {
     fail(file, distortion_model, "distortion_model",
          "'" + distortion_model.Scalar() + "' is not supported (radial-tangential only)");
   }
+  sensor.intrinsics_at = where(file, root["intrinsics"], "intrinsics");
+  sensor.distortion_at = where(file, root["distortion_coefficients"], "distortion_coefficients");
+  sensor.resolution_at = where(file, root["resolution"], "resolution");
+  sensor.t_bs_at = where(file, root["T_BS"], "T_BS");
   const auto intrinsics = numbers(file, root, "intrinsics", 4);
   sensor.model.K =
       cv::Matx33d(intrinsics[0], 0, intrinsics[2], 0, intrinsics[1], intrinsics[3], 0, 0, 1);
@@ -108,6 +141,13 @@ CameraSensor read_sensor(const std::string& file) {
   const std::size_t n = coefficients.IsSequence() ? coefficients.size() : 4;
   sensor.model.D = numbers(file, root, "distortion_coefficients", n == 5 ? 5 : 4);
   const auto resolution = numbers(file, root, "resolution", 2);
+  for (const double side : resolution) {
+    if (side != std::floor(side) || side < 1.0 || side > CalibrationLimits{}.max_side_px) {
+      fail(file, root["resolution"], "resolution",
+           "expected two whole numbers of 1 to " + std::to_string(CalibrationLimits{}.max_side_px) +
+               " px");
+    }
+  }
   sensor.resolution = cv::Size(static_cast<int>(resolution[0]), static_cast<int>(resolution[1]));
   sensor.T_BS = read_t_bs(file, root);
   return sensor;
@@ -131,8 +171,29 @@ StereoCalibration read_euroc_calibration(const std::string& mav0_dir) {
   const cv::Matx44d right_from_left = right.T_BS.inv() * left.T_BS;
   calibration.R = right_from_left.get_minor<3, 3>(0, 0);
   calibration.T = cv::Vec3d(right_from_left(0, 3), right_from_left(1, 3), right_from_left(2, 3));
-  if (cv::norm(calibration.T) < 1e-6) {
-    throw RecordingError(right_file + ": T_BS: the cameras have no baseline");
+  if (const auto fault = check_stereo_calibration(calibration)) {
+    const std::string* at = &right.t_bs_at;  // R and T: cam1's pose relative to cam0's
+    switch (fault->part) {
+      case CalibrationPart::kImageSize:
+        at = &left.resolution_at;
+        break;
+      case CalibrationPart::kLeftK:
+        at = &left.intrinsics_at;
+        break;
+      case CalibrationPart::kLeftD:
+        at = &left.distortion_at;
+        break;
+      case CalibrationPart::kRightK:
+        at = &right.intrinsics_at;
+        break;
+      case CalibrationPart::kRightD:
+        at = &right.distortion_at;
+        break;
+      case CalibrationPart::kR:
+      case CalibrationPart::kT:
+        break;
+    }
+    throw RecordingError(*at + ": " + fault->what);
   }
   return calibration;
 }
@@ -142,37 +203,83 @@ std::optional<cv::Matx33d> read_euroc_camera_from_imu(const std::string& mav0_di
   if (!std::filesystem::exists(imu_file)) {
     return std::nullopt;
   }
-  const YAML::Node imu_root = load_sensor_yaml(imu_file, "IMU");
-  const cv::Matx33d body_from_imu = read_t_bs(imu_file, imu_root).get_minor<3, 3>(0, 0);
-  const cv::Matx33d should_be_identity = body_from_imu.t() * body_from_imu;
-  if (cv::norm(should_be_identity - cv::Matx33d::eye()) > 1e-3 ||
-      cv::determinant(body_from_imu) < 0.0) {
-    fail(imu_file, imu_root["T_BS"], "T_BS", "its rotation part is not a rotation");
-  }
+  const auto pose_of = [](const std::string& file, const char* what) {
+    try {
+      return read_t_bs(file, load_sensor_yaml(file, what)).get_minor<3, 3>(0, 0);
+    } catch (const YAML::Exception& e) {  // as in read_sensor()
+      throw RecordingError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                           std::to_string(e.mark.column + 1) + ": " + e.msg);
+    }
+  };
+  const cv::Matx33d body_from_imu = pose_of(imu_file, "IMU");
   // A recording calibrated by a file of its own may lack cam0's sensor.yaml: its body
   // frame is then taken to be cam0's, as stepguard record writes it.
   const std::string camera_file = mav0_dir + "/cam0/sensor.yaml";
   const cv::Matx33d body_from_camera =
-      std::filesystem::exists(camera_file)
-          ? read_t_bs(camera_file, load_sensor_yaml(camera_file, "camera")).get_minor<3, 3>(0, 0)
-          : cv::Matx33d::eye();
+      std::filesystem::exists(camera_file) ? pose_of(camera_file, "camera") : cv::Matx33d::eye();
   // w_body = R_BI w_imu and w_body = R_BC w_camera, so w_camera = R_BC^T R_BI w_imu.
   return body_from_camera.t() * body_from_imu;
 }
 
+namespace {
+StereoCalibration read_calibration_fields(const cv::FileStorage& fs, const std::string& path);
+}  // namespace
+
 StereoCalibration read_calibration_file(const std::string& path) {
+  std::string text;
+  std::string error;
+  if (!read_regular_file(path, kMaxSensorYamlBytes, text, error)) {
+    throw RecordingError(path + ": cannot open the calibration file: " + error);
+  }
   cv::FileStorage fs;
   try {
-    fs.open(path, cv::FileStorage::READ);
+    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   } catch (const cv::Exception& e) {
     throw RecordingError(path + ": " + e.msg);
+  } catch (const std::exception& e) {  // its parser throws std::length_error too (a fuzz finding)
+    throw RecordingError(path + ": not a calibration file (" + e.what() + ")");
   }
   if (!fs.isOpened()) {
     throw RecordingError(path + ": cannot open the calibration file");
   }
+  // A lookup in a node that is no map is an OpenCV assertion (a fuzz finding).
+  if (!fs.root().isMap()) {
+    throw RecordingError(path +
+                         ": expected a map of image_width, image_height, K1, D1, K2, D2, R "
+                         "and T");
+  }
+  try {
+    return read_calibration_fields(fs, path);
+  } catch (const cv::Exception& e) {
+    throw RecordingError(path + ": " + e.err);
+  }
+}
+
+namespace {
+
+StereoCalibration read_calibration_fields(const cv::FileStorage& fs, const std::string& path) {
   StereoCalibration c;
   const auto read_matrix = [&](const char* key, cv::Mat& out) {
-    fs[key] >> out;
+    // The declared shape first: OpenCV allocates rows x cols before it reads the data, so
+    // "rows: /" became an allocation of 80 GB (a fuzz finding, tests/fuzz/regressions).
+    const cv::FileNode node = fs[key];
+    if (node.isMap()) {
+      const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+      if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 1 ||
+          static_cast<int>(cols) < 1 || static_cast<int>(rows) > 16 ||
+          static_cast<int>(cols) > 16 || !data.isSeq() ||
+          data.size() !=
+              static_cast<std::size_t>(static_cast<int>(rows) * static_cast<int>(cols))) {
+        throw RecordingError(path + ": " + key +
+                             ": expected a matrix of 1 to 16 rows and columns, with rows x cols "
+                             "numbers in data");
+      }
+    }
+    try {
+      node >> out;
+    } catch (const cv::Exception& e) {
+      throw RecordingError(path + ": " + key + ": " + e.msg);
+    }
     if (out.empty()) {
       throw RecordingError(path + ": " + key + ": missing");
     }
@@ -201,24 +308,60 @@ StereoCalibration read_calibration_file(const std::string& path) {
   c.T = cv::Vec3d(T.reshape(1, 3));
   c.left.D.assign(D1.begin<double>(), D1.end<double>());
   c.right.D.assign(D2.begin<double>(), D2.end<double>());
-  const int width = static_cast<int>(fs["image_width"]);
-  const int height = static_cast<int>(fs["image_height"]);
-  if (width <= 0 || height <= 0) {
-    throw RecordingError(path + ": image_width and image_height must be positive");
+  const auto read_side = [&](const char* key) {
+    const cv::FileNode node = fs[key];
+    const int max_side_px = CalibrationLimits{}.max_side_px;
+    if (!node.isInt() || static_cast<int>(node) < 1 || static_cast<int>(node) > max_side_px) {
+      throw RecordingError(path + ": " + key + ": expected a whole number of 1 to " +
+                           std::to_string(max_side_px) + " px");
+    }
+    return static_cast<int>(node);
+  };
+  c.image_size = cv::Size(read_side("image_width"), read_side("image_height"));
+  if (const auto fault = check_stereo_calibration(c)) {
+    const char* key = "image_width";
+    switch (fault->part) {
+      case CalibrationPart::kImageSize:
+        break;
+      case CalibrationPart::kLeftK:
+        key = "K1";
+        break;
+      case CalibrationPart::kLeftD:
+        key = "D1";
+        break;
+      case CalibrationPart::kRightK:
+        key = "K2";
+        break;
+      case CalibrationPart::kRightD:
+        key = "D2";
+        break;
+      case CalibrationPart::kR:
+        key = "R";
+        break;
+      case CalibrationPart::kT:
+        key = "T";
+        break;
+    }
+    throw RecordingError(path + ": " + key + ": " + fault->what);
   }
-  c.image_size = cv::Size(width, height);
   return c;
 }
 
+}  // namespace
+
 void write_calibration_file(const std::string& path, const StereoCalibration& c) {
-  cv::FileStorage fs(path, cv::FileStorage::WRITE);
-  if (!fs.isOpened()) {
-    throw RecordingError(path + ": cannot write the calibration file");
-  }
+  // Composed in memory, then written whole or not at all (a full disk is an error, never
+  // an empty file that reads as the defaults).
+  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
   fs << "image_width" << c.image_size.width << "image_height" << c.image_size.height;
   fs << "K1" << cv::Mat(c.left.K) << "D1" << cv::Mat(c.left.D);
   fs << "K2" << cv::Mat(c.right.K) << "D2" << cv::Mat(c.right.D);
   fs << "R" << cv::Mat(c.R) << "T" << cv::Mat(c.T);
+  try {
+    write_file_atomically(path, fs.releaseAndGetString());
+  } catch (const std::runtime_error& e) {
+    throw RecordingError(e.what());
+  }
 }
 
 }  // namespace stepguard

@@ -1,8 +1,8 @@
 #include "drivers/csv_rows.h"
 
 #include <charconv>
-#include <fstream>
 
+#include "drivers/file_io.h"
 #include "drivers/recording_error.h"
 
 namespace stepguard {
@@ -28,16 +28,23 @@ bool parse_whole(std::string_view field, T& value) {
 void for_each_csv_row(
     const std::string& path, const std::string& what,
     const std::function<void(int line, const std::vector<std::string_view>& fields)>& on_row) {
-  std::ifstream in(path);
-  if (!in) {
-    throw RecordingError(path + ": cannot open " + what);
-  }
   std::string text;
+  std::string error;
+  if (!read_regular_file(path, kMaxIndexBytes, text, error)) {
+    throw RecordingError(path + ": cannot open " + what + ": " + error);
+  }
+  std::string_view rest = text;
+  if (rest.starts_with("\xEF\xBB\xBF")) {  // a UTF-8 byte order mark, as some editors write
+    rest.remove_prefix(3);
+  }
   std::vector<std::string_view> fields;
   int line = 0;
-  while (std::getline(in, text)) {
+  while (!rest.empty()) {
+    const std::size_t end = rest.find('\n');
+    const std::string_view raw = rest.substr(0, end);
+    rest.remove_prefix(end == std::string_view::npos ? rest.size() : end + 1);
     ++line;
-    const std::string_view row = trim(text);
+    const std::string_view row = trim(raw);
     if (row.empty() || row.front() == '#') {
       continue;
     }

@@ -25,6 +25,14 @@ EurocImageIndex read_euroc_image_index(const std::string& camera_dir) {
           index.problems.push_back(where + "no file name");
           return;
         }
+        // A NUL would cut every message that names the file, and the path the OS is given.
+        for (const char c : fields[1]) {
+          if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+            index.problems.push_back(where + "the file name holds a control character (byte " +
+                                     std::to_string(static_cast<unsigned char>(c)) + ")");
+            return;
+          }
+        }
         if (!index.rows.empty() && t_ns <= index.rows.back().t_ns) {
           index.problems.push_back(where + "timestamp " + std::to_string(t_ns) +
                                    " does not increase (previous row " +

@@ -1,5 +1,7 @@
 #include "drivers/euroc_writer.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cinttypes>
 #include <cstring>
@@ -7,6 +9,7 @@
 #include <sstream>
 
 #include "drivers/calibration_io.h"
+#include "drivers/file_io.h"
 #include "drivers/image_files.h"
 #include "drivers/recording_error.h"
 
@@ -34,9 +37,10 @@ void make_dir(const std::string& path) {
 }
 
 void write_text(const std::string& path, const std::string& text) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (file == nullptr || std::fputs(text.c_str(), file) < 0 || std::fclose(file) != 0) {
-    throw RecordingError(path + ": cannot write: " + std::strerror(errno));
+  try {
+    write_file_atomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw RecordingError(e.what());
   }
 }
 
@@ -159,6 +163,7 @@ void EurocWriter::write_imu(const ImuSample& s) {
     if (imu_known_) {
       // With cam0 as the body frame, the IMU's T_BS turns its axes into the camera's.
       std::ostringstream yaml;
+      yaml.precision(17);  // a rotation read back must be one to 1e-6
       yaml << "# General sensor definitions.\nsensor_type: imu\ncomment: stepguard record imu0\n\n"
            << "# Sensor extrinsics wrt. the body-frame (the body frame is cam0's).\nT_BS:\n"
            << "  cols: 4\n  rows: 4\n  data: [";
@@ -191,10 +196,15 @@ void EurocWriter::close() {
                                                        {&imu_csv_, "/mav0/imu0/data.csv"}};
   for (const auto& [file, name] : files) {
     if (*file != nullptr) {
+      // The indexes reach the disk before the recording is called written (its images
+      // are not synced one by one: a card's fsync per frame would cost the frame rate).
+      const bool synced = std::fflush(*file) == 0 && ::fsync(::fileno(*file)) == 0;
+      const int sync_error = errno;
       const int result = std::fclose(*file);
       *file = nullptr;
-      if (result != 0) {
-        throw RecordingError(dir_ + name + ": cannot close: " + std::strerror(errno));
+      if (!synced || result != 0) {
+        throw RecordingError(dir_ + name +
+                             ": cannot close: " + std::strerror(synced ? errno : sync_error));
       }
     }
   }

@@ -4,8 +4,6 @@
 
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 
 namespace stepguard {
@@ -15,6 +13,18 @@ namespace {
 // Larger images than any camera or dataset the project reads: a corrupt header must not
 // become a huge allocation.
 constexpr std::uint32_t kMaxSidePx = 16384;
+
+// The refusal of an image whose header gives another size than the one expected.
+bool size_as_expected(std::uint32_t width, std::uint32_t height, cv::Size expected,
+                      std::string& error) {
+  if (expected.empty() ||
+      (static_cast<int>(width) == expected.width && static_cast<int>(height) == expected.height)) {
+    return true;
+  }
+  error = "image is " + std::to_string(width) + "x" + std::to_string(height) + ", expected " +
+          std::to_string(expected.width) + "x" + std::to_string(expected.height);
+  return false;
+}
 
 // ---- PNG, through libpng. libpng reports errors by longjmp, so the functions that call
 // it keep only trivially destructible locals: nothing is skipped when it jumps.
@@ -104,7 +114,7 @@ bool read_png_rows(png_structp png, png_infop info, png_bytepp rows) {
 }
 
 bool decode_png(std::span<const std::uint8_t> bytes, GreyDepth depth, cv::Mat& out,
-                std::string& error) {
+                std::string& error, cv::Size expected) {
   PngFailure failure{};
   png_structp png =
       png_create_read_struct(PNG_LIBPNG_VER_STRING, &failure, &on_png_error, &on_png_warning);
@@ -117,6 +127,10 @@ bool decode_png(std::span<const std::uint8_t> bytes, GreyDepth depth, cv::Mat& o
   PngInput in{bytes.data(), bytes.size(), 0};
   PngLayout layout;
   bool ok = begin_png(png, info, &in, depth == GreyDepth::kAsStored, &layout);
+  if (ok && !size_as_expected(layout.width, layout.height, expected, error)) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return false;
+  }
   if (ok) {
     try {
       const int type = layout.bytes_per_pixel == 2 ? CV_16UC1 : CV_8UC1;
@@ -169,7 +183,8 @@ bool pnm_number(std::span<const std::uint8_t> bytes, std::size_t& at, std::uint3
   return true;
 }
 
-bool decode_pnm(std::span<const std::uint8_t> bytes, cv::Mat& out, std::string& error) {
+bool decode_pnm(std::span<const std::uint8_t> bytes, cv::Mat& out, std::string& error,
+                cv::Size expected) {
   const bool colour = bytes[1] == '6';
   std::size_t at = 2;
   std::uint32_t width = 0, height = 0, maxval = 0;
@@ -181,6 +196,9 @@ bool decode_pnm(std::span<const std::uint8_t> bytes, cv::Mat& out, std::string& 
   ++at;  // the one whitespace character before the samples
   if (width == 0 || height == 0 || width > kMaxSidePx || height > kMaxSidePx) {
     error = "PNM: image size out of range";
+    return false;
+  }
+  if (!size_as_expected(width, height, expected, error)) {
     return false;
   }
   if (maxval != 255) {
@@ -248,27 +266,21 @@ bool write_png(png_structp png, png_infop info, const cv::Mat* image,
 }  // namespace
 
 bool decode_grey_image(std::span<const std::uint8_t> bytes, GreyDepth depth, cv::Mat& out,
-                       std::string& error) {
+                       std::string& error, cv::Size expected) {
   static constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngSignature, 8) == 0) {
-    return decode_png(bytes, depth, out, error);
+    return decode_png(bytes, depth, out, error, expected);
   }
   if (bytes.size() >= 3 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '6')) {
-    return decode_pnm(bytes, out, error);
+    return decode_pnm(bytes, out, error, expected);
   }
   error = bytes.empty() ? "empty file" : "neither PNG nor binary PGM/PPM";
   return false;
 }
 
-bool read_file_bytes(const std::string& path, std::vector<std::uint8_t>& bytes,
-                     std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = "missing or unreadable file";
-    return false;
-  }
-  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return true;
+bool read_file_bytes(const std::string& path, std::vector<std::uint8_t>& bytes, std::string& error,
+                     std::size_t max_bytes) {
+  return read_regular_file(path, max_bytes, bytes, error);
 }
 
 cv::Mat read_grey_image(const std::string& path, GreyDepth depth, std::string& error) {

@@ -7,6 +7,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "drivers/file_io.h"
+
 namespace stepguard {
 
 // How many bits a decoded grey image keeps.
@@ -21,12 +23,16 @@ enum class GreyDepth {
 // Without OpenCV's imgcodecs, whose Debian build links GDAL and a dozen more libraries:
 // loaded into the service they were three quarters of its resident memory
 // (docs/performance.md). `out` is reused when it already has the decoded size and type.
-// Returns false, with the reason in `error`, on a file it cannot decode.
+// Returns false, with the reason in `error`, on a file it cannot decode. With `expected`
+// given, an image of another size is refused from its header, before its pixels are
+// allocated: a 16384x16384 PNG of 261 KB would otherwise take 290 MB.
 bool decode_grey_image(std::span<const std::uint8_t> bytes, GreyDepth depth, cv::Mat& out,
-                       std::string& error);
+                       std::string& error, cv::Size expected = {});
 
-// The whole file at `path`; false, with the reason in `error`, when it cannot be read.
-bool read_file_bytes(const std::string& path, std::vector<std::uint8_t>& bytes, std::string& error);
+// The whole regular file at `path`, of at most max_bytes (drivers/file_io.h); false, with
+// the reason in `error`, when it cannot be read.
+bool read_file_bytes(const std::string& path, std::vector<std::uint8_t>& bytes, std::string& error,
+                     std::size_t max_bytes = kMaxImageFileBytes);
 
 // The file at `path`, decoded by decode_grey_image(). Returns an empty image, with the
 // reason in `error`, when the file cannot be read or decoded.

@@ -46,4 +46,15 @@ std::int64_t ReplayClock::loop_length_ns(std::int64_t first_t_ns, std::int64_t l
   return last_t_ns - first_t_ns + period;
 }
 
+bool ReplayClock::next_loop_offset(std::int64_t first_t_ns, std::int64_t last_t_ns,
+                                   std::size_t frames, std::int64_t& offset_ns) {
+  std::int64_t next = 0, last_of_next = 0;
+  if (__builtin_add_overflow(offset_ns, loop_length_ns(first_t_ns, last_t_ns, frames), &next) ||
+      __builtin_add_overflow(last_t_ns, next, &last_of_next)) {
+    return false;
+  }
+  offset_ns = next;
+  return true;
+}
+
 }  // namespace stepguard

@@ -29,6 +29,10 @@ class ReplayClock {
   // one mean frame period, so the first frame of the next loop follows the last.
   static std::int64_t loop_length_ns(std::int64_t first_t_ns, std::int64_t last_t_ns,
                                      std::size_t frames);
+  // The offset of the next loop into `offset_ns`; false when its last frame's timestamp
+  // would pass 2^63 ns (a recording stamped near the end of the int64 range).
+  static bool next_loop_offset(std::int64_t first_t_ns, std::int64_t last_t_ns, std::size_t frames,
+                               std::int64_t& offset_ns);
 
  private:
   bool realtime_;

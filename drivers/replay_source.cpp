@@ -109,27 +109,17 @@ bool ReplaySource::load(const EurocImageRow& row, cv::Mat& image, std::uint64_t 
            std::to_string(row.row) + ", frame " + std::to_string(frame) + ")";
   };
   std::string problem;
-  std::ifstream in(row.path, std::ios::binary | std::ios::ate);
-  if (!in) {
-    problem = "missing or unreadable file";
+  std::string error;
+  // Read within the bytes an image of the recording's size can take, and decoded into the
+  // frame's own buffer when it has the size (PNG decoding allocates inside libpng in any
+  // case; a camera source fills its slots without this).
+  if (!read_file_bytes(row.path, file_buffer_, error,
+                       max_image_file_bytes(size_.width, size_.height))) {
+    problem = error;
+  } else if (!decode_grey_image(file_buffer_, GreyDepth::k8Bit, decoded_, error, size_)) {
+    problem = "cannot decode the image: " + error;
   } else {
-    const std::streamoff end = in.tellg();
-    const auto bytes = static_cast<std::size_t>(std::max<std::streamoff>(0, end));
-    file_buffer_.resize(bytes);
-    in.seekg(0);
-    in.read(reinterpret_cast<char*>(file_buffer_.data()), static_cast<std::streamsize>(bytes));
-    // Decoded into the frame's own buffer when it has the size (PNG decoding allocates
-    // inside libpng in any case; a camera source fills its slots without this).
-    std::string error;
-    if (!in || end <= 0 || !decode_grey_image(file_buffer_, GreyDepth::k8Bit, decoded_, error)) {
-      problem = "cannot decode the image" + (error.empty() ? "" : ": " + error);
-    } else if (decoded_.size() != size_) {
-      problem = "image is " + std::to_string(decoded_.cols) + "x" + std::to_string(decoded_.rows) +
-                ", the recording's first is " + std::to_string(size_.width) + "x" +
-                std::to_string(size_.height);
-    } else {
-      decoded_.copyTo(image);
-    }
+    decoded_.copyTo(image);
   }
   if (problem.empty()) {
     return true;
@@ -154,8 +144,11 @@ bool ReplaySource::read(StereoFrame& frame) {
         return false;
       }
       // Keep timestamps increasing across loops, one frame period after the last.
-      loop_offset_ns_ += ReplayClock::loop_length_ns(
-          first_t_ns_, left_.rows[pairs_.back().left].t_ns, pairs_.size());
+      if (!ReplayClock::next_loop_offset(first_t_ns_, left_.rows[pairs_.back().left].t_ns,
+                                         pairs_.size(), loop_offset_ns_)) {
+        warn(left_.csv_path + ": the next loop's timestamps would pass 2^63 ns; the replay ends");
+        return false;
+      }
       next_ = 0;
       next_imu_ = 0;
       gyro_.reset();

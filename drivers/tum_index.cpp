@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 
+#include "drivers/file_io.h"
 #include "drivers/recording_error.h"
 
 namespace stepguard {
@@ -42,10 +42,12 @@ bool parse_tum_seconds(std::string_view text, std::int64_t& t_ns) {
 TumIndex read_tum_index(const std::string& sequence_dir, const std::string& name) {
   TumIndex index;
   index.txt_path = sequence_dir + "/" + name;
-  std::ifstream in(index.txt_path);
-  if (!in) {
-    throw RecordingError(index.txt_path + ": cannot open the TUM RGB-D index");
+  std::string text;
+  std::string error;
+  if (!read_regular_file(index.txt_path, kMaxIndexBytes, text, error)) {
+    throw RecordingError(index.txt_path + ": cannot open the TUM RGB-D index: " + error);
   }
+  std::istringstream in(text);
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
@@ -63,6 +65,11 @@ TumIndex read_tum_index(const std::string& sequence_dir, const std::string& name
     fields >> stamp >> file;
     if (file.empty() || (fields >> extra)) {
       index.problems.push_back(where + "expected 'timestamp filename'");
+      continue;
+    }
+    if (std::any_of(file.begin(), file.end(),
+                    [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+      index.problems.push_back(where + "the file name holds a control character");
       continue;
     }
     std::int64_t t_ns = 0;

@@ -77,11 +77,12 @@ bool TumRgbdSource::load(const TumRow& row, bool depth, cv::Mat& image, std::uin
   cv::Mat& decoded = depth ? decoded_depth_ : decoded_grey_;
   std::string problem;
   std::string error;
-  if (!read_file_bytes(row.path, file_buffer_, error)) {
+  if (!read_file_bytes(row.path, file_buffer_, error,
+                       max_image_file_bytes(size_.width, size_.height))) {
     problem = error;
   } else if (!decode_grey_image(file_buffer_, depth ? GreyDepth::kAsStored : GreyDepth::k8Bit,
-                                decoded, error)) {
-    problem = "cannot decode the image" + (error.empty() ? "" : ": " + error);
+                                decoded, error, size_)) {
+    problem = "cannot decode the image: " + error;
   } else if (depth && decoded.type() != CV_16UC1) {
     problem = "depth map is 8-bit, a TUM RGB-D depth map is 16-bit";
   } else if (decoded.size() != size_) {
@@ -111,8 +112,11 @@ bool TumRgbdSource::read(StereoFrame& frame) {
       if (!options_.loop) {
         return false;
       }
-      loop_offset_ns_ +=
-          ReplayClock::loop_length_ns(first_t_ns, depth_.rows.back().t_ns, depth_.rows.size());
+      if (!ReplayClock::next_loop_offset(first_t_ns, depth_.rows.back().t_ns, depth_.rows.size(),
+                                         loop_offset_ns_)) {
+        warn(depth_.txt_path + ": the next loop's timestamps would pass 2^63 ns; the replay ends");
+        return false;
+      }
       next_ = 0;
     }
     const std::size_t index = next_++;

@@ -43,7 +43,8 @@ if(CMAKE_CROSSCOMPILING)
             recorded_gyro replay_source search_bands staircase_scene stereo_pairing)
   unit_test_sources(STEPGUARD_UNIT_TEST_SOURCES "the board's build" ${board})
 endif()
-add_executable(stepguard_unit_tests ${STEPGUARD_UNIT_TEST_SOURCES} support/mount_truth.cpp)
+add_executable(stepguard_unit_tests ${STEPGUARD_UNIT_TEST_SOURCES} support/mount_truth.cpp
+                                    fuzz/fuzz_targets.cpp)
 target_link_libraries(stepguard_unit_tests PRIVATE stepguard_tools stepguard_scenegen GTest::gtest_main)
 # Where the tests find the repository, ../shared/data and the binary: a header of the build
 # folder rather than compile definitions, so that only the sources that include it name the
@@ -173,6 +174,13 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TAR
                           $<TARGET_FILE:stepguard-scenegen> ${PROJECT_SOURCE_DIR}
                           ${CMAKE_CURRENT_BINARY_DIR}/cli ${STEPGUARD_GENERATED_DIR}/cli)
 set_tests_properties(cli PROPERTIES TIMEOUT 1800 LABELS integration)
+
+# Adversarial inputs: broken calibrations, odd and oversized files, full disks, bad values.
+add_test(NAME bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs_test.sh
+                                 $<TARGET_FILE:stepguard> $<TARGET_FILE:stepguard-scenegen>
+                                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs
+                                 ${STEPGUARD_GENERATED_DIR}/cli)
+set_tests_properties(bad_inputs PROPERTIES TIMEOUT 1800 LABELS integration)
 
 # SIGTERM, SIGINT and SIGHUP at several moments of a slow start: a clean stop, or a reload.
 # The sanitizers' builds index a recording several times slower: a tenth of the rows gives

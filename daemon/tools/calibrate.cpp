@@ -16,6 +16,7 @@
 #include "daemon/logger.h"
 #include "daemon/service.h"
 #include "drivers/calibration_io.h"
+#include "drivers/file_io.h"
 #include "drivers/jpeg_file.h"
 #include "drivers/replay_source.h"
 #include "pipeline/runtime/disparity_frame.h"
@@ -394,15 +395,7 @@ int run_calibrate_mount(const Config& config, const MountCalibrateRequest& reque
   if (request.write_path.empty()) {
     return 0;
   }
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> out(std::fopen(request.write_path.c_str(), "w"),
-                                                      &std::fclose);
-  if (!out) {
-    std::fprintf(stderr, "stepguard calibrate mount: --write %s: cannot open for writing\n",
-                 request.write_path.c_str());
-    return 2;
-  }
-  std::fputs(mount_overlay_yaml(m, request.recording).c_str(), out.get());
-  out.reset();
+  write_file_atomically(request.write_path, mount_overlay_yaml(m, request.recording));
   // The overlay must load over the config it was measured with (a mount out of the
   // schema's ranges names itself here, file:line:column).
   load_config_file(request.write_path, config);

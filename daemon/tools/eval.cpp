@@ -14,6 +14,7 @@
 #include "daemon/tools/eval_scene.h"
 #include "daemon/tools/json_rates.h"
 #include "daemon/tools/resolution_study.h"
+#include "drivers/file_io.h"
 #include "drivers/image_files.h"
 #include "pipeline/evaluation/classification_metrics.h"
 #include "pipeline/stereo/stereo_matcher.h"
@@ -163,11 +164,8 @@ void json_scene(std::FILE* out, const SceneResult& s) {
 int write_json(const Config& config, const std::string& path, const std::vector<std::string>& order,
                const std::map<std::string, SceneResult>& scenes,
                const std::vector<NamedMatrix>& groups) {
-  std::FILE* out = path == "-" ? stdout : std::fopen(path.c_str(), "w");
-  if (out == nullptr) {
-    std::fprintf(stderr, "stepguard eval: --json %s: cannot open for writing\n", path.c_str());
-    return 2;
-  }
+  OutputFile file(path);
+  std::FILE* out = file.stream();
   std::fprintf(out, "{\"width\":%d,\"height\":%d,\"scenes\":[", config.rectifier.width_px,
                config.rectifier.height_px);
   for (std::size_t i = 0; i < order.size(); ++i) {
@@ -184,9 +182,7 @@ int write_json(const Config& config, const std::string& path, const std::vector<
     std::fprintf(out, "}");
   }
   std::fprintf(out, "]}\n");
-  if (out != stdout) {
-    std::fclose(out);
-  }
+  file.finish();
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "daemon/tools/svg_plot.h"
+#include "drivers/file_io.h"
 #include "pipeline/evaluation/operating_curve.h"
 
 namespace stepguard {
@@ -384,12 +385,7 @@ std::string write_report(const std::string& dir, const EvalReport& r) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   const std::string path = (std::filesystem::path(dir) / "index.html").string();
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << html.str();
-  out.close();
-  if (!out) {
-    throw std::runtime_error(path + ": cannot write the report");
-  }
+  write_file_atomically(path, html.str());
   return path;
 }
 

@@ -8,6 +8,7 @@
 
 #include "daemon/service.h"
 #include "drivers/labels_csv.h"
+#include "drivers/recording_error.h"
 #include "drivers/replay_source.h"
 #include "pipeline/runtime/clock.h"
 
@@ -96,6 +97,11 @@ std::string replay_labelled(const Config& config, const std::string& dir,
               labelled ? label->second : DropOffState::kUnknown});
   }
   progress.finish();
+  // Scores of no frame are NaN, which must never be printed as a result.
+  if (unlabelled == replay.stats().delivered) {
+    throw RecordingError(dir + "/labels.csv: labels none of the recording's " +
+                         std::to_string(unlabelled) + " frames; nothing to score");
+  }
   if (unlabelled > 0) {
     std::fprintf(stderr, "stepguard: %s: %llu frames have no label and are not scored\n",
                  dir.c_str(), static_cast<unsigned long long>(unlabelled));

@@ -6,6 +6,7 @@
 
 #include "daemon/tools/eval_scene.h"
 #include "daemon/tools/json_rates.h"
+#include "drivers/file_io.h"
 
 namespace stepguard {
 
@@ -20,12 +21,11 @@ ResolutionStudy run_resolution_study(const Config& config, const std::vector<std
     }
     sizes.emplace_back(width, height);
   }
+  std::unique_ptr<OutputFile> json_file;
   std::FILE* json = nullptr;
   if (!json_path.empty()) {
-    json = json_path == "-" ? stdout : std::fopen(json_path.c_str(), "w");
-    if (json == nullptr) {
-      throw std::invalid_argument("--json " + json_path + ": cannot open for writing");
-    }
+    json_file = std::make_unique<OutputFile>(json_path);
+    json = json_file->stream();
     std::fprintf(json, "{\"resolutions\":[");
   }
   std::printf("resolution study over %zu scenes (frames pooled)\n", dirs.size());
@@ -81,9 +81,7 @@ ResolutionStudy run_resolution_study(const Config& config, const std::vector<std
   }
   if (json != nullptr) {
     std::fprintf(json, "]}\n");
-    if (json != stdout) {
-      std::fclose(json);
-    }
+    json_file->finish();
   }
   return study;
 }

@@ -7,6 +7,7 @@
 #include "daemon/service.h"
 #include "daemon/tools/eval.h"
 #include "daemon/tools/labelled_replay.h"
+#include "drivers/file_io.h"
 #include "pipeline/evaluation/threshold_training.h"
 
 namespace stepguard {
@@ -103,14 +104,9 @@ int run_train(const Config& config, const TrainRequest& request) {
               final_thresholds.lower_score, final_thresholds.upper_score);
 
   if (!request.write_path.empty()) {
-    std::FILE* out = std::fopen(request.write_path.c_str(), "w");
-    if (out == nullptr) {
-      std::fprintf(stderr, "stepguard train: --write %s: cannot open for writing\n",
-                   request.write_path.c_str());
-      return 2;
-    }
+    AtomicFile file(request.write_path);
     std::fprintf(
-        out,
+        file.stream(),
         "# Drop-off thresholds trained by `stepguard train` (criterion %s) on %zu scenes.\n"
         "# Layer it over the site config: stepguard run -c stepguard.yaml -c THIS_FILE\n"
         "dropoff:\n"
@@ -118,7 +114,7 @@ int run_train(const Config& config, const TrainRequest& request) {
         request.criterion.c_str(), scenes.size(), final_thresholds.lower.margin_m,
         final_thresholds.lower.ratio, final_thresholds.upper.margin_m,
         final_thresholds.upper.ratio);
-    std::fclose(out);
+    file.commit();
     std::printf("wrote %s\n", request.write_path.c_str());
   }
   return 0;

@@ -2,6 +2,7 @@
 # the plane that maps a floor to disparity, plane normals. Depends on nothing else of the
 # pipeline.
 add_library(stepguard_geometry STATIC
+  calibration_check.cpp
   ground_geometry.cpp
   plane_normal.cpp
 )

@@ -7,6 +7,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/geometry/calibration_check.h"
+
 namespace stepguard {
 
 namespace {
@@ -21,12 +23,14 @@ bool already_rectified(const StereoCalibration& c) {
          std::abs(c.left.K(0, 0) - c.left.K(1, 1)) < tolerance;
 }
 
-// The working size, once it is known to be a reduction of the recorded one.
+// The working size, once the calibration is known to be sound and the size a reduction of
+// the recorded one. The loaders name the file and key of a fault; this is the pipeline's own
+// guard, for a calibration made in code.
 cv::Size working_size(const StereoCalibration& calibration, const RectifierParams& params) {
-  const cv::Size input = calibration.image_size;
-  if (input.width <= 0 || input.height <= 0) {
-    throw std::invalid_argument("stereo calibration has no image size");
+  if (const auto fault = check_stereo_calibration(calibration)) {
+    throw std::invalid_argument("stereo calibration: " + fault->what);
   }
+  const cv::Size input = calibration.image_size;
   if (params.width_px > input.width || params.height_px > input.height) {
     throw std::invalid_argument("working resolution " + std::to_string(params.width_px) + "x" +
                                 std::to_string(params.height_px) + " is larger than the recorded " +

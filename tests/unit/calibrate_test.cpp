@@ -27,7 +27,7 @@
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/sequence.h"
 
-namespace stepguard {
+namespace stepguard::calibrate_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -94,7 +94,7 @@ TEST(JpegFile, DecodesTheSampleViewsToGrey) {
   EXPECT_TRUE(read_grey_picture(kData + "/SOURCES.txt", error).empty());
   EXPECT_FALSE(error.empty());
   EXPECT_TRUE(read_grey_picture(kData + "/missing.jpg", error).empty());
-  EXPECT_EQ(error, "missing or unreadable file");
+  EXPECT_EQ(error, "No such file or directory");
 }
 
 TEST(CalibrateStereo, FolderPairsAreMatchedByTheirNames) {
@@ -346,4 +346,4 @@ TEST(CalibrateMount, FitsAreAveragedWithoutTheRefusedAndTheOutliers) {
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::calibrate_test

@@ -39,7 +39,9 @@ StereoCalibration sample_calibration() {
   c.left.D.assign(D1.begin<double>(), D1.end<double>());
   c.right.D.assign(D2.begin<double>(), D2.end<double>());
   c.R = cv::Matx33d(R);
-  c.T = cv::Vec3d(T.reshape(1, 3));
+  // The sample's T is in squares (squareSize 1): in metres at the 25 mm the calibrate tests
+  // take, as every calibration stepguard reads must be.
+  c.T = cv::Vec3d(T.reshape(1, 3)) * 0.025;
   c.image_size = cv::Size(640, 480);
   return c;
 }

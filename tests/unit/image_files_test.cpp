@@ -12,7 +12,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-namespace stepguard {
+namespace stepguard::image_files_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -128,8 +128,8 @@ TEST(ImageFiles, ABrokenFileIsRefusedWithItsReason) {
                         GreyDepth::k8Bit, out, error));
   EXPECT_NE(error.find("ends early"), std::string::npos) << error;
   EXPECT_TRUE(read_grey_image("/nonexistent/stepguard.png", GreyDepth::k8Bit, error).empty());
-  EXPECT_NE(error.find("missing"), std::string::npos) << error;
+  EXPECT_EQ(error, "No such file or directory");
 }
 
 }  // namespace
-}  // namespace stepguard
+}  // namespace stepguard::image_files_test

@@ -1,0 +1,3 @@
+# splay), live¢žo
+,Šn ÿs  path: ""
+  # Scoÿÿÿÿÿ.fith `--n
