@@ -171,8 +171,8 @@ printf 'mount:\n  tilt_deg: !!str 35\n' > "$work/tagged-str.yaml"
 check "  and one tagged !!str a string" has "$work/tagged-str.err" 'got the string "35"'
 copy late
 rm -rf "$work/late/mav0/imu0"
-for csv in "$work"/late/mav0/cam*/data.csv; do  # 2 s of frames, 36 s before 2^63 ns
-  awk -F, '/^#/{print; next} {printf "9223372%012.0f,%s\n", NR * 50000000, $2}' \
+for csv in "$work"/late/mav0/cam*/data.csv; do  # 5 s of frames, 11 s before 2^63 ns: 2 passes
+  awk -F, '/^#/{print; next} {printf "9223372%012.0f,%s\n", 26e9 + NR * 50000000, $2}' \
     "$csv" > "$csv.new" && mv "$csv.new" "$csv"
 done
 timeout 120 "$stepguard" replay --fast -q --loop --json "$work/late.jsonl" "$work/late" 2> "$work/late.err"

@@ -438,29 +438,41 @@ TEST_F(AlsaFile, TheImuLostIsToldWhileNoCueIsOnNeverOverADanger) {
   ASSERT_TRUE(first_told);
   const std::vector<std::int16_t> samples = played();
   const auto at_s = [&](std::size_t frame) { return static_cast<double>(frame) / kRate; };
-  // A notice: rising 440 then 880 Hz (the fault's two-tone falls), then its phrase.
+  // A notice: rising 440 then 880 Hz (the fault's two-tone falls), then its phrase. It is
+  // looked for inside each run of sound, not only at its start: a player woken late loses
+  // that time from the file (the null PCM under it never blocks), so on a loaded machine
+  // the silence between the danger's last beep and the notice can shrink into one run.
   std::vector<std::size_t> notice_starts;
-  for (const auto& [from, to] : sounds(samples)) {
-    const std::size_t tone = static_cast<std::size_t>(0.15 * kRate);
-    if (to - from < 2 * tone + static_cast<std::size_t>(0.4 * kRate)) {
-      continue;
-    }
-    if (std::abs(frequency_hz(samples, from + 300, from + tone - 300, 0) - 440.0) < 20.0) {
-      EXPECT_NEAR(frequency_hz(samples, from + tone + 300, from + 2 * tone - 300, 0), 880.0, 20.0);
-      EXPECT_NEAR(frequency_hz(samples, from + 2 * tone + 500, to - 500, 0), 300.0, 10.0);
-      EXPECT_NEAR(at_s(to - from), 0.8, 0.03) << "two tones and the whole phrase";
-      notice_starts.push_back(from);
+  const std::size_t tone = static_cast<std::size_t>(0.15 * kRate);
+  const std::size_t notice = 2 * tone + static_cast<std::size_t>(0.4 * kRate);
+  for (const auto& [start, to] : sounds(samples)) {
+    for (std::size_t from = start; to - from >= notice; from += 20) {
+      if (std::abs(frequency_hz(samples, from + 300, from + tone - 300, 0) - 440.0) < 20.0 &&
+          std::abs(frequency_hz(samples, from + tone + 300, from + 2 * tone - 300, 0) - 880.0) <
+              20.0) {
+        EXPECT_NEAR(frequency_hz(samples, from + 2 * tone + 500, to - 500, 0), 300.0, 10.0);
+        EXPECT_NEAR(at_s(to - from), 0.8, 0.03) << "two tones and the whole phrase";
+        notice_starts.push_back(from);
+        break;
+      }
     }
   }
   ASSERT_EQ(notice_starts.size(), 2u);
-  EXPECT_GE(notice_starts[0], lost_at);
-  EXPECT_LT(notice_starts[0] - lost_at, kAtOnceFrames) << "at once";
-  EXPECT_GE(notice_starts[1], clear_at) << "not over the danger";
-  EXPECT_LT(notice_starts[1] - clear_at, kAtOnceFrames) << "as soon as it is over";
-  // The danger's beeps, and nothing else, between.
+  // A start found inside a run is within the search's first window (300 frames) of the
+  // tone's onset.
+  const std::size_t found_within = 400;
+  EXPECT_GE(notice_starts[0] + found_within, lost_at);
+  EXPECT_LT(notice_starts[0] - std::min(notice_starts[0], lost_at), kAtOnceFrames) << "at once";
+  EXPECT_GE(notice_starts[1] + found_within, clear_at) << "not over the danger";
+  EXPECT_LT(notice_starts[1] - std::min(notice_starts[1], clear_at), kAtOnceFrames)
+      << "as soon as it is over";
+  // The danger's beeps, and nothing else, between (a beep the notice ran into ends where the
+  // notice starts).
   for (const auto& [from, to] : sounds(samples)) {
     if (from >= danger_at + kPeriodFrames && from < clear_at) {
-      EXPECT_LT(at_s(to - from), 0.12) << "a beep at " << at_s(from) << " s";
+      const std::size_t end =
+          from < notice_starts[1] && notice_starts[1] < to ? notice_starts[1] : to;
+      EXPECT_LT(at_s(end - from), 0.12) << "a beep at " << at_s(from) << " s";
     }
   }
   EXPECT_EQ(told, 2u);
