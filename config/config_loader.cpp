@@ -199,8 +199,8 @@ Config FileReader::read(const std::string& text) {
   YAML::Node root;
   YamlCensus census;
   try {
-    // The first two documents' events only: yaml-cpp 0.7's LoadAll can loop for ever on a
-    // malformed text (57 bytes made 2.5 GB in 8 s: a fuzz finding, fixed upstream after
+    // The first two documents' events only: yaml-cpp 0.7's LoadAll can loop for ever,
+    // allocating, on a malformed text (tests/fuzz/regressions/config; fixed upstream after
     // 0.8 by jbeder/yaml-cpp#1319), and a second document is all there is to know of more.
     std::istringstream stream(text);
     YAML::Parser parser(stream);

@@ -260,8 +260,8 @@ namespace {
 StereoCalibration read_calibration_fields(const cv::FileStorage& fs, const std::string& path) {
   StereoCalibration c;
   const auto read_matrix = [&](const char* key, cv::Mat& out) {
-    // The declared shape first: OpenCV allocates rows x cols before it reads the data, so
-    // "rows: /" became an allocation of 80 GB (a fuzz finding, tests/fuzz/regressions).
+    // The declared shape first: OpenCV allocates rows x cols before it reads the data, and
+    // a "rows:" that is no number becomes a size of its own (tests/fuzz/regressions).
     const cv::FileNode node = fs[key];
     if (node.isMap()) {
       const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
