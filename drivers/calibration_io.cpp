@@ -35,6 +35,12 @@ std::string where(const std::string& file, const YAML::Node& node, const std::st
   throw RecordingError(where(file, node, key) + ": " + what);
 }
 
+// A yaml-cpp error as a RecordingError naming the file, line and column.
+[[noreturn]] void fail_yaml(const std::string& file, const YAML::Exception& e) {
+  throw RecordingError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                       std::to_string(e.mark.column + 1) + ": " + e.msg);
+}
+
 std::vector<double> numbers(const std::string& file, const YAML::Node& parent,
                             const std::string& key, std::size_t count) {
   const YAML::Node node = parent[key];
@@ -76,8 +82,7 @@ YAML::Node load_sensor_yaml(const std::string& file, const std::string& what) {
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw RecordingError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
-                         std::to_string(e.mark.column + 1) + ": " + e.msg);
+    fail_yaml(file, e);
   }
   if (!root.IsMap()) {
     fail(file, root, "sensor.yaml", "expected a map of " + what + " settings");
@@ -112,8 +117,7 @@ CameraSensor read_sensor(const std::string& file) {
   try {
     return read_sensor_fields(file);
   } catch (const YAML::Exception& e) {
-    throw RecordingError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
-                         std::to_string(e.mark.column + 1) + ": " + e.msg);
+    fail_yaml(file, e);
   }
 }
 
@@ -207,8 +211,7 @@ std::optional<cv::Matx33d> read_euroc_camera_from_imu(const std::string& mav0_di
     try {
       return read_t_bs(file, load_sensor_yaml(file, what)).get_minor<3, 3>(0, 0);
     } catch (const YAML::Exception& e) {  // as in read_sensor()
-      throw RecordingError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
-                           std::to_string(e.mark.column + 1) + ": " + e.msg);
+      fail_yaml(file, e);
     }
   };
   const cv::Matx33d body_from_imu = pose_of(imu_file, "IMU");
@@ -319,29 +322,9 @@ StereoCalibration read_calibration_fields(const cv::FileStorage& fs, const std::
   };
   c.image_size = cv::Size(read_side("image_width"), read_side("image_height"));
   if (const auto fault = check_stereo_calibration(c)) {
-    const char* key = "image_width";
-    switch (fault->part) {
-      case CalibrationPart::kImageSize:
-        break;
-      case CalibrationPart::kLeftK:
-        key = "K1";
-        break;
-      case CalibrationPart::kLeftD:
-        key = "D1";
-        break;
-      case CalibrationPart::kRightK:
-        key = "K2";
-        break;
-      case CalibrationPart::kRightD:
-        key = "D2";
-        break;
-      case CalibrationPart::kR:
-        key = "R";
-        break;
-      case CalibrationPart::kT:
-        key = "T";
-        break;
-    }
+    // The file's key of each CalibrationPart, in the enum's order.
+    constexpr const char* kKeys[] = {"image_width", "K1", "D1", "K2", "D2", "R", "T"};
+    const char* key = kKeys[static_cast<int>(fault->part)];
     throw RecordingError(path + ": " + key + ": " + fault->what);
   }
   return c;
