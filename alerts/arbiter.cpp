@@ -62,6 +62,10 @@ std::string_view to_string(FaultKind kind) {
       return "camera";
     case FaultKind::kStalled:
       return "stalled";
+    case FaultKind::kFrozen:
+      return "frozen";
+    case FaultKind::kCalibration:
+      return "calibration";
   }
   return "none";
 }
@@ -111,6 +115,18 @@ Arbiter::Arbiter(const ArbiterParams& params) : params_(params) {
 }
 
 std::optional<CueEvent> Arbiter::update(const HazardReport& report, std::int64_t now_mono_ns) {
+  // A frozen camera, or a rig the calibration check cannot vouch for: its frames say nothing
+  // of what lies ahead, and the user is told at once why. The fault clears as a stall's does,
+  // once confirm_k readable frames of a fresh window say what lies ahead.
+  if (report.camera_frozen || report.calibration.state == CalibrationState::kNeedsCheck) {
+    last_frame_index_ = report.frame_index;
+    last_t_ns_ = report.t_ns;
+    const FaultKind kind = report.camera_frozen ? FaultKind::kFrozen : FaultKind::kCalibration;
+    if (cue_ == Cue::kFault && fault_ == kind) {
+      return std::nullopt;
+    }
+    return stall_fault(0, now_mono_ns, kind);
+  }
   const auto n = static_cast<std::size_t>(params_.confirm_n);
   // A frame darker than dark_grey_level is not read at all: its few grey levels of texture
   // drown in the sensor's noise, and the matcher's disparities there are noise too, which

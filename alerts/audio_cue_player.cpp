@@ -29,10 +29,11 @@ std::chrono::steady_clock::time_point at_ns(std::int64_t ns) {
 }  // namespace
 
 const std::vector<std::int16_t>& CuePhrases::for_fault(FaultKind kind) const {
-  const std::vector<std::int16_t>* own = kind == FaultKind::kCannotSee ? &blind
-                                         : kind == FaultKind::kTooDark ? &dark
-                                         : kind == FaultKind::kStalled ? &stall
-                                                                       : &fault;
+  const std::vector<std::int16_t>* own = kind == FaultKind::kCannotSee     ? &blind
+                                         : kind == FaultKind::kTooDark     ? &dark
+                                         : kind == FaultKind::kStalled     ? &stall
+                                         : kind == FaultKind::kCalibration ? &calibration
+                                                                           : &fault;
   return own->empty() ? fault : *own;
 }
 
@@ -61,8 +62,8 @@ AudioCuePlayer::AudioCuePlayer(const AudioParams& params, PcmOutput& output, Cue
   const std::size_t beep = frames_of(params_.beep_s, rate);
   const std::size_t danger = phrases_.danger.size() + beep;
   std::size_t longest_fault_phrase = 0;
-  for (const FaultKind kind :
-       {FaultKind::kCamera, FaultKind::kCannotSee, FaultKind::kTooDark, FaultKind::kStalled}) {
+  for (const FaultKind kind : {FaultKind::kCamera, FaultKind::kCannotSee, FaultKind::kTooDark,
+                               FaultKind::kStalled, FaultKind::kFrozen, FaultKind::kCalibration}) {
     longest_fault_phrase = std::max(longest_fault_phrase, phrases_.for_fault(kind).size());
   }
   const std::size_t fault = 2 * frames_of(kFaultToneS, rate) + longest_fault_phrase;

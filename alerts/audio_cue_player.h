@@ -21,10 +21,11 @@ namespace stepguard {
 // Spoken phrases, synthesised ahead of time: mono S16 at the player's sample rate.
 struct CuePhrases {
   std::vector<std::int16_t> danger;
-  std::vector<std::int16_t> fault;  // the cameras are gone, and any fault without its own
-  std::vector<std::int16_t> blind;  // FaultKind::kCannotSee
-  std::vector<std::int16_t> dark;   // FaultKind::kTooDark
-  std::vector<std::int16_t> stall;  // FaultKind::kStalled
+  std::vector<std::int16_t> fault;        // the cameras are gone, and any fault without its own
+  std::vector<std::int16_t> blind;        // FaultKind::kCannotSee
+  std::vector<std::int16_t> dark;         // FaultKind::kTooDark
+  std::vector<std::int16_t> stall;        // FaultKind::kStalled
+  std::vector<std::int16_t> calibration;  // FaultKind::kCalibration
   std::vector<std::int16_t> stairs_up;
   std::vector<std::int16_t> stairs_down;
   std::vector<std::int16_t> stairs_possible;

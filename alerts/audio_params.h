@@ -30,6 +30,8 @@ struct AudioParams {
   std::string blind_phrase = "cannot see";    // no readable depth (kCannotSee)
   std::string dark_phrase = "too dark";       // no readable depth, dark frames (kTooDark)
   std::string stall_phrase = "system fault";  // frames stopped reaching the arbiter (kStalled)
+  // the rig is out of line beyond what the check corrects (kCalibration)
+  std::string calibration_phrase = "calibration check needed";
   std::string stairs_up_phrase = "stairs up";
   std::string stairs_down_phrase = "stairs down";
   std::string possible_stairs_phrase = "possible stairs";  // seen in the image, not in depth

@@ -18,8 +18,19 @@ enum class Cue : std::uint8_t { kNone, kObstacle, kStairs, kWarning, kDanger, kF
 //   kCannotSee: the window stayed blind (too few frames with readable depth);
 //   kTooDark:   ... and its frames were dark (mean grey level below arbiter.dark_grey_level);
 //   kCamera:    the source says its cameras are gone (unplugged, failing, silent);
-//   kStalled:   no frame has reached the arbiter for fault_after_s (a stage stuck).
-enum class FaultKind : std::uint8_t { kNone, kCannotSee, kTooDark, kCamera, kStalled };
+//   kStalled:   no frame has reached the arbiter for fault_after_s (a stage stuck);
+//   kFrozen:    the cameras keep delivering the same image (told as a camera fault);
+//   kCalibration: the online calibration check found the rig out of line beyond what it
+//               can correct or the drop-off margins tolerate ("calibration check needed").
+enum class FaultKind : std::uint8_t {
+  kNone,
+  kCannotSee,
+  kTooDark,
+  kCamera,
+  kStalled,
+  kFrozen,
+  kCalibration
+};
 
 std::string_view to_string(Cue cue);
 

@@ -142,6 +142,24 @@ MotorState motor_state(const HapticParams& params, const PulseRange& range, std:
       return {0, cycle_start + period};
     }
     case Cue::kFault: {
+      if (command.fault == FaultKind::kCalibration) {
+        // long, gap, short, gap, short, pause
+        const std::array<std::int64_t, 6> segments{kCalibrationLongNs, kFaultBuzzNs, kFaultBuzzNs,
+                                                   kFaultBuzzNs,       kFaultBuzzNs, kFaultPauseNs};
+        std::int64_t cycle = 0;
+        for (const std::int64_t s : segments) {
+          cycle += s;
+        }
+        const std::int64_t phase = since % cycle;
+        std::int64_t end = t_ns - phase;
+        for (std::size_t i = 0; i < segments.size(); ++i) {
+          end += segments[i];
+          if (t_ns < end) {
+            return {i % 2 == 0 && i < 5 ? fitted : std::uint8_t{0}, end};
+          }
+        }
+        return {0, end};
+      }
       const std::int64_t cycle = 6 * kFaultBuzzNs + kFaultPauseNs;
       const std::int64_t phase = since % cycle;
       const std::int64_t cycle_start = t_ns - phase;

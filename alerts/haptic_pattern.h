@@ -15,7 +15,8 @@ struct HapticCommand {
   Cue cue = Cue::kNone;
   Side side = Side::kNone;
   double distance_m = -1.0;
-  std::int64_t start_ns = 0;  // the pattern's phase starts here
+  std::int64_t start_ns = 0;           // the pattern's phase starts here
+  FaultKind fault = FaultKind::kNone;  // for kFault: why (kCalibration has its own rhythm)
 };
 
 // The motors at one instant, and when that next changes (INT64_MAX: never).
@@ -37,6 +38,10 @@ struct PulseRange {
 // The fault's rhythm: three short buzzes, then a pause (1.18 s a cycle), on every motor.
 inline constexpr std::int64_t kFaultBuzzNs = 80'000'000;
 inline constexpr std::int64_t kFaultPauseNs = 700'000'000;
+// "Calibration check needed" has a rhythm of its own, as its phrase is its own: a long buzz
+// and two short ones, then the fault's pause (1.42 s a cycle), on every motor. A user who
+// feels it knows the device is not broken but must be checked before it is trusted.
+inline constexpr std::int64_t kCalibrationLongNs = 400'000'000;
 
 // A notice's rhythm (alerts/cue.h), once on every motor, of buzzes longer than any cue's:
 // the IMU lost is a long buzz and a short one, the audio lost two long ones. The motors are

@@ -95,6 +95,7 @@ void HapticPlayer::run() {
       // A cue held quietly (the user stands still before it) leaves the motors off until
       // they move again; then its pattern starts afresh.
       command.cue = pending_->quiet ? Cue::kNone : pending_->cue;
+      command.fault = pending_->fault;
       told_cue_ = pending_->cue;
       command.start_ns = monotonic_ns();
       cue_mono_ns =

@@ -18,6 +18,8 @@
 #include "pipeline/hazards/dropoff_params.h"
 #include "pipeline/hazards/obstacle_params.h"
 #include "pipeline/hazards/staircase_params.h"
+#include "pipeline/health/calibration_check_params.h"
+#include "pipeline/health/frozen_camera_params.h"
 #include "pipeline/runtime/runtime_params.h"
 #include "pipeline/stereo/matcher_params.h"
 #include "pipeline/stereo/rectifier_params.h"
@@ -53,6 +55,13 @@ struct SourceParams {
   bool keep_every_frame = false;  // paced replay: late frames are taken, never dropped
 };
 
+// What the service keeps between runs.
+struct StateParams {
+  // The online calibration check's row correction; empty: $STATE_DIRECTORY/row-correction.yaml
+  // when systemd gives the service a state directory (/var/lib/stepguard), else not kept.
+  std::string row_correction_file;
+};
+
 // Logging.
 struct LogParams {
   LogLevel level = LogLevel::kInfo;
@@ -76,10 +85,13 @@ struct Config {
   GroundTrackerParams ground;
   GroundFitParams ground_fit;
   GaitParams gait;
+  FrozenCameraParams frozen;
+  CalibrationCheckParams calibration_check;
   ArbiterParams arbiter;
   AudioParams audio;
   HapticParams haptics;
   RuntimeParams runtime;
+  StateParams state;
   LogParams log;
 };
 

@@ -219,6 +219,12 @@ constexpr std::array kSections{
                 "floor."},
     SectionSpec{"gait",
                 "The walking-rhythm model that predicts tilt and roll while the ground is unseen."},
+    SectionSpec{"frozen",
+                "A camera that keeps delivering the same image is the camera's fault: the same "
+                "image while the rig moves, or exactly the same for long."},
+    SectionSpec{"calibration_check",
+                "The online calibration check: the rows' alignment and the floor's disparity "
+                "bias, measured once a second; small row offsets corrected, larger ones told."},
     SectionSpec{
         "arbiter",
         "How per-frame states become cues: k of the last n to raise, held, m clean to lower."},
@@ -226,6 +232,7 @@ constexpr std::array kSections{
                 "Cues as sound: beeps by distance and side, phrases for dangers and faults."},
     SectionSpec{"haptics", "Vibration motors on GPIO lines: which lines, and the pulse rates."},
     SectionSpec{"runtime", "How the stage threads are joined."},
+    SectionSpec{"state", "What the service keeps between runs."},
     SectionSpec{"log", "Logging."},
 };
 
@@ -578,6 +585,42 @@ constexpr std::array kParameters{
         "gait.max_rate_hz", "Hz", 1.0, 2000.0,
         "Fastest motion sample stream (sizes the window's buffer)"),
 
+    real<&Config::frozen, &FrozenCameraParams::same_change_grey>(
+        "frozen.same_change_grey", "grey level", 0.0, 10.0,
+        "Mean absolute change below this between two frames: the same image"),
+    real<&Config::frozen, &FrozenCameraParams::moving_after_s>(
+        "frozen.moving_after_s", "s", 0.05, 30.0,
+        "The same image this long while the rig moves: the camera is frozen"),
+    real<&Config::frozen, &FrozenCameraParams::still_after_s>(
+        "frozen.still_after_s", "s", 0.0, 3600.0,
+        "Exactly the same image this long, moving or not: frozen; 0 = never"),
+    real<&Config::frozen, &FrozenCameraParams::moving_rate_dps>(
+        "frozen.moving_rate_dps", "deg/s", 0.1, 360.0,
+        "The gyroscope turning faster than this: the rig moves"),
+
+    boolean<&Config::calibration_check, &CalibrationCheckParams::enabled>(
+        "calibration_check.enabled", "Check the calibration online"),
+    real<&Config::calibration_check, &CalibrationCheckParams::interval_s>(
+        "calibration_check.interval_s", "s", 0.05, 60.0,
+        "One frame is checked this often (after the first warmup_frames)"),
+    integer<&Config::calibration_check, &CalibrationCheckParams::warmup_frames>(
+        "calibration_check.warmup_frames", "frames", 0, 100,
+        "The first frames are all checked, to decide early"),
+    real<&Config::calibration_check, &CalibrationCheckParams::window_s>(
+        "calibration_check.window_s", "s", 1.0, 600.0,
+        "The rows' misalignment is fitted over this much of the recent walk"),
+    boolean<&Config::calibration_check, &CalibrationCheckParams::correct>(
+        "calibration_check.correct", "Correct a small row misalignment in rectification"),
+    real<&Config::calibration_check, &CalibrationCheckParams::max_correction_px>(
+        "calibration_check.max_correction_px", "px", 0.0, 10.0,
+        "Row offsets up to this (camera pixels) are corrected; larger ones are told"),
+    integer<&Config::calibration_check, &CalibrationCheckParams::min_samples>(
+        "calibration_check.min_samples", "samples", 3, 10000,
+        "Row samples in the window before the check decides"),
+    real<&Config::calibration_check, &CalibrationCheckParams::floor_bias_share>(
+        "calibration_check.floor_bias_share", "share", 0.1, 10.0,
+        "Share of the margins' tolerance the floor's disparity bias may reach"),
+
     integer<&Config::arbiter, &ArbiterParams::confirm_k>(
         "arbiter.confirm_k", "frames", 1, 30,
         "Frames of the window that must agree to raise a cue"),
@@ -653,6 +696,9 @@ constexpr std::array kParameters{
         "audio.dark_phrase", "Said when no depth can be read and the frames are dark"),
     text<&Config::audio, &AudioParams::stall_phrase>(
         "audio.stall_phrase", "Said when frames stop reaching the arbiter (a stage stuck)"),
+    text<&Config::audio, &AudioParams::calibration_phrase>(
+        "audio.calibration_phrase",
+        "Said when the calibration check finds the rig out of line beyond correction"),
     text<&Config::audio, &AudioParams::stairs_up_phrase>("audio.stairs_up_phrase",
                                                          "Said when a staircase up is near"),
     text<&Config::audio, &AudioParams::stairs_down_phrase>("audio.stairs_down_phrase",
@@ -690,6 +736,11 @@ constexpr std::array kParameters{
     real<&Config::runtime, &RuntimeParams::stall_s>(
         "runtime.stall_s", "s", 0.1, 60.0,
         "A stage busy with one frame this long is stalled: systemd's watchdog pings stop"),
+
+    path<&Config::state, &StateParams::row_correction_file>(
+        "state.row_correction_file",
+        "Where the calibration check's row correction is kept; empty = "
+        "$STATE_DIRECTORY/row-correction.yaml under systemd, else not kept"),
 
     enumeration<&Config::log, &LogParams::level, kLogLevelNames>("log.level",
                                                                  "Lowest severity logged"),

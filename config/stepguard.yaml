@@ -296,6 +296,36 @@ gait:
   # Fastest motion sample stream (sizes the window's buffer) [Hz, 1 .. 2000]
   max_rate_hz: 200.0
 
+# A camera that keeps delivering the same image is the camera's fault: the same image while the rig moves, or exactly the same for long.
+frozen:
+  # Mean absolute change below this between two frames: the same image [grey level, 0 .. 10]
+  same_change_grey: 0.05
+  # The same image this long while the rig moves: the camera is frozen [s, 0.05 .. 30]
+  moving_after_s: 0.5
+  # Exactly the same image this long, moving or not: frozen; 0 = never [s, 0 .. 3600]
+  still_after_s: 5.0
+  # The gyroscope turning faster than this: the rig moves [deg/s, 0.1 .. 360]
+  moving_rate_dps: 3.0
+
+# The online calibration check: the rows' alignment and the floor's disparity bias, measured once a second; small row offsets corrected, larger ones told.
+calibration_check:
+  # Check the calibration online [true or false]
+  enabled: true
+  # One frame is checked this often (after the first warmup_frames) [s, 0.05 .. 60]
+  interval_s: 1.0
+  # The first frames are all checked, to decide early [frames, 0 .. 100]
+  warmup_frames: 5
+  # The rows' misalignment is fitted over this much of the recent walk [s, 1 .. 600]
+  window_s: 10.0
+  # Correct a small row misalignment in rectification [true or false]
+  correct: true
+  # Row offsets up to this (camera pixels) are corrected; larger ones are told [px, 0 .. 10]
+  max_correction_px: 2.5
+  # Row samples in the window before the check decides [samples, 3 .. 10000]
+  min_samples: 60
+  # Share of the margins' tolerance the floor's disparity bias may reach [share, 0.1 .. 10]
+  floor_bias_share: 1.0
+
 # How per-frame states become cues: k of the last n to raise, held, m clean to lower.
 arbiter:
   # Frames of the window that must agree to raise a cue [frames, 1 .. 30]
@@ -365,6 +395,8 @@ audio:
   dark_phrase: "too dark"
   # Said when frames stop reaching the arbiter (a stage stuck) [text]
   stall_phrase: "system fault"
+  # Said when the calibration check finds the rig out of line beyond correction [text]
+  calibration_phrase: "calibration check needed"
   # Said when a staircase up is near [text]
   stairs_up_phrase: "stairs up"
   # Said when a staircase down is near [text]
@@ -403,6 +435,11 @@ runtime:
   opencv_threads: 1
   # A stage busy with one frame this long is stalled: systemd's watchdog pings stop [s, 0.1 .. 60]
   stall_s: 2.0
+
+# What the service keeps between runs.
+state:
+  # Where the calibration check's row correction is kept; empty = $STATE_DIRECTORY/row-correction.yaml under systemd, else not kept [path]
+  row_correction_file: ""
 
 # Logging.
 log:

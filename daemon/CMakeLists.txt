@@ -4,6 +4,7 @@ add_library(stepguard_daemon STATIC
   alert_stage.cpp
   configured_source.cpp
   logger.cpp
+  row_correction_keeper.cpp
   service.cpp
   service_notifier.cpp
 )

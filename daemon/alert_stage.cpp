@@ -34,6 +34,10 @@ const char* cue_phrase(const CueEvent& event) {
       return "FAULT       camera lost";
     case FaultKind::kStalled:
       return "FAULT       no frames (a stage is stuck)";
+    case FaultKind::kFrozen:
+      return "FAULT       camera frozen (the same image again and again)";
+    case FaultKind::kCalibration:
+      return "FAULT       calibration check needed";
     case FaultKind::kNone:
     case FaultKind::kCannotSee:
       break;
@@ -112,6 +116,7 @@ void AlertStage::on_report(const HazardReport& report) {
   }
   tell_notices(now);
   log_ground(report);
+  log_calibration(report);
   if (json_ != nullptr) {
     const DropOffResult& d = report.dropoff;
     // Two calls: glibc's printf allocates a work area for one format of this many fields.
@@ -120,20 +125,27 @@ void AlertStage::on_report(const HazardReport& report) {
         "{\"t_ns\":%" PRId64 ",\"frame\":%" PRIu64
         ",\"state\":\"%.*s\",\"distance_m\":%.3f,\"side\":\"%.*s\","
         "\"valid_depth_share\":%.4f,\"lower_ratio\":%.4f,\"upper_ratio\":%.4f,"
-        "\"cue\":\"%.*s\",\"match_ms\":%.3f,\"perceive_ms\":%.3f,\"latency_ms\":%.3f,",
+        "\"cue\":\"%.*s\",\"match_ms\":%.3f,\"perceive_ms\":%.3f,\"latency_ms\":%.3f,"
+        "\"frozen\":%s,",
         report.t_ns, report.frame_index, static_cast<int>(to_string(d.state).size()),
         to_string(d.state).data(), d.distance_m, static_cast<int>(to_string(d.side).size()),
         to_string(d.side).data(), report.valid_depth_share, d.lower_ratio, d.upper_ratio,
         static_cast<int>(to_string(arbiter_.cue()).size()), to_string(arbiter_.cue()).data(),
         static_cast<double>(report.match_ns) / 1e6, static_cast<double>(report.perceive_ns) / 1e6,
-        static_cast<double>(now - report.t_mono_ns) / 1e6);
+        static_cast<double>(now - report.t_mono_ns) / 1e6, report.camera_frozen ? "true" : "false");
     const GroundEstimate& g = report.ground;
     std::fprintf(json_,
                  "\"ground\":\"%.*s\",\"camera_height_m\":%.4f,\"tilt_deg\":%.3f,"
-                 "\"roll_deg\":%.3f,\"gait\":\"%.*s\"}\n",
+                 "\"roll_deg\":%.3f,\"gait\":\"%.*s\",",
                  static_cast<int>(to_string(g.state).size()), to_string(g.state).data(),
                  g.mount.camera_height_m, g.mount.tilt_deg, g.mount.roll_deg,
                  static_cast<int>(to_string(g.gait).size()), to_string(g.gait).data());
+    const CalibrationHealth& c = report.calibration;
+    std::fprintf(json_,
+                 "\"calibration\":\"%.*s\",\"row_shift_px\":%.3f,\"row_max_offset_px\":%.3f,"
+                 "\"row_correction_px\":%.3f}\n",
+                 static_cast<int>(to_string(c.state).size()), to_string(c.state).data(),
+                 c.measured.shift_px, c.max_offset_px, c.correction.shift_px);
     std::fflush(json_);
   }
 }
@@ -171,6 +183,51 @@ void AlertStage::log_ground(const HazardReport& report) {
                {"TILT_DEG", tilt_text},
                {"ROLL_DEG", roll_text},
                {"HEIGHT_M", height_text}});
+}
+
+void AlertStage::log_calibration(const HazardReport& report) {
+  const CalibrationHealth& c = report.calibration;
+  if (c.checks == calibration_checks_) {
+    return;  // no new look since the last report
+  }
+  calibration_checks_ = c.checks;
+  {
+    const std::lock_guard lock(calibration_mutex_);
+    calibration_ = c;
+  }
+  const RowOffsetModel moved{c.correction.shift_px - correction_logged_.shift_px,
+                             c.correction.rotation - correction_logged_.rotation,
+                             c.correction.scale - correction_logged_.scale};
+  // Told when the verdict changes, or the correction moves by a tenth of a pixel anywhere
+  // in a 640x480 view (the check resolves about that).
+  if (c.state == calibration_logged_ && moved.max_abs_px(cv::Size(640, 480)) < 0.1) {
+    return;
+  }
+  calibration_logged_ = c.state;
+  correction_logged_ = c.correction;
+  const auto text = [](double value) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.3f", value);
+    return std::string(buffer);
+  };
+  const bool bad = c.state == CalibrationState::kNeedsCheck;
+  const std::string what =
+      bad ? "calibration check needed: the rows are out of line beyond what can be corrected"
+      : c.state == CalibrationState::kCorrected ? "calibration corrected online: the rows moved"
+      : c.state == CalibrationState::kGood      ? "calibration checked: the rows agree"
+                                                : "calibration not yet checked";
+  logger_.log(bad ? LogLevel::kWarning : LogLevel::kInfo, what,
+              {{"CALIBRATION", std::string(to_string(c.state))},
+               {"FRAME", std::to_string(report.frame_index)},
+               {"ROW_SHIFT_PX", text(c.measured.shift_px)},
+               {"ROW_ROTATION_DEG", text(c.measured.rotation * 180.0 / 3.14159265358979)},
+               {"ROW_SCALE", text(c.measured.scale)},
+               {"MAX_OFFSET_PX", text(c.max_offset_px)},
+               {"SCALE_BIAS_PX", text(c.scale_bias_px)},
+               {"FLOOR_BIAS_PX", text(c.floor_bias_px)},
+               {"TOLERANCE_PX", text(c.tolerance_px)},
+               {"CORRECTION_SHIFT_PX", text(c.correction.shift_px)},
+               {"SAMPLES", std::to_string(c.samples)}});
 }
 
 void AlertStage::announce(const CueEvent& event, std::int64_t now_mono_ns) {

@@ -2,7 +2,7 @@
 
 #include <atomic>
 #include <cstdio>
-
+#include <mutex>
 #include <vector>
 
 #include "alerts/arbiter.h"
@@ -19,8 +19,10 @@ namespace stepguard {
 // written as one JSON line for scripts and tests; each change is handed to the outputs the
 // user feels and hears (audio, motors), and every frame's hazard distance and side with
 // it, so beeps and pulses follow the edge. The ground tracker's losing and finding the floor
-// is logged too (GROUND=, LOST_S=, TILT_DEG=, ROLL_DEG=, HEIGHT_M=). Formatting uses fixed
-// buffers: a frame allocates nothing here.
+// is logged too (GROUND=, LOST_S=, TILT_DEG=, ROLL_DEG=, HEIGHT_M=), and so is each verdict
+// and correction of the online calibration check (CALIBRATION=, ROW_SHIFT_PX=, ...).
+// Formatting uses fixed buffers: a frame allocates nothing here (a log line is written only
+// when something changed).
 class AlertStage : public ReportSink {
  public:
   AlertStage(const ArbiterParams& params, Logger& logger, std::FILE* console, std::FILE* json,
@@ -49,10 +51,17 @@ class AlertStage : public ReportSink {
   Cue cue() const { return cue_.load(std::memory_order_relaxed); }
   // Time the ground was lost, as of the last report.
   double ground_lost_s() const { return ground_lost_s_; }
+  // The calibration check's figures as of the last report (any thread: the service keeps
+  // its correction from them).
+  CalibrationHealth calibration() const {
+    const std::lock_guard lock(calibration_mutex_);
+    return calibration_;
+  }
 
  private:
   void announce(const CueEvent& event, std::int64_t now_mono_ns);
   void log_ground(const HazardReport& report);
+  void log_calibration(const HazardReport& report);
   void tell_notices(std::int64_t now_mono_ns);
 
   Arbiter arbiter_;
@@ -72,6 +81,11 @@ class AlertStage : public ReportSink {
   bool ground_lost_ = false;
   bool ground_seen_ = false;  // a first report has told the ground's state
   double ground_lost_s_ = 0.0;
+  mutable std::mutex calibration_mutex_;
+  CalibrationHealth calibration_;         // guarded by calibration_mutex_
+  std::uint32_t calibration_checks_ = 0;  // checks seen (a new one is copied out)
+  CalibrationState calibration_logged_ = CalibrationState::kUnchecked;
+  RowOffsetModel correction_logged_;
 };
 
 }  // namespace stepguard

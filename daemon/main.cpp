@@ -22,6 +22,7 @@
 #include "daemon/service.h"
 #include "daemon/tools/bench.h"
 #include "daemon/tools/calibrate.h"
+#include "daemon/tools/calibration_check.h"
 #include "daemon/tools/eval.h"
 #include "daemon/tools/record.h"
 #include "daemon/tools/stage_bench.h"
@@ -337,6 +338,32 @@ int main_with_exceptions(int argc, char** argv) {
                               "write mount.camera_height_m, tilt_deg and roll_deg as a config "
                               "overlay to FILE (-c site.yaml -c FILE)");
 
+  CalibrationCheckRequest check_request;
+  CLI::App* calibrate_check = calibrate->add_subcommand(
+      "check",
+      "run the online calibration check over recordings and print its figures, look by look; "
+      "with --faults, the table of calibrations made wrong on purpose");
+  add_common(*calibrate_check, common, false);
+  calibrate_check
+      ->add_option("recordings", check_request.recordings,
+                   "recording folders (EuRoC layout; labelled ones with --faults)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  calibrate_check
+      ->add_option("--calibration", check_request.calibration,
+                   "stereo calibration file (default: source.calibration_file, else the "
+                   "recording's sensor.yaml)")
+      ->check(CLI::ExistingFile);
+  calibrate_check
+      ->add_option("--frames", check_request.max_frames,
+                   "check the first N frames (default 0: all)")
+      ->check(number_in(0, 1e9));
+  calibrate_check->add_flag(
+      "--faults", check_request.faults,
+      "replay each recording with its calibration made wrong by known amounts (row offsets, "
+      "rotations about the baseline, focal mismatches) and tabulate what the check measured, "
+      "corrected and told; exit 1 if a case misses the bar");
+
   if (const std::string_view verb = unknown_verb(app, argc, argv); !verb.empty()) {
     std::fprintf(stderr,
                  "stepguard: '%.*s' is no verb: run, replay, record, check-config, bench, eval, "
@@ -420,6 +447,9 @@ int main_with_exceptions(int argc, char** argv) {
   }
   if (calibrate_mount->parsed()) {
     return run_calibrate_mount(load(common, false), mount_request);
+  }
+  if (calibrate_check->parsed()) {
+    return run_calibrate_check(load(common, false), check_request);
   }
 
   if (record->parsed()) {

@@ -14,12 +14,14 @@
 #include "config/imu_axes.h"
 #include "daemon/alert_stage.h"
 #include "daemon/configured_source.h"
+#include "daemon/row_correction_keeper.h"
 #include "daemon/service_notifier.h"
 #include "drivers/alsa_playback.h"
 #include "drivers/calibration_io.h"
 #include "drivers/gpiod_motor_lines.h"
 #include "drivers/imu_frame_source.h"
 #include "drivers/replay_source.h"
+#include "drivers/row_correction_file.h"
 #include "drivers/speech_synth.h"
 #include "pipeline/runtime/clock.h"
 
@@ -124,6 +126,8 @@ PipelineParams pipeline_params(const Config& config, const StereoCalibration& ca
   params.obstacles = config.obstacles;
   params.accessible = config.accessible;
   params.staircase = config.staircase;
+  params.frozen = config.frozen;
+  params.calibration_check = config.calibration_check;
   params.runtime = config.runtime;
   // Paced like a camera, a slow stage drops frames; as fast as possible, every frame counts,
   // and so it does paced with source.keep_every_frame (a replay that then falls behind the
@@ -154,6 +158,7 @@ AudioPath make_audio(const AudioParams& params, Logger& logger,
                              std::pair{&params.blind_phrase, &phrases.blind},
                              std::pair{&params.dark_phrase, &phrases.dark},
                              std::pair{&params.stall_phrase, &phrases.stall},
+                             std::pair{&params.calibration_phrase, &phrases.calibration},
                              std::pair{&params.stairs_up_phrase, &phrases.stairs_up},
                              std::pair{&params.stairs_down_phrase, &phrases.stairs_down},
                              std::pair{&params.possible_stairs_phrase, &phrases.stairs_possible},
@@ -349,6 +354,13 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
   if (stopped_while_starting()) {
     return {};
   }
+  RowCorrectionKeeper corrections(config.state.row_correction_file,
+                                  calibration_identity(calibration), logger);
+  if (config.calibration_check.enabled && config.calibration_check.correct) {
+    if (const std::optional<RowOffsetModel> kept = corrections.restore()) {
+      pipeline.set_row_correction(*kept);
+    }
+  }
   const DisparityRange& range = pipeline.matcher().range();
   const RectifiedGeometry& g = pipeline.geometry();
   logger.info(
@@ -436,9 +448,11 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
                          static_cast<double>(now - status_ns);
       notifier.status(status_line(alerts, fps, frames.live(), frames.streaming()));
       status_ns = now, status_reports = reports;
+      corrections.update(alerts.calibration(), now);
     }
   }
   pipeline.wait();
+  corrections.flush(alerts.calibration());
   if (audio.player) {
     audio.player->stop();
     const LatencySummary latency = audio.player->latency();

@@ -10,6 +10,7 @@ add_library(stepguard_drivers STATIC
   euroc_index.cpp
   euroc_writer.cpp
   file_io.cpp
+  row_correction_file.cpp
   gpiod_motor_lines.cpp
   grey_converter.cpp
   iio_imu.cpp

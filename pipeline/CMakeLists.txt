@@ -3,6 +3,7 @@
 # graph below and tests/layout/check_layers.sh keep each stage to what it may know.
 add_subdirectory(geometry)
 add_subdirectory(stereo)
+add_subdirectory(health)
 add_subdirectory(ground)
 add_subdirectory(hazards)
 add_subdirectory(calibration)

@@ -182,6 +182,13 @@ add_test(NAME bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs
                                  ${STEPGUARD_GENERATED_DIR}/cli)
 set_tests_properties(bad_inputs PROPERTIES TIMEOUT 1800 LABELS integration)
 
+# The rig checking its own eyes: a frozen camera, a drifted calibration corrected or told.
+add_test(NAME calibration_health
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibration_health_test.sh
+                 $<TARGET_FILE:stepguard> $<TARGET_FILE:stepguard-scenegen>
+                 ${CMAKE_CURRENT_BINARY_DIR}/calibration_health ${STEPGUARD_GENERATED_DIR}/cli)
+set_tests_properties(calibration_health PROPERTIES TIMEOUT 1800 LABELS integration)
+
 # SIGTERM, SIGINT and SIGHUP at several moments of a slow start: a clean stop, or a reload.
 # The sanitizers' builds index a recording several times slower: a tenth of the rows gives
 # them a start as long.

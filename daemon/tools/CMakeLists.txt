@@ -3,6 +3,7 @@
 add_library(stepguard_tools STATIC
   bench.cpp
   calibrate.cpp
+  calibration_check.cpp
   eval.cpp
   eval_report.cpp
   eval_scene.cpp

@@ -69,7 +69,8 @@ std::string scene_name(const std::string& dir) {
 }
 
 std::string replay_labelled(const Config& config, const std::string& dir,
-                            const std::function<void(const LabelledFrame&)>& on_frame) {
+                            const std::function<void(const LabelledFrame&)>& on_frame,
+                            const StereoCalibration* given) {
   const std::string name = scene_name(dir);
   std::map<std::int64_t, DropOffState> labels;
   for (const FrameLabel& l : read_labels_csv(dir + "/labels.csv")) {
@@ -77,7 +78,7 @@ std::string replay_labelled(const Config& config, const std::string& dir,
   }
   SourceParams source = config.source;
   source.path = dir;
-  const StereoCalibration calibration = calibration_for(source);
+  const StereoCalibration calibration = given != nullptr ? *given : calibration_for(source);
   ReplaySource replay(dir, config.recording, ReplayOptions{false, false, 0});
   StereoStages stages(pipeline_params(config, calibration));
   stages.keep_height_histograms(true);  // training and evaluation read them

@@ -27,7 +27,9 @@ std::string scene_name(const std::string& dir);
 // Runs the per-frame stages (no threads: every frame, in order) over a labelled recording
 // (labels.csv beside mav0/) and calls back for each frame; returns the scene's name (the
 // recording folder's). Unlabelled frames are reported to stderr once, with their count.
+// `calibration`, when given, replaces the config's (a calibration made wrong on purpose).
 std::string replay_labelled(const Config& config, const std::string& dir,
-                            const std::function<void(const LabelledFrame&)>& on_frame);
+                            const std::function<void(const LabelledFrame&)>& on_frame,
+                            const StereoCalibration* calibration = nullptr);
 
 }  // namespace stepguard

@@ -10,6 +10,6 @@ add_library(stepguard_hazards STATIC
   staircase_detector.cpp
   staircase_edges.cpp
 )
-target_link_libraries(stepguard_hazards PUBLIC stepguard_ground stepguard_geometry opencv_core
+target_link_libraries(stepguard_hazards PUBLIC stepguard_health stepguard_ground stepguard_geometry opencv_core
                                                opencv_imgproc Eigen3::Eigen)
 target_include_directories(stepguard_hazards SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -7,6 +7,7 @@
 #include "pipeline/hazards/free_path.h"
 #include "pipeline/hazards/obstacle_report.h"
 #include "pipeline/hazards/staircase_model.h"
+#include "pipeline/health/calibration_health.h"
 
 namespace stepguard {
 
@@ -52,6 +53,13 @@ struct HazardReport {
   // dark from one that is not; -1 where no camera image was measured (a depth camera sees
   // in the dark).
   double mean_grey = -1.0;
+  // The cameras keep delivering the same image while the rig moves, or exactly the same for
+  // long (pipeline/health/frozen_camera_detector.h): the frame is not read (unknown), and the
+  // arbiter raises the camera's fault.
+  bool camera_frozen = false;
+  double frame_change_grey = -1.0;  // the views' change since the previous pair, grey levels
+  // The online calibration check; while it says kNeedsCheck the frame is not read either.
+  CalibrationHealth calibration;
 };
 
 }  // namespace stepguard

@@ -6,7 +6,7 @@ add_library(stepguard_runtime STATIC
   stereo_pipeline.cpp
   stereo_stages.cpp
 )
-target_link_libraries(stepguard_runtime PUBLIC stepguard_stereo stepguard_ground
+target_link_libraries(stepguard_runtime PUBLIC stepguard_stereo stepguard_health stepguard_ground
                                                stepguard_hazards stepguard_geometry
                                                Threads::Threads opencv_core opencv_imgproc
                                                Eigen3::Eigen)

@@ -6,6 +6,7 @@
 
 #include "pipeline/ground/gyro_interval.h"
 #include "pipeline/hazards/stair_edge_cue.h"
+#include "pipeline/health/calibration_health.h"
 
 namespace stepguard {
 
@@ -24,6 +25,10 @@ struct DisparityFrame {
   GyroInterval gyro;             // the frame's, passed on to ground tracking
   double mean_grey = -1.0;       // of the rectified left view, 0..255; -1 for a depth camera
   StairEdgeResult image_stairs;  // stair edges in the left view, where its depth was sparse
+  // The smaller of the two views' change since the previous pair (pipeline/health/
+  // frame_change.h), grey levels; -1 when there was nothing to compare with.
+  double frame_change_grey = -1.0;
+  CalibrationHealth calibration;  // the online calibration check, as of its last look
 };
 
 }  // namespace stepguard

@@ -9,6 +9,8 @@
 #include "pipeline/hazards/dropoff_params.h"
 #include "pipeline/hazards/obstacle_params.h"
 #include "pipeline/hazards/staircase_params.h"
+#include "pipeline/health/calibration_check_params.h"
+#include "pipeline/health/frozen_camera_params.h"
 #include "pipeline/runtime/frame_queue.h"
 #include "pipeline/runtime/runtime_params.h"
 #include "pipeline/stereo/matcher_params.h"
@@ -30,6 +32,8 @@ struct PipelineParams {
   ObstacleParams obstacles;
   AccessibleSectionParams accessible;
   StaircaseParams staircase;
+  FrozenCameraParams frozen;
+  CalibrationCheckParams calibration_check;
   RuntimeParams runtime;
   DropPolicy drop_policy = DropPolicy::kNewestWins;
 };

@@ -86,6 +86,10 @@ class StereoPipeline {
   std::optional<StageStall> stalled(std::int64_t now_ns, std::int64_t limit_ns) const;
 
   const RectifiedGeometry& geometry() const { return stages_.geometry(); }
+  // A row correction to start from (a kept one); before start() only.
+  void set_row_correction(const RowOffsetModel& correction) {
+    stages_.set_row_correction(correction);
+  }
   const StereoMatcher& matcher() const { return stages_.matcher(); }
   const DropOffClassifier& classifier() const { return stages_.classifier(); }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "pipeline/health/calibration_tolerance.h"
 #include "pipeline/runtime/clock.h"
 
 namespace stepguard {
@@ -31,7 +32,18 @@ StereoStages::StereoStages(const PipelineParams& p)
                                                rectifier_->geometry().rectified_from_camera)),
       track_ground_(p.ground.enabled),
       band_params_{p.mount.camera_height_m, p.matcher.band_drop_m, p.matcher.band_rise_m},
-      prior_(p.mount) {
+      prior_(p.mount),
+      correct_rows_(p.calibration_check.correct),
+      frozen_(p.frozen),
+      moving_rate_rad_s_(p.frozen.moving_rate_dps * std::numbers::pi / 180.0) {
+  if (p.calibration_check.enabled) {
+    const double tolerance_px =
+        disparity_tolerance_px(rectifier_->geometry(), p.mount, p.dropoff.warning_distance_m,
+                               std::min(p.dropoff.t_gl_margin_m, p.dropoff.t_gu_margin_m));
+    monitor_ = std::make_unique<CalibrationMonitor>(p.calibration_check, RowAlignmentParams{},
+                                                    rectifier_->geometry(),
+                                                    p.calibration.image_size, tolerance_px);
+  }
   bands_.set_full(matcher_->range(), rectifier_->geometry().size.height);
   rectified_left_.create(rectifier_->geometry().size, CV_8UC1);
   rectified_right_.create(rectifier_->geometry().size, CV_8UC1);
@@ -45,7 +57,12 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   out.gyro = in.gyro;
   out.mean_grey = -1.0;  // a depth camera sees in the dark: darkness does not explain it
   out.image_stairs = StairEdgeResult{};  // (a depth camera's frames skip the image cue)
+  // A frozen camera is told by its views' change; a depth camera's grey view alone.
+  const double left_change = left_change_.update(in.left);
+  const double right_change = in.depth.empty() ? right_change_.update(in.right) : left_change;
+  out.frame_change_grey = std::min(left_change, right_change);
   if (!in.depth.empty()) {
+    out.calibration = CalibrationHealth{};  // a depth camera has no rows to align
     convert_depth(in, out);
     out.match_ns = monotonic_ns() - start;
     return;
@@ -57,7 +74,8 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   out.mean_grey = cv::mean(rectified_left_)[0];
   out.searched_share = 1.0;
   Mount floor;
-  if (matcher_->guided() && prior_.latest(floor)) {
+  const bool floor_known = prior_.latest(floor);
+  if (matcher_->guided() && floor_known) {
     FloorBandParams band = band_params_;
     band.camera_height_m = floor.camera_height_m;
     const cv::Rect& roi = matcher_->valid_roi();
@@ -86,7 +104,40 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
       out.image_stairs = edge_cue_->detect(rectified_left_);
     }
   }
+  check_calibration(in, floor_known ? &floor : nullptr, out);
   out.match_ns = monotonic_ns() - start;
+}
+
+void StereoStages::check_calibration(const StereoFrame& in, const Mount* floor,
+                                     DisparityFrame& out) {
+  if (!monitor_) {
+    out.calibration = CalibrationHealth{};
+    return;
+  }
+  if (monitor_->due(in.t_ns)) {
+    DisparityPlane plane;
+    if (floor != nullptr) {
+      plane = floor_disparity_plane(*floor, rectifier_->geometry());
+    }
+    const CalibrationHealth& health =
+        monitor_->check(in.t_ns, rectified_left_, rectified_right_, out.disparity16, out.valid_roi,
+                        matcher_->range().min_disparity_px * 16,
+                        floor != nullptr ? &plane : nullptr, rectifier_->row_correction());
+    // The correction follows the measurement once it moves by more than the check resolves;
+    // it applies from the next pair.
+    if (correct_rows_ && health.state != CalibrationState::kNeedsCheck &&
+        health.state != CalibrationState::kUnchecked) {
+      const RowOffsetModel& now = rectifier_->row_correction();
+      const RowOffsetModel change{health.correction.shift_px - now.shift_px,
+                                  health.correction.rotation - now.rotation,
+                                  health.correction.scale - now.scale};
+      if (change.max_abs_px(in.left.size()) > 0.05) {
+        rectifier_->set_row_correction(health.correction);
+      }
+    }
+  }
+  out.calibration = monitor_->health();
+  out.calibration.correction = rectifier_->row_correction();
 }
 
 void StereoStages::convert_depth(const StereoFrame& in, DisparityFrame& out) {
@@ -141,6 +192,17 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out, bool de
   prior_.publish(out.ground);
   out.ground_ns = monotonic_ns() - start;
   out.dropoff = classifier_->classify(in.disparity16, in.valid_roi, min_d16);
+  // A frozen camera, or a rig the calibration check cannot vouch for, is not read: its
+  // frame is unknown, neither danger nor safe (the arbiter raises their faults).
+  const bool moving =
+      (in.gyro.samples >= 2 && cv::norm(in.gyro.mean_rate_rad_s()) > moving_rate_rad_s_) ||
+      out.ground.gait == GaitState::kWalking || out.ground.gait == GaitState::kUnsteady;
+  out.camera_frozen = frozen_.update(in.t_ns, in.frame_change_grey, moving);
+  out.frame_change_grey = in.frame_change_grey;
+  out.calibration = in.calibration;
+  if (out.camera_frozen || in.calibration.state == CalibrationState::kNeedsCheck) {
+    out.dropoff.state = DropOffState::kUnknown;
+  }
   const HeightHistogram& lower = classifier_->lower_histogram();
   const HeightHistogram& upper = classifier_->upper_histogram();
   const std::uint32_t pixels = lower.pixels + upper.pixels;

@@ -14,6 +14,9 @@
 #include "pipeline/hazards/hazard_report.h"
 #include "pipeline/hazards/obstacle_detector.h"
 #include "pipeline/hazards/staircase_detector.h"
+#include "pipeline/health/calibration_monitor.h"
+#include "pipeline/health/frame_change.h"
+#include "pipeline/health/frozen_camera_detector.h"
 #include "pipeline/runtime/disparity_frame.h"
 #include "pipeline/runtime/pipeline_params.h"
 #include "pipeline/runtime/stereo_frame.h"
@@ -64,9 +67,17 @@ class StereoStages {
   const GroundTracker& ground_tracker() const { return *tracker_; }
   // The rectified left image of the last match(), at the working resolution.
   const cv::Mat& rectified_left() const { return rectified_left_; }
+  // Empty when calibration_check.enabled is off.
+  const CalibrationMonitor* calibration_monitor() const { return monitor_.get(); }
+  // The rows' correction in force (the check's, or one set here: a persisted one at start).
+  const RowOffsetModel& row_correction() const { return rectifier_->row_correction(); }
+  void set_row_correction(const RowOffsetModel& correction) {
+    rectifier_->set_row_correction(correction);
+  }
 
  private:
   void convert_depth(const StereoFrame& in, DisparityFrame& out);
+  void check_calibration(const StereoFrame& in, const Mount* floor, DisparityFrame& out);
 
   std::unique_ptr<StereoRectifier> rectifier_;
   std::unique_ptr<StereoMatcher> matcher_;
@@ -88,6 +99,11 @@ class StereoStages {
   GroundPrior prior_;
   SearchBands bands_;
   cv::Mat rectified_left_, rectified_right_;
+  FrameChange left_change_, right_change_;
+  std::unique_ptr<CalibrationMonitor> monitor_;  // null when off
+  bool correct_rows_ = false;
+  FrozenCameraDetector frozen_;
+  double moving_rate_rad_s_;
 };
 
 }  // namespace stepguard

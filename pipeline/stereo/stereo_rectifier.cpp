@@ -56,8 +56,11 @@ StereoRectifier::StereoRectifier(const StereoCalibration& calibration,
                       P2, Q, cv::CALIB_ZERO_DISPARITY, 0.0, input_size_);
     cv::initUndistortRectifyMap(calibration.left.K, calibration.left.D, R1, P1, input_size_,
                                 CV_16SC2, map_left_x_, map_left_y_);
+    // The right map is kept in floats too: a row correction resamples it.
     cv::initUndistortRectifyMap(calibration.right.K, calibration.right.D, R2, P2, input_size_,
-                                CV_16SC2, map_right_x_, map_right_y_);
+                                CV_32FC1, base_right_x_, base_right_y_);
+    cv::convertMaps(base_right_x_, base_right_y_, map_right_x_, map_right_y_, CV_16SC2);
+    remap_right_ = true;
     K = cv::Matx33d(P1(cv::Rect(0, 0, 3, 3)));
     rectified_from_camera = cv::Matx33d(R1);
     // P2(0,3) = -fx * baseline for a horizontal rig.
@@ -91,6 +94,40 @@ StereoRectifier::StereoRectifier(const StereoCalibration& calibration,
   geometry_.cy_px = (K(1, 2) + 0.5) * sy - 0.5;
   geometry_.baseline_m = baseline_m;
   geometry_.rectified_from_camera = rectified_from_camera;
+  camera_principal_ = cv::Point2d(K(0, 2), K(1, 2));
+}
+
+void StereoRectifier::set_row_correction(const RowOffsetModel& correction) {
+  correction_ = correction;
+  const bool zero =
+      correction.shift_px == 0.0 && correction.rotation == 0.0 && correction.scale == 0.0;
+  if (zero && !remap_) {
+    remap_right_ = false;  // a rectified recording, left as it came
+    return;
+  }
+  corrected_x_.create(input_size_, CV_32FC1);
+  corrected_y_.create(input_size_, CV_32FC1);
+  for (int v = 0; v < input_size_.height; ++v) {
+    auto* x = corrected_x_.ptr<float>(v);
+    auto* y = corrected_y_.ptr<float>(v);
+    const double dv = v - camera_principal_.y;
+    for (int u = 0; u < input_size_.width; ++u) {
+      x[u] = static_cast<float>(u);
+      y[u] = static_cast<float>(v + correction.at(u - camera_principal_.x, dv));
+    }
+  }
+  if (remap_) {
+    // The calibration's map, sampled where the correction says: a map of a map.
+    cv::Mat sampled_x, sampled_y;
+    cv::remap(base_right_x_, sampled_x, corrected_x_, corrected_y_, cv::INTER_LINEAR,
+              cv::BORDER_REPLICATE);
+    cv::remap(base_right_y_, sampled_y, corrected_x_, corrected_y_, cv::INTER_LINEAR,
+              cv::BORDER_REPLICATE);
+    cv::convertMaps(sampled_x, sampled_y, map_right_x_, map_right_y_, CV_16SC2);
+  } else {
+    cv::convertMaps(corrected_x_, corrected_y_, map_right_x_, map_right_y_, CV_16SC2);
+  }
+  remap_right_ = true;
 }
 
 void StereoRectifier::rectify(const cv::Mat& left, const cv::Mat& right, cv::Mat& left_out,
@@ -105,8 +142,10 @@ void StereoRectifier::rectify(const cv::Mat& left, const cv::Mat& right, cv::Mat
   const cv::Mat* r = &right;
   if (remap_) {
     cv::remap(left, rectified_left_, map_left_x_, map_left_y_, cv::INTER_LINEAR);
-    cv::remap(right, rectified_right_, map_right_x_, map_right_y_, cv::INTER_LINEAR);
     l = &rectified_left_;
+  }
+  if (remap_right_) {
+    cv::remap(right, rectified_right_, map_right_x_, map_right_y_, cv::INTER_LINEAR);
     r = &rectified_right_;
   }
   if (geometry_.size == input_size_) {

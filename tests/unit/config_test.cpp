@@ -100,6 +100,14 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(gait, pitch_harmonic), STEPGUARD_FIELD(gait, min_explained_share),
       STEPGUARD_FIELD(gait, still_amplitude_deg), STEPGUARD_FIELD(gait, fit_interval_s),
       STEPGUARD_FIELD(gait, max_rate_hz),
+      STEPGUARD_FIELD(frozen, same_change_grey), STEPGUARD_FIELD(frozen, moving_after_s),
+      STEPGUARD_FIELD(frozen, still_after_s), STEPGUARD_FIELD(frozen, moving_rate_dps),
+      STEPGUARD_FIELD(calibration_check, enabled), STEPGUARD_FIELD(calibration_check, interval_s),
+      STEPGUARD_FIELD(calibration_check, warmup_frames),
+      STEPGUARD_FIELD(calibration_check, window_s), STEPGUARD_FIELD(calibration_check, correct),
+      STEPGUARD_FIELD(calibration_check, max_correction_px),
+      STEPGUARD_FIELD(calibration_check, min_samples),
+      STEPGUARD_FIELD(calibration_check, floor_bias_share),
       STEPGUARD_FIELD(arbiter, confirm_k), STEPGUARD_FIELD(arbiter, confirm_n),
       STEPGUARD_FIELD(arbiter, hold_s), STEPGUARD_FIELD(arbiter, release_m),
       STEPGUARD_FIELD(arbiter, fault_after_s), STEPGUARD_FIELD(arbiter, obstacle_distance_m),
@@ -118,7 +126,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(audio, language),
       STEPGUARD_FIELD(audio, danger_phrase), STEPGUARD_FIELD(audio, fault_phrase),
       STEPGUARD_FIELD(audio, blind_phrase), STEPGUARD_FIELD(audio, dark_phrase),
-      STEPGUARD_FIELD(audio, stall_phrase), STEPGUARD_FIELD(audio, stairs_up_phrase),
+      STEPGUARD_FIELD(audio, stall_phrase), STEPGUARD_FIELD(audio, calibration_phrase),
+      STEPGUARD_FIELD(audio, stairs_up_phrase),
       STEPGUARD_FIELD(audio, stairs_down_phrase), STEPGUARD_FIELD(audio, possible_stairs_phrase),
       STEPGUARD_FIELD(audio, imu_lost_phrase),
       STEPGUARD_FIELD(haptics, enabled), STEPGUARD_FIELD(haptics, chip),
@@ -129,6 +138,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(runtime, queue_capacity),
       STEPGUARD_FIELD(runtime, opencv_threads),
       STEPGUARD_FIELD(runtime, stall_s),
+      STEPGUARD_FIELD(state, row_correction_file),
       STEPGUARD_FIELD(log, level),
   };
   return probes;
@@ -259,10 +269,13 @@ TEST(ConfigParameters, TableDeclaresEveryFieldOnce) {
       {"ground", field_count<GroundTrackerParams>()},
       {"ground_fit", field_count<GroundFitParams>()},
       {"gait", field_count<GaitParams>()},
+      {"frozen", field_count<FrozenCameraParams>()},
+      {"calibration_check", field_count<CalibrationCheckParams>()},
       {"arbiter", field_count<ArbiterParams>()},
       {"audio", field_count<AudioParams>()},
       {"haptics", field_count<HapticParams>()},
       {"runtime", field_count<RuntimeParams>()},
+      {"state", field_count<StateParams>()},
       {"log", field_count<LogParams>()},
   };
   ASSERT_EQ(counts.size(), sections().size());
@@ -482,6 +495,10 @@ ground_fit:
 gait: {window_s: 5.0, min_frequency_hz: 0.5, max_frequency_hz: 1.6, frequency_step_hz: 0.01,
        pitch_harmonic: 1, min_explained_share: 0.6, still_amplitude_deg: 0.5,
        fit_interval_s: 0.1, max_rate_hz: 400.0}
+frozen: {same_change_grey: 0.2, moving_after_s: 0.8, still_after_s: 12.0, moving_rate_dps: 5.0}
+calibration_check: {enabled: false, interval_s: 2.0, warmup_frames: 3, window_s: 20.0,
+                    correct: false, max_correction_px: 1.5, min_samples: 200,
+                    floor_bias_share: 0.5}
 arbiter: {confirm_k: 2, confirm_n: 4, hold_s: 1.5, release_m: 5, fault_after_s: 2.5,
           obstacle_distance_m: 1.5, stairs_distance_m: 2.5, dark_grey_level: 12.5, still_after_s: 5.0, still_distance_m: 0.2,
           notice_repeat_s: 30}
@@ -507,6 +524,7 @@ audio:
   blind_phrase: "Keine Sicht"
   dark_phrase: zu dunkel
   stall_phrase: Systemfehler
+  calibration_phrase: "Kalibrierung pruefen"
   stairs_up_phrase: "Treppe hoch"
   stairs_down_phrase: "Treppe runter"
   possible_stairs_phrase: "vielleicht Treppe"
@@ -522,6 +540,7 @@ haptics:
   near_period_s: 0.2
   far_period_s: 1.0
 runtime: {queue_capacity: 4, opencv_threads: 2, stall_s: 5.0}
+state: {row_correction_file: /var/lib/site/rows.yaml}
 log: {level: debug}
 )",
                                      "site.yaml");
@@ -589,13 +608,20 @@ log: {level: debug}
                     .speak = false, .phrase_cooldown_s = 10.0, .language = "de", .danger_phrase = "Stufe",
                     .fault_phrase = "Kamerafehler", .blind_phrase = "Keine Sicht",
                     .dark_phrase = "zu dunkel", .stall_phrase = "Systemfehler",
+                    .calibration_phrase = "Kalibrierung pruefen",
                     .stairs_up_phrase = "Treppe hoch", .stairs_down_phrase = "Treppe runter",
                     .possible_stairs_phrase = "vielleicht Treppe",
                     .imu_lost_phrase = "Bewegungssensor weg"};
   expected.haptics = {.enabled = false, .chip = "/dev/gpiochip2", .left_line = 17,
                       .centre_line = 18, .right_line = 27, .active_low = true, .pulse_s = 0.05,
                       .near_period_s = 0.2, .far_period_s = 1.0};
+  expected.frozen = {.same_change_grey = 0.2, .moving_after_s = 0.8, .still_after_s = 12.0,
+                     .moving_rate_dps = 5.0};
+  expected.calibration_check = {.enabled = false, .interval_s = 2.0, .warmup_frames = 3,
+                                .window_s = 20.0, .correct = false, .max_correction_px = 1.5,
+                                .min_samples = 200, .floor_bias_share = 0.5};
   expected.runtime = {.queue_capacity = 4, .opencv_threads = 2, .stall_s = 5.0};
+  expected.state = {.row_correction_file = "/var/lib/site/rows.yaml"};
   expected.log = {.level = LogLevel::kDebug};
   // clang-format on
   expect_config_eq(config, expected);

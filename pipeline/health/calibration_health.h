@@ -1,0 +1,35 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "pipeline/geometry/row_offset_model.h"
+
+namespace stepguard {
+
+// What the online calibration check concludes (pipeline/health/calibration_monitor.h).
+enum class CalibrationState : std::uint8_t {
+  kUnchecked,   // too few samples yet to say; frames are read as the calibration says
+  kGood,        // the rows agree within what the drop-off margins tolerate
+  kCorrected,   // a small misalignment, corrected in rectification
+  kNeedsCheck,  // more than can be corrected or tolerated: "calibration check needed"
+};
+
+std::string_view to_string(CalibrationState state);
+
+// The check's figures, as of its last look. Pixels are the calibration's (camera) pixels.
+struct CalibrationHealth {
+  CalibrationState state = CalibrationState::kUnchecked;
+  RowOffsetModel measured;      // the rows' misalignment of the calibration itself
+  RowOffsetModel correction;    // what rectification applies (zero unless kCorrected)
+  double max_offset_px = 0.0;   // of `measured`, at the worst corner of the view
+  double residual_px = 0.0;     // RMS of the samples about `measured`
+  double scale_bias_px = 0.0;   // the disparity bias `measured.scale` implies at the view's side
+  double floor_bias_px = -1.0;  // the floor's largest systematic disparity bias; -1 unmeasured
+  double tolerance_px = 0.0;    // the disparity error the drop-off margins tolerate
+  int samples = 0;              // in the window
+  std::uint32_t checks = 0;     // frames checked so far
+  std::int64_t t_ns = 0;        // the last checked frame's time
+};
+
+}  // namespace stepguard

@@ -1,0 +1,65 @@
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace stepguard {
+
+// One measurement of how far the right view's rows sit from the left's at a point: the
+// content of left row v_px lies on right row v_px + dy_px. A perfectly rectified pair has
+// dy 0 everywhere; a calibration that drifted does not.
+struct RowOffsetSample {
+  float u_px = 0.0F;  // where, in the left view
+  float v_px = 0.0F;
+  float dy_px = 0.0F;
+};
+
+// Where and how the rows are measured.
+struct RowAlignmentParams {
+  int grid_cols = 16;          // points across the view ...
+  int grid_rows = 10;          // ... and down it
+  int half_window_px = 5;      // the patch is (2 h + 1)^2 pixels
+  int search_rows_px = 10;     // the coarse search's reach up and down
+  int search_cols_px = 2;      // ... and along the row, about the disparity
+  int iterations = 8;          // Gauss-Newton steps of the refinement
+  double min_gradient = 6.0;   // RMS vertical gradient a patch needs, grey levels a px
+  double max_residual = 10.0;  // RMS grey-level misfit above which a patch is refused
+};
+
+// Measures the rows' misalignment of a rectified pair on a grid of points, the online
+// calibration check's first figure (issue 25). At each point of the left view with texture
+// across its rows, the right view's patch is found by a coarse search about the disparity
+// there (the matcher's, or the floor's where the matcher has none), then refined by
+// Gauss-Newton on three parameters: the shift along the row, the shift across it (dy), and
+// the shear of a plane's disparity changing row by row (Lucas and Kanade's registration
+// with an affine column term; a floor seen in perspective shears a patch by its disparity
+// gradient). Patch means are taken out, so a gain or exposure offset between the two
+// sensors does not bias it.
+//
+// Buffers are sized at construction: measure() allocates nothing.
+class RowAlignment {
+ public:
+  explicit RowAlignment(const RowAlignmentParams& params);
+
+  // left and right: CV_8UC1, one size. disparity16: CV_16S in 1/16 px at that size (or
+  // empty); where it holds less than min_d16, floor_disparity_px (a plane, d = a u + b v + c,
+  // or nullptr) gives the starting disparity instead. Only points inside roi are measured.
+  // Returns the samples of this frame (valid until the next call).
+  const std::vector<RowOffsetSample>& measure(const cv::Mat& left, const cv::Mat& right,
+                                              const cv::Mat& disparity16, const cv::Rect& roi,
+                                              int min_d16, const cv::Vec3d* floor_disparity_px);
+
+  const RowAlignmentParams& params() const { return params_; }
+
+ private:
+  bool measure_point(const cv::Mat& left, const cv::Mat& right, int u0, int v0, double d0,
+                     float* dy_px);
+
+  RowAlignmentParams params_;
+  std::vector<RowOffsetSample> samples_;
+  std::vector<float> template_, gx_, gy_;  // the left patch and its gradients
+  std::vector<float> right_;               // the right patch, resampled
+};
+
+}  // namespace stepguard
