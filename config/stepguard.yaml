@@ -322,7 +322,7 @@ calibration_check:
   # Row offsets up to this (camera pixels) are corrected; larger ones are told [px, 0 .. 10]
   max_correction_px: 2.5
   # Row samples in the window before the check decides [samples, 3 .. 10000]
-  min_samples: 60
+  min_samples: 40
   # Share of the margins' tolerance the floor's disparity bias may reach [share, 0.1 .. 10]
   floor_bias_share: 1.0
 

@@ -37,7 +37,7 @@ endif()
 if(CMAKE_CROSSCOMPILING)
   set(board accessible_section alert_stage area_reducer arbiter arbiter_obstacle block_matcher
             calibration camera_health config depth_camera device_notices dropoff_classifier
-            euroc_imu frame_queue gait_model gait_walking_imu ground_geometry
+            euroc_imu frame_queue frozen_camera gait_model gait_walking_imu ground_geometry
             ground_plane_fitter ground_tracker ground_tracker_gyro gyro hazard_report
             height_tally iio_imu image_files low_light obstacle_detector plane_normal
             recorded_gyro replay_source search_bands staircase_scene stereo_pairing)

@@ -146,7 +146,7 @@ int run_faults(const Config& config, const CalibrationCheckRequest& request) {
       const bool outcome_ok = correctable ? !(fd_on > 0.01)
                                           : with.notice_s >= 0.0 && with.notice_s <= 10.0 &&
                                                 with.false_alarm_cues_before_notice == 0;
-      const bool ok = (measured_ok || !correctable) && outcome_ok;
+      const bool ok = measured_ok && outcome_ok;
       failed += ok ? 0 : 1;
       const auto rate = [](double r) {
         char text[16] = "-";

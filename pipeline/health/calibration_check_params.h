@@ -11,7 +11,7 @@ struct CalibrationCheckParams {
   double window_s = 10.0;          // samples older than this are forgotten
   bool correct = true;             // apply the measured row offset in rectification
   double max_correction_px = 2.5;  // larger offsets are told, not corrected (camera px)
-  int min_samples = 60;            // samples needed before the check decides anything
+  int min_samples = 40;            // samples needed before the check decides anything
   double floor_bias_share = 1.0;   // share of the margins' tolerance a floor bias may use
 };
 

@@ -9,7 +9,8 @@ namespace stepguard {
 
 // What the online calibration check concludes (pipeline/health/calibration_monitor.h).
 enum class CalibrationState : std::uint8_t {
-  kUnchecked,   // too few samples yet to say; frames are read as the calibration says
+  kUnchecked,   // too few samples yet to say; after the warmup, frames are read as the
+                // calibration says (a floor without texture across its rows gives none)
   kGood,        // the rows agree within what the drop-off margins tolerate
   kCorrected,   // a small misalignment, corrected in rectification
   kNeedsCheck,  // more than can be corrected or tolerated: "calibration check needed"
@@ -29,7 +30,10 @@ struct CalibrationHealth {
   double tolerance_px = 0.0;    // the disparity error the drop-off margins tolerate
   int samples = 0;              // in the window
   std::uint32_t checks = 0;     // frames checked so far
-  std::int64_t t_ns = 0;        // the last checked frame's time
+  // Still among the first warmup_frames looks: until the check has a verdict, those frames
+  // are not read (a calibration far out would read as drop-offs before it could be told).
+  bool warming_up = true;
+  std::int64_t t_ns = 0;  // the last checked frame's time
 };
 
 }  // namespace stepguard

@@ -81,8 +81,22 @@ const CalibrationHealth& CalibrationMonitor::check(std::int64_t t_ns, const cv::
   if (floor != nullptr) {
     plane = cv::Vec3d(floor->a, floor->b, floor->c);
   }
-  const auto& samples =
-      alignment_.measure(left, right, disparity16, roi, min_d16, floor ? &plane : nullptr);
+  // Once the fit holds, the search looks only about the offset it predicts for these views
+  // (the measured misalignment less the correction in force), in the working pixels.
+  cv::Vec3d expected;
+  const bool narrow =
+      (health_.state == CalibrationState::kGood || health_.state == CalibrationState::kCorrected) &&
+      health_.residual_px < 0.5;
+  if (narrow) {
+    const RowOffsetModel& m = health_.measured;
+    const double t = m.shift_px - applied.shift_px;
+    const double r = m.rotation - applied.rotation;
+    const double s = m.scale - applied.scale;
+    expected = cv::Vec3d(sy_ * r / sx_, s,
+                         sy_ * (t + r * (0.5 / sx_ - 0.5 - cx_) + s * (0.5 / sy_ - 0.5 - cy_)));
+  }
+  const auto& samples = alignment_.measure(left, right, disparity16, roi, min_d16,
+                                           floor ? &plane : nullptr, narrow ? &expected : nullptr);
   for (const RowOffsetSample& s : samples) {
     // To the calibration's pixels, and back to the calibration's own misalignment.
     const double du = (static_cast<double>(s.u_px) + 0.5) / sx_ - 0.5 - cx_;
@@ -171,8 +185,13 @@ void CalibrationMonitor::fit(std::int64_t t_ns) {
 }
 
 void CalibrationMonitor::decide() {
+  health_.warming_up = health_.checks < static_cast<std::uint32_t>(params_.warmup_frames);
   if (health_.samples < params_.min_samples) {
-    health_.state = CalibrationState::kUnchecked;
+    // Too little to say. A rig already told to be checked stays so: fewer samples are no
+    // evidence that it was put right.
+    if (health_.state != CalibrationState::kNeedsCheck) {
+      health_.state = CalibrationState::kUnchecked;
+    }
     return;
   }
   const double tolerance = health_.tolerance_px;

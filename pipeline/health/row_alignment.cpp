@@ -36,13 +36,15 @@ RowAlignment::RowAlignment(const RowAlignmentParams& params) : params_(params) {
   gx_.resize(n);
   gy_.resize(n);
   right_.resize(n);
+  template16_.resize(n);
   samples_.reserve(static_cast<std::size_t>(params_.grid_cols * params_.grid_rows));
 }
 
 const std::vector<RowOffsetSample>& RowAlignment::measure(const cv::Mat& left, const cv::Mat& right,
                                                           const cv::Mat& disparity16,
                                                           const cv::Rect& roi, int min_d16,
-                                                          const cv::Vec3d* floor_disparity_px) {
+                                                          const cv::Vec3d* floor_disparity_px,
+                                                          const cv::Vec3d* expected_dy_px) {
   samples_.clear();
   if (left.empty() || left.type() != CV_8UC1 || right.size() != left.size() ||
       right.type() != CV_8UC1) {
@@ -81,7 +83,12 @@ const std::vector<RowOffsetSample>& RowAlignment::measure(const cv::Mat& left, c
         continue;
       }
       float dy = 0.0F;
-      if (measure_point(left, right, u0, v0, d0, &dy)) {
+      double expected = 0.0;
+      if (expected_dy_px != nullptr) {
+        const cv::Vec3d& e = *expected_dy_px;
+        expected = e[0] * u0 + e[1] * v0 + e[2];
+      }
+      if (measure_point(left, right, u0, v0, d0, expected_dy_px ? &expected : nullptr, &dy)) {
         samples_.push_back({static_cast<float>(u0), static_cast<float>(v0), dy});
       }
     }
@@ -90,7 +97,7 @@ const std::vector<RowOffsetSample>& RowAlignment::measure(const cv::Mat& left, c
 }
 
 bool RowAlignment::measure_point(const cv::Mat& left, const cv::Mat& right, int u0, int v0,
-                                 double d0, float* dy_px) {
+                                 double d0, const double* expected_dy, float* dy_px) {
   const int h = params_.half_window_px;
   const int side = 2 * h + 1;
   const auto n = static_cast<float>(side * side);
@@ -141,49 +148,56 @@ bool RowAlignment::measure_point(const cv::Mat& left, const cv::Mat& right, int 
     return false;
   }
 
-  // The coarse search, in two passes of whole pixels by the sum of absolute differences of
-  // mean-free patches: down the rows at the disparity, then along the row about the best
-  // row (36 candidates rather than the 105 of the whole rectangle).
+  // The coarse search by the sum of absolute differences of mean-free patches, in integers
+  // (a patch's mean rounded to a grey level): about the row the last fit expects, a pixel
+  // each way; without one, down the whole reach at the disparity, then along the row about
+  // the best row (36 candidates rather than the 105 of the whole rectangle).
+  for (int k = 0; k < side * side; ++k) {
+    template16_[static_cast<std::size_t>(k)] = static_cast<std::int16_t>(std::lround(tmpl[k]));
+  }
+  const std::int16_t* t16 = template16_.data();
   const int d_int = static_cast<int>(std::lround(d0));
   const auto cost_at = [&](int dx, int dy) {
     const int ur = u0 - d_int + dx;
-    float mean_r = 0.0F;
+    int sum = 0;
     for (int j = -h; j <= h; ++j) {
       const std::uint8_t* row = right.ptr<std::uint8_t>(v0 + dy + j) + ur;
       for (int i = -h; i <= h; ++i) {
-        mean_r += row[i];
+        sum += row[i];
       }
     }
-    mean_r /= n;
-    float cost = 0.0F;
+    const int mean_r = (sum + side * side / 2) / (side * side);
+    int cost = 0;
     for (int j = -h, k = 0; j <= h; ++j) {
       const std::uint8_t* row = right.ptr<std::uint8_t>(v0 + dy + j) + ur;
       for (int i = -h; i <= h; ++i, ++k) {
-        cost += std::abs(static_cast<float>(row[i]) - mean_r - tmpl[k]);
+        cost += std::abs(row[i] - mean_r - t16[k]);
       }
     }
     return cost;
   };
+  const int reach = params_.search_rows_px;
   int best_dx = 0, best_dy = 0;
-  float best = std::numeric_limits<float>::max();
-  for (int dy = -params_.search_rows_px; dy <= params_.search_rows_px; ++dy) {
-    const float cost = cost_at(0, dy);
-    if (cost < best) {
-      best = cost;
-      best_dy = dy;
-    }
-  }
-  const int row_found = best_dy;
-  for (int dy = std::max(-params_.search_rows_px, row_found - 1);
-       dy <= std::min(params_.search_rows_px, row_found + 1); ++dy) {
-    for (int dx = -params_.search_cols_px; dx <= params_.search_cols_px; ++dx) {
-      const float cost = cost_at(dx, dy);
-      if (cost < best) {
-        best = cost;
-        best_dx = dx;
-        best_dy = dy;
+  int best = std::numeric_limits<int>::max();
+  const auto search = [&](int dy_from, int dy_to, int dx_reach) {
+    for (int dy = std::max(-reach, dy_from); dy <= std::min(reach, dy_to); ++dy) {
+      for (int dx = -dx_reach; dx <= dx_reach; ++dx) {
+        const int cost = cost_at(dx, dy);
+        if (cost < best) {
+          best = cost;
+          best_dx = dx;
+          best_dy = dy;
+        }
       }
     }
+  };
+  if (expected_dy != nullptr) {
+    const int centre = static_cast<int>(std::lround(*expected_dy));
+    search(centre - 1, centre + 1, 1);
+  } else {
+    search(-reach, reach, 0);
+    const int row_found = best_dy;
+    search(row_found - 1, row_found + 1, params_.search_cols_px);
   }
 
   // The refinement: the right patch sampled at (u - d0 + a + s j, v + b).
@@ -226,7 +240,7 @@ bool RowAlignment::measure_point(const cv::Mat& left, const cv::Mat& right, int 
     rms = std::sqrt(sum_sq / n_d);
     const Eigen::Vector3d step = -solver.solve(gradient);
     p += step;
-    if (step.cwiseAbs().maxCoeff() < 1e-3) {
+    if (step.cwiseAbs().maxCoeff() < 5e-3) {
       break;
     }
   }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -17,12 +18,12 @@ struct RowOffsetSample {
 
 // Where and how the rows are measured.
 struct RowAlignmentParams {
-  int grid_cols = 16;          // points across the view ...
-  int grid_rows = 10;          // ... and down it
+  int grid_cols = 12;          // points across the view ...
+  int grid_rows = 8;           // ... and down it
   int half_window_px = 5;      // the patch is (2 h + 1)^2 pixels
   int search_rows_px = 10;     // the coarse search's reach up and down
   int search_cols_px = 2;      // ... and along the row, about the disparity
-  int iterations = 8;          // Gauss-Newton steps of the refinement
+  int iterations = 5;          // Gauss-Newton steps of the refinement, at most
   double min_gradient = 6.0;   // RMS vertical gradient a patch needs, grey levels a px
   double max_residual = 10.0;  // RMS grey-level misfit above which a patch is refused
 };
@@ -45,20 +46,24 @@ class RowAlignment {
   // left and right: CV_8UC1, one size. disparity16: CV_16S in 1/16 px at that size (or
   // empty); where it holds less than min_d16, floor_disparity_px (a plane, d = a u + b v + c,
   // or nullptr) gives the starting disparity instead. Only points inside roi are measured.
+  // expected_dy_px, when given (a plane dy = a u + b v + c: what the last fit predicts),
+  // narrows the coarse search to a pixel about it, a quarter of the whole search's cost.
   // Returns the samples of this frame (valid until the next call).
   const std::vector<RowOffsetSample>& measure(const cv::Mat& left, const cv::Mat& right,
                                               const cv::Mat& disparity16, const cv::Rect& roi,
-                                              int min_d16, const cv::Vec3d* floor_disparity_px);
+                                              int min_d16, const cv::Vec3d* floor_disparity_px,
+                                              const cv::Vec3d* expected_dy_px = nullptr);
 
   const RowAlignmentParams& params() const { return params_; }
 
  private:
   bool measure_point(const cv::Mat& left, const cv::Mat& right, int u0, int v0, double d0,
-                     float* dy_px);
+                     const double* expected_dy, float* dy_px);
 
   RowAlignmentParams params_;
   std::vector<RowOffsetSample> samples_;
   std::vector<float> template_, gx_, gy_;  // the left patch and its gradients
+  std::vector<std::int16_t> template16_;   // the left patch, mean-free, for the search
   std::vector<float> right_;               // the right patch, resampled
 };
 

@@ -63,6 +63,7 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
   out.frame_change_grey = std::min(left_change, right_change);
   if (!in.depth.empty()) {
     out.calibration = CalibrationHealth{};  // a depth camera has no rows to align
+    out.calibration.warming_up = false;
     convert_depth(in, out);
     out.match_ns = monotonic_ns() - start;
     return;
@@ -200,7 +201,10 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out, bool de
   out.camera_frozen = frozen_.update(in.t_ns, in.frame_change_grey, moving);
   out.frame_change_grey = in.frame_change_grey;
   out.calibration = in.calibration;
-  if (out.camera_frozen || in.calibration.state == CalibrationState::kNeedsCheck) {
+  const bool rig_unread = in.calibration.state == CalibrationState::kNeedsCheck ||
+                          (monitor_ && in.calibration.state == CalibrationState::kUnchecked &&
+                           in.calibration.warming_up);
+  if (out.camera_frozen || rig_unread) {
     out.dropoff.state = DropOffState::kUnknown;
   }
   const HeightHistogram& lower = classifier_->lower_histogram();

@@ -99,8 +99,8 @@ class StereoStages {
   GroundPrior prior_;
   SearchBands bands_;
   cv::Mat rectified_left_, rectified_right_;
-  FrameChange left_change_, right_change_;
-  std::unique_ptr<CalibrationMonitor> monitor_;  // null when off
+  FrameChange left_change_{8}, right_change_{8};  // every 8th pixel of every 8th row
+  std::unique_ptr<CalibrationMonitor> monitor_;   // null when off
   bool correct_rows_ = false;
   FrozenCameraDetector frozen_;
   double moving_rate_rad_s_;

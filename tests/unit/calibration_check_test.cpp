@@ -72,7 +72,7 @@ TEST_P(RowOffsetOnTeddy, IsMeasuredToAFewHundredthsOfAPixel) {
   RowAlignment alignment(RowAlignmentParams{});
   const auto& samples = alignment.measure(left, right, constant_disparity(left.size(), 12.3),
                                           cv::Rect(cv::Point(0, 0), left.size()), 16, nullptr);
-  ASSERT_GE(samples.size(), 60U) << "too few textured points on teddy";
+  ASSERT_GE(samples.size(), 30U) << "too few textured points on teddy";
   EXPECT_NEAR(median_dy(samples), truth, 0.05);
 }
 
@@ -85,7 +85,7 @@ TEST(RowAlignment, AGainAndExposureDifferenceDoesNotBiasIt) {
   RowAlignment alignment(RowAlignmentParams{});
   const auto& samples = alignment.measure(left, right, constant_disparity(left.size(), 9.0),
                                           cv::Rect(cv::Point(0, 0), left.size()), 16, nullptr);
-  ASSERT_GE(samples.size(), 60U);
+  ASSERT_GE(samples.size(), 30U);
   EXPECT_NEAR(median_dy(samples), 0.8, 0.05);
 }
 
@@ -96,7 +96,7 @@ TEST(RowAlignment, AWrongStartingDisparityIsFoundByTheSearch) {
   // The matcher's disparity 1.6 px off (it was matched on misaligned rows).
   const auto& samples = alignment.measure(left, right, constant_disparity(left.size(), 11.6),
                                           cv::Rect(cv::Point(0, 0), left.size()), 16, nullptr);
-  ASSERT_GE(samples.size(), 60U);
+  ASSERT_GE(samples.size(), 30U);
   EXPECT_NEAR(median_dy(samples), -1.2, 0.05);
 }
 

@@ -8,6 +8,7 @@
 #   - the GpioChip tests of the unit-test binary, through the character device and libgpiod
 #     as on the board, and the AlsaLoopback test on the loopback card;
 #   - the V4l2Vivid tests on two vivid capture devices: format negotiation and refusal,
+#     a held pattern read as a frozen camera,
 #     driver timestamps, pairing, and both devices unbound mid-stream and bound again;
 #   - the haptic walk (integration binary) on the GPIO chip;
 #   - `stepguard run` on the vivid cameras from a config file alone, with the cameras
@@ -231,7 +232,7 @@ timeout 2700 qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 2 -nographic -n
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on \
   > "$work/console.log" 2>&1 || true
 tr -d '\r' < "$work/console.log" > "$work/console.txt"
- grep -E "^(\[|cue to|report to|player|init:|centre motor|GREY|YUYV|lost|refused|run:|openni2 run:|libcamera run:|OpenNI2|libcamera)" "$work/console.txt" |
+ grep -E "^(\[|cue to|report to|player|init:|centre motor|GREY|YUYV|vivid held|lost|refused|run:|openni2 run:|libcamera run:|OpenNI2|libcamera)" "$work/console.txt" |
   grep -v "^\[ *[0-9]*\.[0-9]*\]" || true
 status=0
 check() {  # check DESCRIPTION PATTERN: the console must hold a line matching PATTERN
@@ -245,7 +246,8 @@ check "five GPIO and loopback tests passed" "^\[  PASSED  \] 5 tests"
 check "report to motor edge measured" "^report to first motor edge \(kernel time\): median"
 check "report to sound measured" "^report to first sound on the card"
 check "V4L2 tests on vivid" "^init: cameras exited 0"
-check "three V4L2 tests passed" "^\[  PASSED  \] 3 tests"
+check "four V4L2 tests passed" "^\[  PASSED  \] 4 tests"
+check "vivid's held pattern is a frozen camera" "^vivid held still: frozen at pair"
 check "OpenNI2 tests on its dummy device" "^init: openni2 exited 0"
 check "OpenNI2 streamed the dummy's depth" "^OpenNI2 dummy: .* frames/s"
 check "OpenNI2 refused a mode by name" "^refused: Dummy: asked for depth 640x480"
