@@ -70,6 +70,25 @@ check "3 px: and no danger before" bash -c "! grep -q DANGER '$work/drifted-3.tx
 "$stepguard" replay --fast "$work/drifted-1" > "$work/drifted-1.txt" 2>/dev/null
 check "1 px: the corrected walk is safe throughout" bash -c "! grep -qE 'DANGER|WARNING|FAULT' '$work/drifted-1.txt'"
 
+# The service keeps its correction between runs (state.row_correction_file; under systemd,
+# $STATE_DIRECTORY/row-correction.yaml), and the next run starts from it.
+kept=$work/row-correction.yaml
+rm -f "$kept"
+printf 'source: {type: replay, path: "%s", realtime: false}\naudio: {enabled: false}\nhaptics: {enabled: false}\nstate: {row_correction_file: "%s"}\n' \
+  "$work/drifted-1" "$kept" > "$work/service.yaml"
+"$stepguard" run -c "$work/service.yaml" > /dev/null 2> "$work/run-1.log"
+check "run on the 1 px walk exits 0" test $? -eq 0
+check "the run kept its correction" grep -q "row correction kept" "$work/run-1.log"
+check "the kept correction is about 1 px" \
+  bash -c "grep '^shift_px:' '$kept' | awk '{exit !(\$2 > 0.8 && \$2 < 1.2)}'"
+"$stepguard" run -c "$work/service.yaml" > /dev/null 2> "$work/run-2.log"
+check "the next run starts from it" grep -q "row correction restored" "$work/run-2.log"
+"$stepguard" run -c "$work/service.yaml" --set source.path="$work/drifted-3" > /dev/null \
+  2> "$work/run-3.log"
+check "a correction kept for another calibration is not applied" \
+  grep -q "row correction not restored: .*kept for another calibration" "$work/run-3.log"
+check "the journal says calibration check needed" grep -q "CALIBRATION=check-needed" "$work/run-3.log"
+
 "$stepguard" calibrate check --faults "$walk" > "$work/faults.txt" 2> "$work/faults.err"
 cat "$work/faults.txt"
 check "the fault table has every case" test "$(grep -cE '^  (none|vertical|rotation|focal)' "$work/faults.txt")" -eq 12
