@@ -21,15 +21,16 @@ std::string_view to_string(CalibrationState state);
 // The check's figures, as of its last look. Pixels are the calibration's (camera) pixels.
 struct CalibrationHealth {
   CalibrationState state = CalibrationState::kUnchecked;
-  RowOffsetModel measured;      // the rows' misalignment of the calibration itself
-  RowOffsetModel correction;    // what rectification applies (zero unless kCorrected)
-  double max_offset_px = 0.0;   // of `measured`, at the worst corner of the view
-  double residual_px = 0.0;     // RMS of the samples about `measured`
-  double scale_bias_px = 0.0;   // the disparity bias `measured.scale` implies at the view's side
-  double floor_bias_px = -1.0;  // the floor's largest systematic disparity bias; -1 unmeasured
-  double tolerance_px = 0.0;    // the disparity error the drop-off margins tolerate
-  int samples = 0;              // in the window
-  std::uint32_t checks = 0;     // frames checked so far
+  RowOffsetModel measured;     // the rows' misalignment of the calibration itself
+  RowOffsetModel correction;   // what rectification applies (zero unless kCorrected)
+  double max_offset_px = 0.0;  // of `measured`, at the worst corner of the view
+  double residual_px = 0.0;    // RMS of the samples about `measured`
+  double scale_bias_px = 0.0;  // the disparity bias `measured.scale` implies at the view's side
+  double floor_bias_px =
+      -1.0;  // the floor's bend across the columns no plane explains; -1 unmeasured
+  double tolerance_px = 0.0;  // the disparity error the drop-off margins tolerate
+  int samples = 0;            // in the window
+  std::uint32_t checks = 0;   // frames checked so far
   // Still among the first warmup_frames looks: until the check has a verdict, those frames
   // are not read (a calibration far out would read as drop-offs before it could be told).
   bool warming_up = true;

@@ -107,14 +107,34 @@ const CalibrationHealth& CalibrationMonitor::check(std::int64_t t_ns, const cv::
     size_ = std::min(size_ + 1, ring_.size());
   }
   if (floor != nullptr) {
+    // The floor plane here is the tracker's prediction, a frame or more old on a threaded
+    // runtime: a pitch or roll it has not caught up with moves every column's median alike,
+    // or along the row in a line, and the tracker absorbs both. What no plane explains is the
+    // rig's: the columns' bend about the line through them.
     const FloorBiasColumns& columns = floor_meter_.measure(disparity16, roi, min_d16, *floor);
-    for (std::size_t c = 0; c < columns.median_px.size(); ++c) {
-      if (columns.pixels[c] < kFloorMinPixels) {
-        continue;
+    bool all_columns = true;
+    for (const int pixels : columns.pixels) {
+      all_columns = all_columns && pixels >= kFloorMinPixels;
+    }
+    if (all_columns) {
+      constexpr int kColumns = FloorBiasColumns::kColumns;
+      double mean = 0.0, slope = 0.0, spread = 0.0;
+      for (int c = 0; c < kColumns; ++c) {
+        mean += columns.median_px[static_cast<std::size_t>(c)] / kColumns;
       }
-      const int looks = std::min(floor_looks_[c] + 1, kFloorLooks);
-      floor_mean_px_[c] += (columns.median_px[c] - floor_mean_px_[c]) / looks;
-      floor_looks_[c] = looks;
+      for (int c = 0; c < kColumns; ++c) {
+        const double x = c - 0.5 * (kColumns - 1);
+        slope += x * columns.median_px[static_cast<std::size_t>(c)];
+        spread += x * x;
+      }
+      slope /= spread;
+      const int looks = std::min(floor_looks_[0] + 1, kFloorLooks);
+      for (int c = 0; c < kColumns; ++c) {
+        const auto i = static_cast<std::size_t>(c);
+        const double bend = columns.median_px[i] - (mean + slope * (c - 0.5 * (kColumns - 1)));
+        floor_mean_px_[i] += (bend - floor_mean_px_[i]) / looks;
+        floor_looks_[i] = looks;
+      }
     }
     double worst = -1.0;
     bool all_seen = true;

@@ -213,6 +213,54 @@ TEST(CalibrationMonitor, LooksEveryFrameWhileWarmingUpThenOnceAnInterval) {
   EXPECT_EQ(looks, 3 + 2);  // the warmup (0, 0.05, 0.1 s), then 1.1 and 2.1 s
 }
 
+// The floor's disparity of a plane, bent by `bend_px` at the view's sides (a parabola in u, as
+// residual distortion bends it), 1/16 px.
+cv::Mat floor_disparity16(const DisparityPlane& plane, cv::Size size, double bend_px) {
+  cv::Mat d(size, CV_16S);
+  for (int v = 0; v < size.height; ++v) {
+    for (int u = 0; u < size.width; ++u) {
+      const double x = (u - 0.5 * (size.width - 1)) / (0.5 * size.width);
+      d.at<std::int16_t>(v, u) =
+          static_cast<std::int16_t>(std::lround(16.0 * (plane.at(u, v) + bend_px * x * x)));
+    }
+  }
+  return d;
+}
+
+// The floor bias after ten looks at a floor `bend_px` bent, through a predicted plane
+// pitched and rolled away from the floor by `pitch_px` and `roll_px` (px of disparity over
+// the view's height and width), as a tracker a few frames behind a walking rig predicts it.
+double floor_bias_after(double bend_px, double pitch_px, double roll_px) {
+  const cv::Size size(320, 240);
+  const cv::Mat flat(size, CV_8UC1, cv::Scalar(90));  // no rows to align: floor only
+  CalibrationCheckParams params;
+  params.warmup_frames = 10;
+  CalibrationMonitor monitor(params, RowAlignmentParams{}, geometry_of(size), size, 1.0);
+  const DisparityPlane floor{0.0, 0.12, -2.0};
+  const DisparityPlane predicted{floor.a + roll_px / size.width, floor.b + pitch_px / size.height,
+                                 floor.c - 0.5 * pitch_px};
+  const cv::Mat disparity = floor_disparity16(floor, size, bend_px);
+  CalibrationHealth h;
+  for (int i = 0; i < 10; ++i) {
+    h = monitor.check(static_cast<std::int64_t>(i) * 50'000'000, flat, flat, disparity,
+                      cv::Rect(0, 0, 320, 240), 16, &predicted, {});
+  }
+  return h.floor_bias_px;
+}
+
+TEST(FloorBias, APlaneTheTrackerHasNotCaughtUpWithIsNoBias) {
+  EXPECT_LT(floor_bias_after(0.0, 0.0, 0.0), 0.05);
+  EXPECT_LT(floor_bias_after(0.0, 2.0, 0.0), 0.1) << "a pitch behind";
+  EXPECT_LT(floor_bias_after(0.0, 0.0, 2.0), 0.1) << "a roll behind";
+}
+
+TEST(FloorBias, ABendAcrossTheColumnsIsTheRigs) {
+  // 1.5 px at the sides (camera and working pixels are one here): the fifths' medians, at
+  // 0.96, 0.24, 0, 0.24, 0.96 px, lie 0.48 px from the line through them at most.
+  const double bias = floor_bias_after(1.5, 1.0, 0.5);
+  EXPECT_NEAR(bias, 0.48, 0.07);
+}
+
 TEST(StereoRectifier, ARowCorrectionMovesTheRightViewsRows) {
   const cv::Mat left = teddy()(cv::Rect(0, 0, 448, 372)).clone();
   StereoCalibration c;
