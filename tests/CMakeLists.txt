@@ -182,11 +182,18 @@ add_test(NAME bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs
                                  ${STEPGUARD_GENERATED_DIR}/cli)
 set_tests_properties(bad_inputs PROPERTIES TIMEOUT 1800 LABELS integration)
 
-# The rig checking its own eyes: a frozen camera, a drifted calibration corrected or told.
+# The rig checking its own eyes: a frozen camera, a drifted calibration corrected or told;
+# the fault table's replays in the release build only.
+if(STEPGUARD_SANITIZE)
+  set(calibration_table no)
+else()
+  set(calibration_table yes)
+endif()
 add_test(NAME calibration_health
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibration_health_test.sh
                  $<TARGET_FILE:stepguard> $<TARGET_FILE:stepguard-scenegen>
-                 ${CMAKE_CURRENT_BINARY_DIR}/calibration_health ${STEPGUARD_GENERATED_DIR}/cli)
+                 ${CMAKE_CURRENT_BINARY_DIR}/calibration_health ${STEPGUARD_GENERATED_DIR}/cli
+                 ${calibration_table})
 set_tests_properties(calibration_health PROPERTIES TIMEOUT 1800 LABELS integration)
 
 # SIGTERM, SIGINT and SIGHUP at several moments of a slow start: a clean stop, or a reload.

@@ -125,8 +125,8 @@ int run_faults(const Config& config, const CalibrationCheckRequest& request) {
     std::printf("  %-22s %8s %8s %8s  %-12s %9s %9s %8s %8s %9s %6s  %s\n", "fault", "truth px",
                 "meas px", "error", "verdict", "fd off", "fd on", "rec off", "rec on", "notice s",
                 "cues", "result");
-    for (const CalibrationFault& fault : calibration_fault_cases()) {
-      const StereoCalibration used = apply_fault(truth, fault);
+    for (const CalibrationDrift& fault : calibration_drift_cases()) {
+      const StereoCalibration used = apply_drift(truth, fault);
       const RowOffsetModel true_model = true_row_offsets(truth, used, config.mount);
       const double truth_px = true_model.max_abs_px(truth.image_size);
       const FaultRun without = run_fault(off, dir, used);
@@ -212,7 +212,7 @@ int run_check(const Config& config, const CalibrationCheckRequest& request) {
 
 }  // namespace
 
-std::string CalibrationFault::name() const {
+std::string CalibrationDrift::name() const {
   char text[64];
   switch (kind) {
     case Kind::kNone:
@@ -230,8 +230,8 @@ std::string CalibrationFault::name() const {
   return "none";
 }
 
-std::vector<CalibrationFault> calibration_fault_cases() {
-  using K = CalibrationFault::Kind;
+std::vector<CalibrationDrift> calibration_drift_cases() {
+  using K = CalibrationDrift::Kind;
   return {{K::kNone, 0.0},
           {K::kVerticalOffset, 0.25},
           {K::kVerticalOffset, 0.5},
@@ -246,18 +246,18 @@ std::vector<CalibrationFault> calibration_fault_cases() {
           {K::kFocalMismatch, 0.02}};
 }
 
-StereoCalibration apply_fault(const StereoCalibration& calibration, const CalibrationFault& fault) {
+StereoCalibration apply_drift(const StereoCalibration& calibration, const CalibrationDrift& fault) {
   StereoCalibration used = calibration;
   switch (fault.kind) {
-    case CalibrationFault::Kind::kNone:
+    case CalibrationDrift::Kind::kNone:
       break;
-    case CalibrationFault::Kind::kVerticalOffset:
+    case CalibrationDrift::Kind::kVerticalOffset:
       used.right.K(1, 2) -= fault.amount;
       break;
-    case CalibrationFault::Kind::kBaselineRotation:
+    case CalibrationDrift::Kind::kBaselineRotation:
       used.R = rotation_about_x(fault.amount * kDegToRad) * used.R;
       break;
-    case CalibrationFault::Kind::kFocalMismatch:
+    case CalibrationDrift::Kind::kFocalMismatch:
       used.right.K(0, 0) *= 1.0 + fault.amount;
       used.right.K(1, 1) *= 1.0 + fault.amount;
       break;

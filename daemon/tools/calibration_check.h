@@ -20,7 +20,7 @@ struct CalibrationCheckRequest {
 // A calibration made wrong by a known amount, as a rig drifts: the right camera's principal
 // point moved down (a vertical offset), the rig's rotation about its baseline, or the right
 // focal length, in the calibration file the service is given.
-struct CalibrationFault {
+struct CalibrationDrift {
   enum class Kind { kNone, kVerticalOffset, kBaselineRotation, kFocalMismatch };
   Kind kind = Kind::kNone;
   double amount = 0.0;  // px, degrees, or share
@@ -29,10 +29,10 @@ struct CalibrationFault {
 
 // The faults of the issue's table (issue 25): offsets of 0.25 to 3 px, rotations of 0.1 to
 // 1 degree about the baseline, focal mismatches of 0.5 to 2 %, and the calibration as it is.
-std::vector<CalibrationFault> calibration_fault_cases();
+std::vector<CalibrationDrift> calibration_drift_cases();
 
 // `calibration` made wrong by `fault`.
-StereoCalibration apply_fault(const StereoCalibration& calibration, const CalibrationFault& fault);
+StereoCalibration apply_drift(const StereoCalibration& calibration, const CalibrationDrift& fault);
 
 // The rows' misalignment the service's rectification gives when a rig whose true calibration
 // is `truth` (an ideal rectified one: a rendered walk's) is rectified with `used`: where each

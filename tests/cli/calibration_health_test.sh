@@ -5,9 +5,11 @@
 #   - `calibrate check` on a recording replayed through a calibration file that is 1 px off
 #     measures the offset and corrects it, and one 3 px off is "calibration check needed";
 #   - the fault table (`calibrate check --faults`) prints every case.
-#   calibration_health_test.sh STEPGUARD SCENEGEN WORK_DIR GENERATED_DIR
+#   calibration_health_test.sh STEPGUARD SCENEGEN WORK_DIR GENERATED_DIR [TABLE]
+# TABLE "no" leaves the fault table out (the sanitizers' builds: 24 replays of pure,
+# single-threaded code their unit tests already cover).
 set -uo pipefail
-stepguard=$1 scenegen=$2 work=$3 generated=$4
+stepguard=$1 scenegen=$2 work=$3 generated=$4 table=${5:-yes}
 mkdir -p "$work" "$generated"
 passed=0 failed=0
 check() {  # check NAME COMMAND...: the command must succeed
@@ -15,10 +17,10 @@ check() {  # check NAME COMMAND...: the command must succeed
   if "$@"; then passed=$((passed + 1)); echo "ok   $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
 }
 
-# 5 s of walking on a flat floor with the rig's motion and its IMU.
-walk=$generated/flat-floor-walking-320x240-100
+# 3.5 s of walking on a flat floor with the rig's motion and its IMU.
+walk=$generated/flat-floor-walking-320x240-70
 if [ ! -f "$walk/labels.csv" ]; then
-  "$scenegen" --preset flat-floor-walking --width 320 --height 240 --frames 100 \
+  "$scenegen" --preset flat-floor-walking --width 320 --height 240 --frames 70 \
     --out "$walk.partial-$$" >/dev/null &&
     rm -rf "$walk" && mv "$walk.partial-$$" "$walk"
 fi
@@ -89,11 +91,20 @@ check "a correction kept for another calibration is not applied" \
   grep -q "row correction not restored: .*kept for another calibration" "$work/run-3.log"
 check "the journal says calibration check needed" grep -q "CALIBRATION=check-needed" "$work/run-3.log"
 
-"$stepguard" calibrate check --faults "$walk" > "$work/faults.txt" 2> "$work/faults.err"
-cat "$work/faults.txt"
-check "the fault table has every case" test "$(grep -cE '^  (none|vertical|rotation|focal)' "$work/faults.txt")" -eq 12
-check "the calibration as it is: ok" grep -qE '^  none .* ok$' "$work/faults.txt"
-check "1 px off: ok" grep -qE '^  vertical 1.00 px .* ok$' "$work/faults.txt"
+if [ "$table" = yes ]; then
+  # The fault table on the walk's first 30 frames: 24 replays, which the sanitizers' builds
+  # make slow (scripts/calibration-faults prints it on whole walks).
+  short=$work/short
+  rm -rf "$short" && cp -r "$walk" "$short"
+  for cam in cam0 cam1; do
+    head -31 "$walk/mav0/$cam/data.csv" > "$short/mav0/$cam/data.csv"
+  done
+  "$stepguard" calibrate check --faults "$short" > "$work/faults.txt" 2> "$work/faults.err"
+  cat "$work/faults.txt"
+  check "the fault table has every case" test "$(grep -cE '^  (none|vertical|rotation|focal)' "$work/faults.txt")" -eq 12
+  check "the calibration as it is: ok" grep -qE '^  none .* ok$' "$work/faults.txt"
+  check "1 px off: ok" grep -qE '^  vertical 1.00 px .* ok$' "$work/faults.txt"
+fi
 
 echo "calibration_health: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -18,6 +18,7 @@
 #include "drivers/jpeg_file.h"
 #include "drivers/labels_csv.h"
 #include "drivers/recording_error.h"
+#include "drivers/row_correction_file.h"
 #include "drivers/tum_index.h"
 #include "pipeline/geometry/calibration_check.h"
 #include "pipeline/stereo/stereo_rectifier.h"
@@ -164,6 +165,21 @@ void calibration(const std::uint8_t* data, std::size_t size) {
   try {
     check_loaded(read_calibration_file(file.string()), "read_calibration_file");
   } catch (const RecordingError&) {
+  }
+  // The same text as the service's kept row correction (drivers/row_correction_file.h), for
+  // the calibration it names: it never throws, and what it gives is finite and bounded.
+  std::string id;
+  const std::size_t at = text.find("calibration: \"");
+  if (at != std::string_view::npos) {
+    id = std::string(text.substr(at + 14, 16));
+  }
+  std::string why;
+  if (const auto kept = read_row_correction(file.string(), id, &why)) {
+    if (!std::isfinite(kept->shift_px) || !std::isfinite(kept->rotation) ||
+        !std::isfinite(kept->scale) || std::abs(kept->shift_px) > 50.0 ||
+        std::abs(kept->rotation) > 0.1 || std::abs(kept->scale) > 0.1) {
+      finding("read_row_correction gave a correction beyond its bounds");
+    }
   }
 }
 

@@ -20,8 +20,8 @@ void config(const std::uint8_t* data, std::size_t size);
 // A recording's indexes: a camera's data.csv, imu0/data.csv, labels.csv, a TUM index.
 void csv(const std::uint8_t* data, std::size_t size);
 // Calibrations: EuRoC sensor.yaml files (cam0's and imu0's, then cam1's after a line
-// "#cam1"; the same text for both without one) and a calibration file of stepguard
-// calibrate.
+// "#cam1"; the same text for both without one), a calibration file of stepguard
+// calibrate, and the service's kept row correction.
 void calibration(const std::uint8_t* data, std::size_t size);
 
 // A target by its name ("image", "config", "csv", "calibration"), or nullptr.

@@ -22,7 +22,7 @@
 namespace stepguard::calibration_drift_test {
 namespace {
 
-using Kind = CalibrationFault::Kind;
+using Kind = CalibrationDrift::Kind;
 
 struct DriftRun {
   CalibrationHealth health;
@@ -32,7 +32,7 @@ struct DriftRun {
 };
 
 // 3 s of walking at 1 m/s on the flat floor, 20 Hz, through `fault`.
-DriftRun walk(const CalibrationFault& fault, const StereoCalibration** used_out = nullptr) {
+DriftRun walk(const CalibrationDrift& fault, const StereoCalibration** used_out = nullptr) {
   const scenegen::Scene scene = scenegen::preset("flat-floor");
   const scenegen::Renderer renderer(scene);
   Config config;
@@ -40,7 +40,7 @@ DriftRun walk(const CalibrationFault& fault, const StereoCalibration** used_out 
   config.mount.camera_height_m = scene.rig.camera_height_m;
   config.mount.tilt_deg = scene.rig.tilt_deg;
   static StereoCalibration used;
-  used = apply_fault(testing::rig_calibration(scene.rig), fault);
+  used = apply_drift(testing::rig_calibration(scene.rig), fault);
   if (used_out != nullptr) {
     *used_out = &used;
   }
@@ -67,21 +67,21 @@ DriftRun walk(const CalibrationFault& fault, const StereoCalibration** used_out 
   return run;
 }
 
-TEST(CalibrationFaults, TheTruthFollowsTheFault) {
+TEST(CalibrationDrifts, TheTruthFollowsTheDrift) {
   const scenegen::Scene scene = scenegen::preset("flat-floor");
   const StereoCalibration truth = testing::rig_calibration(scene.rig);
   const Mount mount{scene.rig.camera_height_m, scene.rig.tilt_deg, 0.0};
   const RowOffsetModel none = true_row_offsets(truth, truth, mount);
   EXPECT_LT(none.max_abs_px(truth.image_size), 0.01);
   const RowOffsetModel offset =
-      true_row_offsets(truth, apply_fault(truth, {Kind::kVerticalOffset, 1.0}), mount);
+      true_row_offsets(truth, apply_drift(truth, {Kind::kVerticalOffset, 1.0}), mount);
   EXPECT_NEAR(std::abs(offset.shift_px), 1.0, 0.05);
   // A rotation about the baseline moves the rows by f tan(angle): 1.75 px at 0.1 degree.
   const RowOffsetModel turned =
-      true_row_offsets(truth, apply_fault(truth, {Kind::kBaselineRotation, 0.1}), mount);
+      true_row_offsets(truth, apply_drift(truth, {Kind::kBaselineRotation, 0.1}), mount);
   EXPECT_NEAR(std::abs(turned.shift_px), scene.rig.focal_px * std::tan(0.1 * M_PI / 180), 0.1);
   const RowOffsetModel focal =
-      true_row_offsets(truth, apply_fault(truth, {Kind::kFocalMismatch, 0.01}), mount);
+      true_row_offsets(truth, apply_drift(truth, {Kind::kFocalMismatch, 0.01}), mount);
   EXPECT_NEAR(std::abs(focal.scale), 0.01, 0.002);
 }
 
@@ -120,7 +120,7 @@ TEST(RowCorrectionFile, KeepsACorrectionForItsOwnCalibrationOnly) {
   const std::string path = (dir / "row-correction.yaml").string();
   fs::remove(path);
   const StereoCalibration a = testing::rig_calibration(scenegen::preset("flat-floor").rig);
-  const StereoCalibration b = apply_fault(a, {Kind::kVerticalOffset, 0.5});
+  const StereoCalibration b = apply_drift(a, {Kind::kVerticalOffset, 0.5});
   EXPECT_NE(calibration_identity(a), calibration_identity(b));
   std::string why;
   EXPECT_FALSE(read_row_correction(path, calibration_identity(a), &why));
