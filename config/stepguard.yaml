@@ -305,7 +305,7 @@ frozen:
   # Exactly the same image this long, moving or not: frozen; 0 = never [s, 0 .. 3600]
   still_after_s: 5.0
   # The gyroscope turning faster than this: the rig moves [deg/s, 0.1 .. 360]
-  moving_rate_dps: 3.0
+  moving_rate_dps: 10.0
 
 # The online calibration check: the rows' alignment and the floor's disparity bias, measured once a second; small row offsets corrected, larger ones told.
 calibration_check:

@@ -358,7 +358,14 @@ RunEnd run_once(const Config& config, const RunOutputs& outputs, Logger& logger,
                                   calibration_identity(calibration), logger);
   if (config.calibration_check.enabled && config.calibration_check.correct) {
     if (const std::optional<RowOffsetModel> kept = corrections.restore()) {
-      pipeline.set_row_correction(*kept);
+      // Never more than the check itself would correct: a file kept before a camera was
+      // reseated, or edited, must not move the rows beyond the search's reach.
+      if (kept->max_abs_px(calibration.image_size) <= config.calibration_check.max_correction_px) {
+        pipeline.set_row_correction(*kept);
+      } else {
+        logger.warning("row correction not applied: beyond calibration_check.max_correction_px",
+                       {{"FILE", corrections.path()}});
+      }
     }
   }
   const DisparityRange& range = pipeline.matcher().range();

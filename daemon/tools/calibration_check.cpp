@@ -1,5 +1,6 @@
 #include "daemon/tools/calibration_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -117,6 +118,19 @@ int run_faults(const Config& config, const CalibrationCheckRequest& request) {
       source.calibration_file = request.calibration;
     }
     const StereoCalibration truth = calibration_for(source);
+    // The truth below takes the recorded rig as rectified already (a rendered walk's): a
+    // point at raw left (x, y) at raw right (x - d, y). A real rig's would need its own maps.
+    const bool rectified =
+        cv::norm(truth.left.K, truth.right.K, cv::NORM_INF) < 1e-9 &&
+        cv::norm(truth.R, cv::Matx33d::eye(), cv::NORM_INF) < 1e-9 &&
+        std::abs(truth.T[1]) < 1e-12 && std::abs(truth.T[2]) < 1e-12 &&
+        std::all_of(truth.left.D.begin(), truth.left.D.end(), [](double k) { return k == 0.0; }) &&
+        std::all_of(truth.right.D.begin(), truth.right.D.end(), [](double k) { return k == 0.0; });
+    if (!rectified) {
+      throw std::invalid_argument(dir +
+                                  ": --faults needs a rectified rig (a rendered walk's): "
+                                  "the truth of a made-wrong calibration is computed against it");
+    }
     Config off = config;
     off.calibration_check.enabled = false;
     std::printf("stepguard calibrate check --faults: %s at %dx%d (corrects up to %.2f px)\n",

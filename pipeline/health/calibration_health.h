@@ -34,6 +34,9 @@ struct CalibrationHealth {
   // Still among the first warmup_frames looks: until the check has a verdict, those frames
   // are not read (a calibration far out would read as drop-offs before it could be told).
   bool warming_up = true;
+  // The last looks found texture but almost none of it on the right view's rows: the rows
+  // are beyond the search's reach (a rig knocked by degrees). Told as kNeedsCheck.
+  bool unmatched = false;
   std::int64_t t_ns = 0;  // the last checked frame's time
 };
 

@@ -19,6 +19,12 @@ constexpr double kClearShare = 0.8;
 constexpr int kFloorLooks = 10;
 // ... from at least this many floor pixels per fifth.
 constexpr int kFloorMinPixels = 100;
+// A look whose textured points matched less than this share, of at least this many, found
+// the rows beyond the search's reach ...
+constexpr double kMinMatchedShare = 0.25;
+constexpr int kMinTexturedPoints = 24;
+// ... and this many such looks in a row are a rig to be checked.
+constexpr int kBlindLooks = 3;
 
 }  // namespace
 
@@ -95,8 +101,23 @@ const CalibrationHealth& CalibrationMonitor::check(std::int64_t t_ns, const cv::
     expected = cv::Vec3d(sy_ * r / sx_, s,
                          sy_ * (t + r * (0.5 / sx_ - 0.5 - cx_) + s * (0.5 / sy_ - 0.5 - cy_)));
   }
-  const auto& samples = alignment_.measure(left, right, disparity16, roi, min_d16,
-                                           floor ? &plane : nullptr, narrow ? &expected : nullptr);
+  const std::vector<RowOffsetSample>* found =
+      &alignment_.measure(left, right, disparity16, roi, min_d16, floor ? &plane : nullptr,
+                          narrow ? &expected : nullptr);
+  // The rows moved since the fit (a knock): the narrow search finds few of its points. Look
+  // again on the same views with the whole reach.
+  const auto too_few = [&] {
+    return alignment_.textured_points() >= kMinTexturedPoints &&
+           static_cast<double>(found->size()) < kMinMatchedShare * alignment_.textured_points();
+  };
+  if (narrow && too_few()) {
+    found = &alignment_.measure(left, right, disparity16, roi, min_d16, floor ? &plane : nullptr,
+                                nullptr);
+  }
+  // Texture everywhere, and still almost nothing matched: the rows are beyond the search's
+  // reach. A rig it cannot measure is not one it can vouch for.
+  blind_looks_ = too_few() ? blind_looks_ + 1 : 0;
+  const auto& samples = *found;
   for (const RowOffsetSample& s : samples) {
     // To the calibration's pixels, and back to the calibration's own misalignment.
     const double du = (static_cast<double>(s.u_px) + 0.5) / sx_ - 0.5 - cx_;
@@ -206,6 +227,11 @@ void CalibrationMonitor::fit(std::int64_t t_ns) {
 
 void CalibrationMonitor::decide() {
   health_.warming_up = health_.checks < static_cast<std::uint32_t>(params_.warmup_frames);
+  health_.unmatched = blind_looks_ >= kBlindLooks;
+  if (health_.unmatched) {
+    health_.state = CalibrationState::kNeedsCheck;
+    return;  // textured views whose rows cannot be found: out of line beyond the search
+  }
   if (health_.samples < params_.min_samples) {
     // Too little to say. A rig already told to be checked stays so: fewer samples are no
     // evidence that it was put right.

@@ -69,6 +69,7 @@ class CalibrationMonitor {
   std::array<double, FloorBiasColumns::kColumns> floor_mean_px_{};
   std::array<int, FloorBiasColumns::kColumns> floor_looks_{};
   std::int64_t last_check_ns_ = 0;
+  int blind_looks_ = 0;  // looks in a row whose textured points hardly matched
   CalibrationHealth health_;
 };
 

@@ -9,7 +9,7 @@ struct FrozenCameraParams {
   double same_change_grey = 0.05;  // mean absolute change below this: the same image again
   double moving_after_s = 0.5;     // the same image while the rig moves this long: frozen
   double still_after_s = 5.0;      // exactly the same image this long, moving or not: frozen
-  double moving_rate_dps = 3.0;    // the gyroscope turning faster than this: the rig moves
+  double moving_rate_dps = 10.0;   // the gyroscope turning faster than this: the rig moves
 };
 
 }  // namespace stepguard

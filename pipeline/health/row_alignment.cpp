@@ -46,6 +46,7 @@ const std::vector<RowOffsetSample>& RowAlignment::measure(const cv::Mat& left, c
                                                           const cv::Vec3d* floor_disparity_px,
                                                           const cv::Vec3d* expected_dy_px) {
   samples_.clear();
+  textured_ = 0;
   if (left.empty() || left.type() != CV_8UC1 || right.size() != left.size() ||
       right.type() != CV_8UC1) {
     return samples_;
@@ -147,6 +148,7 @@ bool RowAlignment::measure_point(const cv::Mat& left, const cv::Mat& right, int 
   if (solver.info() != Eigen::Success || !(normal.determinant() > 1e-6)) {
     return false;
   }
+  ++textured_;
 
   // The coarse search by the sum of absolute differences of mean-free patches, in integers
   // (a patch's mean rounded to a grey level): about the row the last fit expects, a pixel

@@ -55,12 +55,17 @@ class RowAlignment {
                                               const cv::Vec3d* expected_dy_px = nullptr);
 
   const RowAlignmentParams& params() const { return params_; }
+  // Points of the last measure() with texture across their rows: those a sample could have
+  // come from. Many of them and few samples: the right view's rows are not where the search
+  // looked (beyond its reach, or moved since the fit it was narrowed to).
+  int textured_points() const { return textured_; }
 
  private:
   bool measure_point(const cv::Mat& left, const cv::Mat& right, int u0, int v0, double d0,
                      const double* expected_dy, float* dy_px);
 
   RowAlignmentParams params_;
+  int textured_ = 0;
   std::vector<RowOffsetSample> samples_;
   std::vector<float> template_, gx_, gy_;  // the left patch and its gradients
   std::vector<std::int16_t> template16_;   // the left patch, mean-free, for the search

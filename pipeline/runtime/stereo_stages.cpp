@@ -35,6 +35,7 @@ StereoStages::StereoStages(const PipelineParams& p)
       prior_(p.mount),
       correct_rows_(p.calibration_check.correct),
       frozen_(p.frozen),
+      same_change_grey_(p.frozen.same_change_grey),
       moving_rate_rad_s_(p.frozen.moving_rate_dps * std::numbers::pi / 180.0) {
   if (p.calibration_check.enabled) {
     const double tolerance_px =
@@ -132,7 +133,8 @@ void StereoStages::check_calibration(const StereoFrame& in, const Mount* floor,
       const RowOffsetModel change{health.correction.shift_px - now.shift_px,
                                   health.correction.rotation - now.rotation,
                                   health.correction.scale - now.scale};
-      if (change.max_abs_px(in.left.size()) > 0.05) {
+      // (0.1 px: what the check resolves; finer moves would rebuild the maps every look.)
+      if (change.max_abs_px(in.left.size()) > 0.1) {
         rectifier_->set_row_correction(health.correction);
       }
     }
@@ -195,16 +197,25 @@ void StereoStages::perceive(const DisparityFrame& in, HazardReport& out, bool de
   out.dropoff = classifier_->classify(in.disparity16, in.valid_roi, min_d16);
   // A frozen camera, or a rig the calibration check cannot vouch for, is not read: its
   // frame is unknown, neither danger nor safe (the arbiter raises their faults).
+  const bool turning =
+      in.gyro.samples >= 2 && cv::norm(in.gyro.mean_rate_rad_s()) > moving_rate_rad_s_;
   const bool moving =
-      (in.gyro.samples >= 2 && cv::norm(in.gyro.mean_rate_rad_s()) > moving_rate_rad_s_) ||
-      out.ground.gait == GaitState::kWalking || out.ground.gait == GaitState::kUnsteady;
+      turning || out.ground.gait == GaitState::kWalking || out.ground.gait == GaitState::kUnsteady;
   out.camera_frozen = frozen_.update(in.t_ns, in.frame_change_grey, moving);
+  // The same image again and again while the gyroscope says the rig turns says nothing new,
+  // before the detector's time is up too: it must not vote (a stale view of a safe floor, or
+  // of a danger passed). Only the gyroscope: the gait model lags a walker who has stopped.
+  // From the third repeat: one or two are a coincidence of the pose (a rendered walk's stop),
+  // which the arbiter's k of n outvotes.
+  const bool same = in.frame_change_grey >= 0.0 && in.frame_change_grey < same_change_grey_;
+  same_run_ = same ? same_run_ + 1 : 0;
+  const bool stale = turning && same_run_ >= 3;
   out.frame_change_grey = in.frame_change_grey;
   out.calibration = in.calibration;
   const bool rig_unread = in.calibration.state == CalibrationState::kNeedsCheck ||
                           (monitor_ && in.calibration.state == CalibrationState::kUnchecked &&
                            in.calibration.warming_up);
-  if (out.camera_frozen || rig_unread) {
+  if (out.camera_frozen || stale || rig_unread) {
     out.dropoff.state = DropOffState::kUnknown;
   }
   const HeightHistogram& lower = classifier_->lower_histogram();

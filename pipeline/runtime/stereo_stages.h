@@ -103,6 +103,8 @@ class StereoStages {
   std::unique_ptr<CalibrationMonitor> monitor_;   // null when off
   bool correct_rows_ = false;
   FrozenCameraDetector frozen_;
+  double same_change_grey_;
+  int same_run_ = 0;  // pairs in a row that repeated their previous image
   double moving_rate_rad_s_;
 };
 

@@ -118,12 +118,11 @@ void StereoRectifier::set_row_correction(const RowOffsetModel& correction) {
   }
   if (remap_) {
     // The calibration's map, sampled where the correction says: a map of a map.
-    cv::Mat sampled_x, sampled_y;
-    cv::remap(base_right_x_, sampled_x, corrected_x_, corrected_y_, cv::INTER_LINEAR,
+    cv::remap(base_right_x_, sampled_x_, corrected_x_, corrected_y_, cv::INTER_LINEAR,
               cv::BORDER_REPLICATE);
-    cv::remap(base_right_y_, sampled_y, corrected_x_, corrected_y_, cv::INTER_LINEAR,
+    cv::remap(base_right_y_, sampled_y_, corrected_x_, corrected_y_, cv::INTER_LINEAR,
               cv::BORDER_REPLICATE);
-    cv::convertMaps(sampled_x, sampled_y, map_right_x_, map_right_y_, CV_16SC2);
+    cv::convertMaps(sampled_x_, sampled_y_, map_right_x_, map_right_y_, CV_16SC2);
   } else {
     cv::convertMaps(corrected_x_, corrected_y_, map_right_x_, map_right_y_, CV_16SC2);
   }

@@ -57,6 +57,7 @@ class StereoRectifier {
   cv::Mat map_left_x_, map_left_y_, map_right_x_, map_right_y_;
   cv::Mat base_right_x_, base_right_y_;  // CV_32FC1: the calibration's own right map
   cv::Mat corrected_x_, corrected_y_;    // CV_32FC1: where the correction samples it
+  cv::Mat sampled_x_, sampled_y_;        // CV_32FC1: the calibration's map, resampled
   cv::Mat rectified_left_, rectified_right_;
   AreaReducer reducer_;
 };
