@@ -2,6 +2,9 @@
 # /etc/stepguard/stepguard.yaml, @CHIP@ replaced by the recording GPIO chip's name): the
 # VM's rig, two vivid cameras at 320x180, the cues on the snd-aloop card and on three
 # lines of the recording GPIO chip. The reload check edits the tilt_deg line.
+# vivid's two test patterns are no stereo rig: the calibration check (rightly) finds their
+# rows out of line and raises its fault before any other cue, so it is off here, as in the
+# device VM (tests/vm/run_device_vm.sh); tests/cli/calibration_health_test.sh tests it.
 source:
   type: v4l2
   calibration_file: /etc/stepguard/vivid-calibration.yaml
@@ -25,3 +28,5 @@ haptics:
   left_line: 0
   centre_line: 1
   right_line: 2
+calibration_check:
+  enabled: false
