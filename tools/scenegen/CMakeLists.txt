@@ -1,8 +1,12 @@
 # tools/scenegen: renders synthetic stereo walks in the EuRoC layout, with labels.
 add_library(stepguard_scenegen STATIC
   imu.cpp
+  impairment_matrix.cpp
+  impairments_yaml.cpp
+  impairments.cpp
   labels.cpp
   motion.cpp
+  photo_texture.cpp
   presets.cpp
   render.cpp
   scene.cpp

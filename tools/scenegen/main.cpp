@@ -5,9 +5,11 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "tools/scenegen/impairment_matrix.h"
 #include "tools/scenegen/presets.h"
 #include "tools/scenegen/scene_yaml.h"
 #include "tools/scenegen/sequence.h"
@@ -35,6 +37,10 @@ int main(int argc, char** argv) {
   bool pgm_views = false;
   std::optional<std::uint64_t> seed;
   std::optional<int> frames;
+  std::vector<std::string> settings;
+  std::vector<std::string> impairments;
+  bool list_impairments = false;
+  std::string shared_data_dir = kSharedDataDir;
 
   auto* preset_opt =
       app.add_option("--preset", preset_name, "Render the named preset (see --list)");
@@ -58,6 +64,17 @@ int main(int argc, char** argv) {
                "twice the disk)");
   app.add_option("--seed", seed, "Texture and noise seed (same seed, same output)");
   app.add_option("--frames", frames, "Write at most N frames")->check(CLI::PositiveNumber);
+  app.add_option("--impair", impairments,
+                 "Impair the rig, AXIS=SEVERITY (mild, target or severe; see "
+                 "--list-impairments); repeatable, applied after --width/--height");
+  app.add_option("--shared-data", shared_data_dir,
+                 "Where --impair texture reads its real photographs (default: ../shared/data)");
+  app.add_flag("--list-impairments", list_impairments,
+               "List the impairment axes and their levels (the robustness matrix) and exit");
+  app.add_option("--set", settings,
+                 "Change one scene setting, KEY=VALUE in the scene file's terms (e.g. "
+                 "impairments.right.cy_px=1.0 or rig.baseline_m=0.03); repeatable, applied in "
+                 "order after --impair");
 
   try {
     app.parse(argc, argv);
@@ -67,6 +84,14 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (list_impairments) {
+      for (const ImpairmentAxis& axis : impairment_axes()) {
+        for (const ImpairmentLevel& level : axis.levels) {
+          std::cout << axis.name << ' ' << level.severity << ' ' << level.label << '\n';
+        }
+      }
+      return 0;
+    }
     if (list) {
       for (const std::string& name : preset_names()) {
         std::cout << name << "  " << preset(name).description << '\n';
@@ -88,6 +113,12 @@ int main(int argc, char** argv) {
       const int w = width ? *width : *height * scene.rig.width / scene.rig.height;
       const int h = height ? *height : *width * scene.rig.height / scene.rig.width;
       set_resolution(scene, w, h);
+    }
+    for (const std::string& spec : impairments) {
+      apply_impairment(scene, spec, shared_data_dir);
+    }
+    for (const std::string& setting : settings) {
+      scene = apply_setting(scene, setting);
     }
     if (ground_truth) {
       scene.output.ground_truth = true;

@@ -81,7 +81,9 @@ std::vector<ProfileStep> edge_profile(const Edge& edge) {
 
 void set_resolution(Scene& scene, int width, int height) {
   require(width > 0 && height > 0, "resolution must be positive");
-  scene.rig.focal_px *= static_cast<double>(height) / scene.rig.height;
+  const double scale = static_cast<double>(height) / scene.rig.height;
+  scene.rig.focal_px *= scale;
+  scale_pixels(scene.impairments, scale);
   scene.rig.width = width;
   scene.rig.height = height;
 }
@@ -183,6 +185,8 @@ void validate(const Scene& scene) {
   for (std::size_t i = 0; i < render.overexposed.size(); ++i) {
     validate_region(render.overexposed[i], "render.overexposed[" + std::to_string(i) + "]");
   }
+
+  validate(scene.impairments);
 
   const LabelBands& bands = scene.bands;
   require(finite(bands.danger_m) && bands.danger_m > 0.0, "labels.danger_m must be positive");

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "tools/scenegen/impairments.h"
+
 namespace stepguard::scenegen {
 
 // A scene that cannot be rendered: a bad value in a scene file or a parameter struct.
@@ -182,6 +184,7 @@ struct Scene {
   Motion motion;
   ImuModel imu;
   RenderOptions render;
+  Impairments impairments;  // how the rig departs from the ideal one (none by default)
   LabelBands bands;
   OutputOptions output;
 };

@@ -10,104 +10,18 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tools/scenegen/impairments_yaml.h"
 #include "tools/scenegen/motion.h"
-
 #include "tools/scenegen/presets.h"
+#include "tools/scenegen/scene_reader.h"
 
 namespace stepguard::scenegen {
 
 namespace {
 
-// Shortest text that reads back to the same double, so a regenerated scene is identical.
 std::string number(double v) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, result.ptr);
+  return shortest_text(v);
 }
-
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-  const std::string& source() const { return source_; }
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const {
-    const YAML::Mark mark = node.Mark();
-    std::ostringstream out;
-    out << source_;
-    if (mark.line >= 0) {
-      out << ':' << mark.line + 1 << ':' << mark.column + 1;
-    }
-    out << ": " << what;
-    throw SceneError(out.str());
-  }
-
-  void expect_map(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsMap()) {
-      fail(node, where + ": expected a mapping");
-    }
-  }
-
-  void check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed,
-                  const std::string& where) const {
-    expect_map(map, where);
-    for (const auto& item : map) {
-      const std::string key = item.first.Scalar();
-      bool known = false;
-      for (const char* name : allowed) {
-        known = known || key == name;
-      }
-      if (!known) {
-        fail(item.first, "unknown key '" + key + "' in " + where);
-      }
-    }
-  }
-
-  template <typename T>
-  void read(const YAML::Node& map, const char* key, T& out, const std::string& where) const {
-    const YAML::Node node = map[key];
-    if (!node) {
-      return;
-    }
-    try {
-      out = node.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(node, where + "." + key + ": expected " + kind<T>());
-    }
-  }
-
-  void read_pair(const YAML::Node& map, const char* key, double& lo, double& hi,
-                 const std::string& where) const {
-    const YAML::Node node = map[key];
-    if (!node) {
-      fail(map, where + ": missing '" + key + "'");
-    }
-    if (!node.IsSequence() || node.size() != 2) {
-      fail(node, where + "." + key + ": expected [min, max]");
-    }
-    try {
-      lo = node[0].as<double>();
-      hi = node[1].as<double>();
-    } catch (const YAML::Exception&) {
-      fail(node, where + "." + key + ": expected two numbers");
-    }
-  }
-
- private:
-  template <typename T>
-  static std::string kind() {
-    if constexpr (std::is_same_v<T, bool>) {
-      return "true or false";
-    } else if constexpr (std::is_same_v<T, std::string>) {
-      return "a string";
-    } else if constexpr (std::is_integral_v<T>) {
-      return "an integer";
-    } else {
-      return "a number";
-    }
-  }
-
-  std::string source_;
-};
 
 Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& where) {
   r.check_keys(
@@ -223,7 +137,7 @@ std::vector<Region> read_regions(const Reader& r, const YAML::Node& list, bool w
 Scene read_scene(const Reader& r, const YAML::Node& root) {
   r.check_keys(root,
                {"preset", "name", "description", "seed", "rig", "edges", "boxes", "walk", "motion",
-                "imu", "render", "labels", "output"},
+                "imu", "render", "impairments", "labels", "output"},
                "the scene");
   Scene scene;
   if (const YAML::Node base = root["preset"]) {
@@ -303,8 +217,8 @@ Scene read_scene(const Reader& r, const YAML::Node& root) {
     if (!m.trace_csv.empty()) {
       // A relative path is the scene file's neighbour.
       std::filesystem::path trace(m.trace_csv);
-      if (trace.is_relative() && !r.source().empty()) {
-        trace = std::filesystem::path(r.source()).parent_path() / trace;
+      if (trace.is_relative() && !r.base_dir().empty()) {
+        trace = std::filesystem::path(r.base_dir()) / trace;
       }
       m.trace_csv = trace.string();
       try {
@@ -330,6 +244,9 @@ Scene read_scene(const Reader& r, const YAML::Node& root) {
       scene.render.overexposed =
           read_regions(r, render["overexposed"], false, "render.overexposed");
     }
+  }
+  if (const YAML::Node impairments = root["impairments"]) {
+    read_impairments(r, impairments, scene.impairments);
   }
   if (const YAML::Node imu = root["imu"]) {
     r.check_keys(imu, {"rate_hz", "gyro_bias_dps", "gyro_noise_dps", "accel_noise_m_s2"}, "imu");
@@ -393,8 +310,10 @@ void emit_regions(YAML::Emitter& e, const std::vector<Region>& regions, bool wit
 
 }  // namespace
 
-Scene parse_scene_yaml(const std::string& text, const std::string& source) {
-  const Reader reader(source);
+namespace {
+
+Scene parse_scene(const std::string& text, const std::string& source, const std::string& base_dir) {
+  const Reader reader(source, base_dir);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -412,6 +331,49 @@ Scene parse_scene_yaml(const std::string& text, const std::string& source) {
     throw SceneError(source + ": " + e.what());
   }
   return scene;
+}
+
+}  // namespace
+
+Scene parse_scene_yaml(const std::string& text, const std::string& source) {
+  return parse_scene(text, source, std::filesystem::path(source).parent_path().string());
+}
+
+Scene apply_setting(const Scene& scene, const std::string& setting) {
+  const std::size_t equals = setting.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw SceneError("--set " + setting + ": expected KEY=VALUE, e.g. impairments.right.cy_px=1");
+  }
+  const std::string key = setting.substr(0, equals);
+  YAML::Node value;
+  try {
+    value = YAML::Load(setting.substr(equals + 1));
+  } catch (const YAML::Exception& e) {
+    throw SceneError("--set " + setting + ": the value is no YAML: " + e.msg);
+  }
+  YAML::Node root = YAML::Load(scene_to_yaml(scene));
+  YAML::Node node = root;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t dot = key.find('.', begin);
+    const std::string part = key.substr(begin, dot == std::string::npos ? dot : dot - begin);
+    if (part.empty()) {
+      throw SceneError("--set " + setting + ": an empty part in the key");
+    }
+    if (!node.IsMap() && node.IsDefined() && !node.IsNull()) {
+      throw SceneError("--set " + setting + ": " + key.substr(0, begin - 1) + " is no section");
+    }
+    if (dot == std::string::npos) {
+      node[part] = value;
+      break;
+    }
+    // reset() rebinds the handle; plain assignment would overwrite the node it names.
+    YAML::Node child = node[part];
+    node.reset(child);
+    begin = dot + 1;
+  }
+  // The paths in the setting are the working directory's, as on any command line.
+  return parse_scene(YAML::Dump(root), "--set " + setting, "");
 }
 
 Scene load_scene_yaml(const std::string& path) {
@@ -537,6 +499,7 @@ std::string scene_to_yaml(const Scene& scene) {
   e << YAML::Key << "overexposed" << YAML::Value;
   emit_regions(e, render.overexposed, false);
   e << YAML::EndMap;
+  emit_impairments(e, scene.impairments);
 
   e << YAML::Key << "labels" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "danger_m" << YAML::Value << number(scene.bands.danger_m);

@@ -15,6 +15,12 @@ Scene load_scene_yaml(const std::string& path);
 // The same from text already in memory; source names it in error messages.
 Scene parse_scene_yaml(const std::string& text, const std::string& source = "<scene>");
 
+// The scene with one setting changed, "KEY=VALUE": KEY a dotted path into the scene
+// file's format (impairments.right.cy_px, rig.baseline_m), VALUE YAML. The result is read
+// back as a file would be, so an unknown key or a value out of range is a SceneError
+// naming the setting.
+Scene apply_setting(const Scene& scene, const std::string& setting);
+
 // Every parameter of a scene, in the format load_scene_yaml reads back to the same scene.
 std::string scene_to_yaml(const Scene& scene);
 

@@ -105,6 +105,17 @@ std::string tum_seconds(std::int64_t t_ns) {
   return std::to_string(t_ns / 1'000'000'000) + "." + std::string(9 - frac.size(), '0') + frac;
 }
 
+// The rig at t_s into the walk: over the floor under its foot point, turned and lifted by
+// the walking motion.
+CameraPose rig_pose_at(const Scene& scene, const Renderer& renderer, double foot_x_m, double t_s) {
+  CameraPose pose = renderer.pose_at(foot_x_m, walk_z_at(scene.walk, t_s));
+  const MotionOffset motion = motion_at(scene, t_s);
+  pose.position.y += motion.height_m;
+  pose.tilt_deg += motion.tilt_deg;
+  pose.roll_deg += motion.roll_deg;
+  return pose;
+}
+
 }  // namespace
 
 cv::Mat tum_depth_image(const cv::Mat& disparity, double focal_px, double baseline_m,
@@ -206,13 +217,18 @@ SequenceSummary write_sequence(const Scene& scene, const std::string& out_dir) {
   const std::vector<int>& omitted = scene.output.omit_right_frames;
   SequenceSummary summary;
   for (const FrameTruth& frame : truth) {
+    const double t_s = static_cast<double>(frame.t_ns - kFirstTimestampNs) * 1e-9;
     CameraPose pose = renderer.pose_at(frame.foot_x_m, frame.foot_z_m);
-    const MotionOffset motion =
-        motion_at(scene, static_cast<double>(frame.t_ns - kFirstTimestampNs) * 1e-9);
+    const MotionOffset motion = motion_at(scene, t_s);
     pose.position.y += motion.height_m;
     pose.tilt_deg += motion.tilt_deg;
     pose.roll_deg += motion.roll_deg;
-    const StereoPair pair = renderer.render(pose, static_cast<std::uint64_t>(frame.index));
+    // A moving rig is rendered where it is while each row is exposed (motion blur and
+    // rolling shutter, scene.impairments); a still one at the frame's pose.
+    const PoseAtOffset pose_during = [&scene, &renderer, &frame, &pose, t_s](double dt_s) {
+      return dt_s == 0.0 ? pose : rig_pose_at(scene, renderer, frame.foot_x_m, t_s + dt_s);
+    };
+    const StereoPair pair = renderer.render(pose_during, static_cast<std::uint64_t>(frame.index));
     const std::string t0 = std::to_string(frame.t_ns);
     const bool pgm = scene.output.pgm_views;
     csv0 << t0 << ',' << t0 << write_view(cam0 / "data" / t0, pair.left, pgm) << '\n';
