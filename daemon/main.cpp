@@ -241,6 +241,15 @@ int main_with_exceptions(int argc, char** argv) {
   eval->add_option("--group", eval_request.groups,
                    "a group of scenes, NAME=DIR[,DIR...] (repeatable): figures per group")
       ->allow_extra_args(false);
+  eval->add_option("--impaired", eval_request.impaired,
+                   "walks through an impaired rig, AXIS/SEVERITY[/LABEL]=DIR[,DIR...] "
+                   "(repeatable): the robustness matrix, one row per AXIS, one column per "
+                   "SEVERITY (scripts/robustness renders and passes them)")
+      ->allow_extra_args(false);
+  eval->add_option("--matrix-resolution", eval_request.matrix_resolutions,
+                   "a working resolution WxH for the robustness matrix (repeatable; default: "
+                   "the configured one)")
+      ->allow_extra_args(false);
   int eval_width = 0, eval_height = 0;
   eval->add_option("--width", eval_width, "working width, px")
       ->check(number_of("rectifier.width_px"));

@@ -11,6 +11,7 @@ add_library(stepguard_tools STATIC
   output_bench.cpp
   record.cpp
   resolution_study.cpp
+  robustness_matrix.cpp
   stage_bench.cpp
   svg_plot.cpp
   train.cpp

@@ -14,6 +14,7 @@
 #include "daemon/tools/eval_scene.h"
 #include "daemon/tools/json_rates.h"
 #include "daemon/tools/resolution_study.h"
+#include "daemon/tools/robustness_matrix.h"
 #include "drivers/file_io.h"
 #include "drivers/image_files.h"
 #include "pipeline/evaluation/classification_metrics.h"
@@ -163,7 +164,8 @@ void json_scene(std::FILE* out, const SceneResult& s) {
 // The per-scene and per-group results as JSON ("-" = stdout).
 int write_json(const Config& config, const std::string& path, const std::vector<std::string>& order,
                const std::map<std::string, SceneResult>& scenes,
-               const std::vector<NamedMatrix>& groups) {
+               const std::vector<NamedMatrix>& groups,
+               const std::vector<RobustnessMatrix>& robustness) {
   OutputFile file(path);
   std::FILE* out = file.stream();
   std::fprintf(out, "{\"width\":%d,\"height\":%d,\"scenes\":[", config.rectifier.width_px,
@@ -180,6 +182,11 @@ int write_json(const Config& config, const std::string& path, const std::vector<
     std::fprintf(out, ",");
     json_rates(out, "danger_vs_safe", rates_of(groups[g].matrix.danger_vs_safe()));
     std::fprintf(out, "}");
+  }
+  std::fprintf(out, "],\"robustness\":[");
+  for (std::size_t i = 0; i < robustness.size(); ++i) {
+    std::fprintf(out, "%s", i ? "," : "");
+    json_matrix(out, robustness[i]);
   }
   std::fprintf(out, "]}\n");
   file.finish();
@@ -249,10 +256,21 @@ int run_eval(const Config& config, const EvalRequest& request) {
     }
   }
   const auto groups = scene_groups(request.sequences, request.groups);
+  const std::vector<ImpairedWalks> impaired = parse_impaired(request.impaired);
   if (groups.empty()) {
     if (!request.report_dir.empty()) {
       std::fprintf(stderr, "stepguard eval: --report needs labelled recordings or --group\n");
       return 2;
+    }
+    if (!impaired.empty()) {
+      const std::vector<RobustnessMatrix> matrices =
+          run_robustness(config, impaired, request.matrix_resolutions);
+      for (const RobustnessMatrix& m : matrices) {
+        print_matrix(m);
+      }
+      if (!request.json_path.empty()) {
+        return write_json(config, request.json_path, {}, {}, {}, matrices);
+      }
     }
     return 0;
   }
@@ -301,8 +319,15 @@ int run_eval(const Config& config, const EvalRequest& request) {
     }
     pooled.push_back({name, print_group(name, members), dirs.size()});
   }
+  std::vector<RobustnessMatrix> matrices;
+  if (!impaired.empty()) {
+    matrices = run_robustness(config, impaired, request.matrix_resolutions);
+    for (const RobustnessMatrix& m : matrices) {
+      print_matrix(m);
+    }
+  }
   if (!request.json_path.empty() && request.resolutions.empty()) {
-    if (const int status = write_json(config, request.json_path, order, scenes, pooled);
+    if (const int status = write_json(config, request.json_path, order, scenes, pooled, matrices);
         status != 0) {
       return status;
     }
@@ -338,6 +363,7 @@ int run_eval(const Config& config, const EvalRequest& request) {
     }
   }
   report.stereo = std::move(stereo_rows);
+  report.robustness = std::move(matrices);
   if (!study.curve_sets.empty()) {
     report.curve_sets = std::move(study.curve_sets);
   } else {

@@ -20,6 +20,11 @@ struct EvalRequest {
   // "WxH" working resolutions: run the resolution study (one row per resolution) instead
   // of the evaluation at the configured resolution, or before it with report_dir.
   std::vector<std::string> resolutions;
+  // Impaired walks, "AXIS/SEVERITY[/LABEL]=DIR[,DIR...]": the robustness matrix, one row
+  // per impairment and one column per severity, at each of matrix_resolutions ("WxH";
+  // none: the configured resolution).
+  std::vector<std::string> impaired;
+  std::vector<std::string> matrix_resolutions;
   std::string json_path;  // machine-readable results; empty = none
   // Folder for the HTML report (index.html); empty = none. With resolutions, the report
   // holds both the study and the evaluation at the configured resolution.

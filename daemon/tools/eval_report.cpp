@@ -311,7 +311,7 @@ h1 { font-size: 1.5em; } h2 { border-bottom: 1px solid #ccc; margin-top: 1.6em; 
 table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.9em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: right; }
 th { background: #f3f3f3; } caption { font-weight: bold; text-align: left; }
-td.wrong { background: #fde0dc; } td.right { background: #e2f3dd; } td.zero { color: #aaa; }
+td.wrong, td.miss { background: #fde0dc; } td.right { background: #e2f3dd; } td.zero { color: #aaa; }
 .plots { display: flex; flex-wrap: wrap; gap: 12px; }
 .confusions { display: flex; flex-wrap: wrap; gap: 18px; }
 .frames { display: flex; flex-wrap: wrap; gap: 12px; }
@@ -355,6 +355,7 @@ std::string write_report(const std::string& dir, const EvalReport& r) {
   html << "<p><a href=\"#measures\">Measures</a> &middot; <a href=\"#curves\">Curves</a> &middot; "
           "<a href=\"#confusion\">Confusion matrices</a> &middot; <a href=\"#resolution\">"
           "Resolution study</a> &middot; <a href=\"#stereo\">Stereo matching</a> &middot; "
+          "<a href=\"#robustness\">Robustness</a> &middot; "
           "<a href=\"#worst\">Worst frames</a></p>";
 
   html << "<h2 id=\"measures\">Measures</h2>";
@@ -378,6 +379,7 @@ std::string write_report(const std::string& dir, const EvalReport& r) {
   html << "</div>";
   resolution_section(html, r);
   stereo_section(html, r);
+  robustness_section(html, r.robustness);
   worst_section(html, r);
   html << "<p id=\"page-check\" data-ok=\"false\">Page check: not run (scripts are off).</p>"
        << kPageCheck << "</body></html>\n";

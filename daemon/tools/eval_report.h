@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/tools/robustness_matrix.h"
 #include "daemon/tools/worst_frames.h"
 #include "pipeline/evaluation/classification_metrics.h"
 #include "pipeline/evaluation/threshold_training.h"
@@ -52,8 +53,9 @@ struct EvalReport {
   std::vector<ReportCurveSet> curve_sets;
   std::vector<NamedMatrix> groups;
   std::vector<NamedMatrix> scenes;
-  std::vector<ResolutionRow> resolutions;  // empty: no resolution study was run
-  std::vector<StereoRow> stereo;           // --pair sets and scenes with ground truth
+  std::vector<ResolutionRow> resolutions;    // empty: no resolution study was run
+  std::vector<StereoRow> stereo;             // --pair sets and scenes with ground truth
+  std::vector<RobustnessMatrix> robustness;  // --impaired walks, one matrix per resolution
   std::vector<WorstFrame> worst;
 };
 
@@ -61,7 +63,7 @@ struct EvalReport {
 // network): the measures per group, ROC and precision-recall curves with their areas and
 // accuracy against T_Gl and T_Rl for the paper's two binary problems (its figures 15 and
 // 16), the confusion matrices, the resolution study (figures 8-10), the matcher's scores
-// against ground truth and the worst frames.
+// against ground truth, the robustness matrix on impaired rigs and the worst frames.
 // Returns the page's path; throws std::runtime_error when it cannot be written.
 std::string write_report(const std::string& dir, const EvalReport& report);
 
