@@ -411,6 +411,10 @@ constexpr std::array kParameters{
     real<&Config::dropoff, &DropOffParams::edge_row_share>(
         "dropoff.edge_row_share", "share", 0.0, 1.0,
         "A row whose below-ground share reaches this is past the edge"),
+    real<&Config::dropoff, &DropOffParams::min_resolvable_px>(
+        "dropoff.min_resolvable_px", "px", 0.0, 2.0,
+        "Smallest disparity step the matcher resolves: a rig whose margin at the warning "
+        "distance makes less is unknown, calibration check needed"),
 
     boolean<&Config::accessible, &AccessibleSectionParams::enabled>(
         "accessible.enabled", "Find the accessible section and the free path"),

@@ -153,6 +153,8 @@ dropoff:
   histogram_bin_m: 0.01
   # A row whose below-ground share reaches this is past the edge [share, 0 .. 1]
   edge_row_share: 0.25
+  # Smallest disparity step the matcher resolves: a rig whose margin at the warning distance makes less is unknown, calibration check needed [px, 0 .. 2]
+  min_resolvable_px: 0.2
 
 # The directly accessible section: blocks oriented as the floor, grown from the image bottom; the free path's bearing and width.
 accessible:

@@ -187,6 +187,23 @@ void AlertStage::log_ground(const HazardReport& report) {
 
 void AlertStage::log_calibration(const HazardReport& report) {
   const CalibrationHealth& c = report.calibration;
+  if (c.unresolvable && !unresolvable_logged_) {
+    // Not a look's verdict but the rig's own: once is enough, the fault cue repeats it.
+    unresolvable_logged_ = true;
+    char tolerance[32];
+    std::snprintf(tolerance, sizeof tolerance, "%.3f", c.tolerance_px);
+    logger_.log(LogLevel::kWarning,
+                "calibration check needed: this rig cannot resolve the drop-off margin at this "
+                "working resolution (the margin moves the floor's disparity by " +
+                    std::string(tolerance) +
+                    " px at the warning distance, less than the matcher resolves: "
+                    "dropoff.min_resolvable_px); a larger rectifier size or a longer baseline "
+                    "can",
+                {{"CALIBRATION", std::string(to_string(c.state))},
+                 {"FRAME", std::to_string(report.frame_index)},
+                 {"UNRESOLVABLE", "1"},
+                 {"TOLERANCE_PX", tolerance}});
+  }
   if (c.checks == calibration_checks_) {
     return;  // no new look since the last report
   }

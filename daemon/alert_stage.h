@@ -84,6 +84,7 @@ class AlertStage : public ReportSink {
   mutable std::mutex calibration_mutex_;
   CalibrationHealth calibration_;         // guarded by calibration_mutex_
   std::uint32_t calibration_checks_ = 0;  // checks seen (a new one is copied out)
+  bool unresolvable_logged_ = false;      // the rig's margin told unresolvable once
   CalibrationState calibration_logged_ = CalibrationState::kUnchecked;
   RowOffsetModel correction_logged_;
 };

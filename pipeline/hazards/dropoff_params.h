@@ -21,6 +21,15 @@ struct DropOffParams {
   double min_valid_share = 0.30;     // less valid depth than this in a band: unknown
   double histogram_bin_m = 0.01;     // bin width of Algorithm 1's height histogram
   double edge_row_share = 0.25;      // a row whose below-ground share reaches this is past the edge
+  // The smallest systematic disparity step the matcher resolves on a floor. A drop of the
+  // margin at the warning distance moves the floor's disparity by disparity_tolerance_px()
+  // (pipeline/health/calibration_tolerance.h); a rig and working resolution that make it
+  // smaller cannot tell a drop from the floor's own noise, and cry danger on a safe floor
+  // (issue 23: a 30 mm baseline at 102x76 called 84 % of safe frames danger). Such a rig's
+  // frames are unknown and it says "calibration check needed". Chosen on the robustness
+  // matrix (scripts/robustness): 0.27 px of step resolved at 102x76 (60 mm baseline),
+  // 0.14 px did not.
+  double min_resolvable_px = 0.2;
 };
 
 }  // namespace stepguard

@@ -37,6 +37,11 @@ struct CalibrationHealth {
   // The last looks found texture but almost none of it on the right view's rows: the rows
   // are beyond the search's reach (a rig knocked by degrees). Told as kNeedsCheck.
   bool unmatched = false;
+  // The rig at this working resolution cannot resolve the drop-off margin at all: the
+  // margin at the warning distance moves the floor's disparity by tolerance_px, less than
+  // the matcher resolves (dropoff.min_resolvable_px). Told as kNeedsCheck on every frame,
+  // whatever the looks find: a missing decision is honest, a false danger is not.
+  bool unresolvable = false;
   std::int64_t t_ns = 0;  // the last checked frame's time
 };
 

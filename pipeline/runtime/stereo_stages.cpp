@@ -37,13 +37,14 @@ StereoStages::StereoStages(const PipelineParams& p)
       frozen_(p.frozen),
       same_change_grey_(p.frozen.same_change_grey),
       moving_rate_rad_s_(p.frozen.moving_rate_dps * std::numbers::pi / 180.0) {
+  tolerance_px_ =
+      disparity_tolerance_px(rectifier_->geometry(), p.mount, p.dropoff.warning_distance_m,
+                             std::min(p.dropoff.t_gl_margin_m, p.dropoff.t_gu_margin_m));
+  resolves_margin_ = tolerance_px_ >= p.dropoff.min_resolvable_px;
   if (p.calibration_check.enabled) {
-    const double tolerance_px =
-        disparity_tolerance_px(rectifier_->geometry(), p.mount, p.dropoff.warning_distance_m,
-                               std::min(p.dropoff.t_gl_margin_m, p.dropoff.t_gu_margin_m));
     monitor_ = std::make_unique<CalibrationMonitor>(p.calibration_check, RowAlignmentParams{},
                                                     rectifier_->geometry(),
-                                                    p.calibration.image_size, tolerance_px);
+                                                    p.calibration.image_size, tolerance_px_);
   }
   bands_.set_full(matcher_->range(), rectifier_->geometry().size.height);
   rectified_left_.create(rectifier_->geometry().size, CV_8UC1);
@@ -107,6 +108,12 @@ void StereoStages::match(const StereoFrame& in, DisparityFrame& out) {
     }
   }
   check_calibration(in, floor_known ? &floor : nullptr, out);
+  if (!resolves_margin_) {
+    out.calibration.state = CalibrationState::kNeedsCheck;
+    out.calibration.unresolvable = true;
+    out.calibration.tolerance_px = tolerance_px_;
+    out.calibration.warming_up = false;
+  }
   out.match_ns = monotonic_ns() - start;
 }
 

@@ -69,6 +69,11 @@ class StereoStages {
   const cv::Mat& rectified_left() const { return rectified_left_; }
   // Empty when calibration_check.enabled is off.
   const CalibrationMonitor* calibration_monitor() const { return monitor_.get(); }
+  // The disparity error the drop-off margins tolerate at the warning distance, and whether
+  // it is at least what the matcher resolves (dropoff.min_resolvable_px): a rig that cannot
+  // resolve the margin reads every stereo frame as unknown, "calibration check needed".
+  double tolerance_px() const { return tolerance_px_; }
+  bool resolves_margin() const { return resolves_margin_; }
   // The rows' correction in force (the check's, or one set here: a persisted one at start).
   const RowOffsetModel& row_correction() const { return rectifier_->row_correction(); }
   void set_row_correction(const RowOffsetModel& correction) {
@@ -102,6 +107,8 @@ class StereoStages {
   FrameChange left_change_{8}, right_change_{8};  // every 8th pixel of every 8th row
   std::unique_ptr<CalibrationMonitor> monitor_;   // null when off
   bool correct_rows_ = false;
+  double tolerance_px_ = 0.0;
+  bool resolves_margin_ = true;
   FrozenCameraDetector frozen_;
   double same_change_grey_;
   int same_run_ = 0;  // pairs in a row that repeated their previous image

@@ -64,6 +64,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(dropoff, t_rl), STEPGUARD_FIELD(dropoff, t_ru),
       STEPGUARD_FIELD(dropoff, min_valid_share), STEPGUARD_FIELD(dropoff, histogram_bin_m),
       STEPGUARD_FIELD(dropoff, edge_row_share),
+      STEPGUARD_FIELD(dropoff, min_resolvable_px),
       STEPGUARD_FIELD(accessible, enabled), STEPGUARD_FIELD(accessible, block_px),
       STEPGUARD_FIELD(accessible, fine_block_px), STEPGUARD_FIELD(accessible, angle_tolerance_deg),
       STEPGUARD_FIELD(accessible, gradient_ratio), STEPGUARD_FIELD(accessible, height_tolerance_m),
@@ -434,6 +435,7 @@ dropoff:
   min_valid_share: 0.5
   histogram_bin_m: 0.02
   edge_row_share: 0.3
+  min_resolvable_px: 0.3
 accessible:
   enabled: false
   block_px: 24
@@ -572,7 +574,7 @@ log: {level: debug}
   expected.matcher.band_follow_drops = false;
   expected.dropoff = {.danger_distance_m = 1.2, .warning_distance_m = 2.0, .t_gl_margin_m = 0.05,
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
-                      .histogram_bin_m = 0.02, .edge_row_share = 0.3};
+                      .histogram_bin_m = 0.02, .edge_row_share = 0.3, .min_resolvable_px = 0.3};
   expected.accessible = {.enabled = false, .block_px = 24, .fine_block_px = 12,
                          .angle_tolerance_deg = 30.0, .gradient_ratio = 1.5,
                          .height_tolerance_m = 0.08, .min_valid_share = 0.4, .width_at_m = 1.2};
