@@ -115,7 +115,7 @@ matcher:
   # Farthest depth searched (sets the smallest disparity) [m, 0.5 .. 50]
   max_depth_m: 5.0
   # Margin of the best SAD over the second best, percent [%, 0 .. 100]
-  uniqueness_ratio: 10
+  uniqueness_ratio: 15
   # Minimum summed prefiltered texture in the window [0 .. 10000]
   texture_threshold: 10
   # Clip of the x-Sobel prefilter [1 .. 63]

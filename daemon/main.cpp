@@ -246,6 +246,8 @@ int main_with_exceptions(int argc, char** argv) {
                    "(repeatable): the robustness matrix, one row per AXIS, one column per "
                    "SEVERITY (scripts/robustness renders and passes them)")
       ->allow_extra_args(false);
+  eval->add_option("--write-disparity", eval_request.write_disparity_dir,
+                   "write each --pair's disparity to DIR as a 16-bit PNG of disparity x 256");
   eval->add_option("--matrix-resolution", eval_request.matrix_resolutions,
                    "a working resolution WxH for the robustness matrix (repeatable; default: "
                    "the configured one)")
@@ -417,8 +419,9 @@ int main_with_exceptions(int argc, char** argv) {
 
   if (eval->parsed()) {
     if (eval_request.sequences.empty() && eval_request.pairs.empty() &&
-        eval_request.groups.empty()) {
-      std::fprintf(stderr, "stepguard eval: name labelled recordings, --group or --pair\n");
+        eval_request.groups.empty() && eval_request.impaired.empty()) {
+      std::fprintf(stderr,
+                   "stepguard eval: name labelled recordings, --group, --pair or --impaired\n");
       return 2;
     }
     Config config = load(common, false);

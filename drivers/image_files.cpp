@@ -1,5 +1,7 @@
 #include "drivers/image_files.h"
 
+#include <bit>
+
 #include <png.h>
 
 #include <cstdio>
@@ -250,13 +252,17 @@ bool write_png(png_structp png, png_infop info, const cv::Mat* image,
   png_set_write_fn(png, out, &write_png_bytes, &flush_png);
   png_set_compression_level(png, 1);  // OpenCV's default: fast, the report is large
   const bool colour = image->channels() == 3;
+  const bool sixteen = image->depth() == CV_16U;
   png_set_IHDR(png, info, static_cast<png_uint_32>(image->cols),
-               static_cast<png_uint_32>(image->rows), 8,
+               static_cast<png_uint_32>(image->rows), sixteen ? 16 : 8,
                colour ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   if (colour) {
     png_set_bgr(png);
+  }
+  if (sixteen && std::endian::native == std::endian::little) {
+    png_set_swap(png);  // PNG's samples are big-endian
   }
   png_write_image(png, rows);
   png_write_end(png, info);
@@ -296,7 +302,8 @@ cv::Mat read_grey_image(const std::string& path, GreyDepth depth, std::string& e
 }
 
 std::vector<std::uint8_t> encode_png(const cv::Mat& image) {
-  CV_Assert(image.depth() == CV_8U && (image.channels() == 1 || image.channels() == 3) &&
+  CV_Assert(((image.depth() == CV_8U && (image.channels() == 1 || image.channels() == 3)) ||
+             (image.depth() == CV_16U && image.channels() == 1)) &&
             !image.empty());
   std::vector<std::uint8_t> out;
   PngFailure failure{};

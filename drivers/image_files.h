@@ -38,7 +38,8 @@ bool read_file_bytes(const std::string& path, std::vector<std::uint8_t>& bytes, 
 // reason in `error`, when the file cannot be read or decoded.
 cv::Mat read_grey_image(const std::string& path, GreyDepth depth, std::string& error);
 
-// A PNG of an 8-bit grey or BGR image (cv::imencode(".png") without imgcodecs).
+// A PNG of an 8-bit grey or BGR image, or a 16-bit grey one (cv::imencode(".png") without
+// imgcodecs).
 std::vector<std::uint8_t> encode_png(const cv::Mat& image);
 
 }  // namespace stepguard

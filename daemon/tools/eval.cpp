@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 #include "daemon/service.h"
 #include "daemon/tools/eval_report.h"
@@ -46,7 +47,8 @@ void print_matrix(const ConfusionMatrix& m) {
 
 // Scores the matcher on one rectified pair with ground truth, searching 0 .. the largest
 // ground-truth disparity, with the SAD window the config gives (auto: 9 px per 320 px).
-int score_pair(const Config& config, const std::string& spec, std::vector<StereoRow>& rows) {
+int score_pair(const Config& config, const std::string& spec, const std::string& disparity_dir,
+               std::vector<StereoRow>& rows) {
   std::vector<std::string> parts;
   std::stringstream fields(spec);
   for (std::string part; std::getline(fields, part, ',');) {
@@ -95,8 +97,34 @@ int score_pair(const Config& config, const std::string& spec, std::vector<Stereo
   roi_mask(matcher.valid_roi()).setTo(255);
   const DisparityScore all = score_disparity(disparity, 0, gt);
   const DisparityScore matchable = score_disparity(disparity, 0, gt, roi_mask);
-  std::printf("%s: %dx%d, disparities 0..%d, SAD %dx%d\n", parts[0].c_str(), left.cols, left.rows,
-              range.num_disparities - 1, range.block_size_px, range.block_size_px);
+  // A pair has no tracked floor: the guided engine then searches the whole range, as the
+  // service does while the ground is lost, and says so.
+  std::printf("%s: %dx%d, disparities 0..%d, SAD %dx%d, %s\n", parts[0].c_str(), left.cols,
+              left.rows, range.num_disparities - 1, range.block_size_px, range.block_size_px,
+              config.matcher.engine == MatcherEngine::kGuidedBm
+                  ? "guided-bm over the whole range (a pair has no tracked floor to guide it)"
+                  : "the configured engine");
+  if (!disparity_dir.empty()) {
+    cv::Mat scaled;
+    // 1/16 px to 1/256 px; the invalid (negative) become 0.
+    cv::max(disparity, 0, scaled);
+    scaled.convertTo(scaled, CV_16U, 16.0);
+    std::error_code error;
+    fs::create_directories(disparity_dir, error);
+    const fs::path out =
+        fs::path(disparity_dir) / (fs::path(parts[0]).parent_path().filename().string() + "-" +
+                                   fs::path(parts[0]).stem().string() + "-disparity.png");
+    try {
+      const std::vector<std::uint8_t> png = encode_png(scaled);
+      write_file_atomically(
+          out.string(), std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "stepguard eval: --write-disparity: cannot write %s: %s\n",
+                   out.string().c_str(), e.what());
+      return 1;
+    }
+    std::printf("  disparity (x 256, 16-bit PNG): %s\n", out.string().c_str());
+  }
   std::printf(
       "  all ground truth:  bad1 %.4f  bad2 %.4f  bad2 (missing = bad) %.4f  MAE %.3f px  "
       "density %.3f\n",
@@ -162,14 +190,24 @@ void json_scene(std::FILE* out, const SceneResult& s) {
 }
 
 // The per-scene and per-group results as JSON ("-" = stdout).
-int write_json(const Config& config, const std::string& path, const std::vector<std::string>& order,
+int write_json(const Config& config, const std::string& path, const std::vector<StereoRow>& pairs,
+               const std::vector<std::string>& order,
                const std::map<std::string, SceneResult>& scenes,
                const std::vector<NamedMatrix>& groups,
                const std::vector<RobustnessMatrix>& robustness) {
   OutputFile file(path);
   std::FILE* out = file.stream();
-  std::fprintf(out, "{\"width\":%d,\"height\":%d,\"scenes\":[", config.rectifier.width_px,
+  std::fprintf(out, "{\"width\":%d,\"height\":%d,\"pairs\":[", config.rectifier.width_px,
                config.rectifier.height_px);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const StereoRow& p = pairs[i];
+    std::fprintf(out,
+                 "%s{\"name\":\"%s\",\"width\":%d,\"height\":%d,\"bad1\":%.6f,\"bad2\":%.6f,"
+                 "\"mae_px\":%.6f,\"density\":%.6f}",
+                 i ? "," : "", p.name.c_str(), p.width_px, p.height_px, p.bad1, p.bad2,
+                 p.mean_abs_error_px, p.density);
+  }
+  std::fprintf(out, "],\"scenes\":[");
   for (std::size_t i = 0; i < order.size(); ++i) {
     std::fprintf(out, "%s", i ? "," : "");
     json_scene(out, scenes.at(order[i]));
@@ -251,7 +289,8 @@ int run_eval(const Config& config, const EvalRequest& request) {
   apply_process_settings(config);
   std::vector<StereoRow> stereo_rows;  // real pairs first, then scenes with ground truth
   for (const std::string& pair : request.pairs) {
-    if (const int status = score_pair(config, pair, stereo_rows); status != 0) {
+    if (const int status = score_pair(config, pair, request.write_disparity_dir, stereo_rows);
+        status != 0) {
       return status;
     }
   }
@@ -262,15 +301,15 @@ int run_eval(const Config& config, const EvalRequest& request) {
       std::fprintf(stderr, "stepguard eval: --report needs labelled recordings or --group\n");
       return 2;
     }
+    std::vector<RobustnessMatrix> matrices;
     if (!impaired.empty()) {
-      const std::vector<RobustnessMatrix> matrices =
-          run_robustness(config, impaired, request.matrix_resolutions);
+      matrices = run_robustness(config, impaired, request.matrix_resolutions);
       for (const RobustnessMatrix& m : matrices) {
         print_matrix(m);
       }
-      if (!request.json_path.empty()) {
-        return write_json(config, request.json_path, {}, {}, {}, matrices);
-      }
+    }
+    if (!request.json_path.empty()) {
+      return write_json(config, request.json_path, stereo_rows, {}, {}, {}, matrices);
     }
     return 0;
   }
@@ -327,7 +366,8 @@ int run_eval(const Config& config, const EvalRequest& request) {
     }
   }
   if (!request.json_path.empty() && request.resolutions.empty()) {
-    if (const int status = write_json(config, request.json_path, order, scenes, pooled, matrices);
+    if (const int status =
+            write_json(config, request.json_path, stereo_rows, order, scenes, pooled, matrices);
         status != 0) {
       return status;
     }

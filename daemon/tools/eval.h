@@ -26,6 +26,9 @@ struct EvalRequest {
   std::vector<std::string> impaired;
   std::vector<std::string> matrix_resolutions;
   std::string json_path;  // machine-readable results; empty = none
+  // Folder each --pair's disparity is written to, as a 16-bit PNG of disparity x 256 (the
+  // scene generator's ground-truth format), 0 where the matcher found none; empty = none.
+  std::string write_disparity_dir;
   // Folder for the HTML report (index.html); empty = none. With resolutions, the report
   // holds both the study and the evaluation at the configured resolution.
   std::string report_dir;

@@ -19,10 +19,15 @@ enum class MatcherEngine {
 // of the size (pipeline/stereo/coarse_guard.h).
 struct MatcherParams {
   MatcherEngine engine = MatcherEngine::kGuidedBm;
-  int block_size_px = 0;       // odd SAD window at the working resolution; 0 = auto
-  double min_depth_m = 0.8;    // nearest depth searched (sets the largest disparity)
-  double max_depth_m = 5.0;    // farthest depth searched (sets the smallest disparity)
-  int uniqueness_ratio = 10;   // percent margin of the best SAD over the second best
+  int block_size_px = 0;     // odd SAD window at the working resolution; 0 = auto
+  double min_depth_m = 0.8;  // nearest depth searched (sets the largest disparity)
+  double max_depth_m = 5.0;  // farthest depth searched (sets the smallest disparity)
+  // Percent margin of the best SAD over the second best. 15, as OpenCV's stereo sample:
+  // on the real Middlebury pairs it cuts the bad-2px rate by 15 to 34 % (cloth3 0.0185 to
+  // 0.0122, teddy 0.092 to 0.079) for 1 to 2 points of density, and on the stair carpet's
+  // real texture at 102x76 its false dangers from 2.0 % to 0.5 % (docs/robustness.md); 10
+  // let the faint texture's ambiguous matches through as drops. It costs nothing per pixel.
+  int uniqueness_ratio = 15;
   int texture_threshold = 10;  // minimum summed prefiltered texture in the window
   int prefilter_cap = 31;      // clip of the x-Sobel prefilter
   int speckle_window_px = 0;   // speckle filter window (0 disables)

@@ -107,6 +107,17 @@ tsukuba=$source_dir/../shared/data/middlebury/tsukuba
 "$stepguard" eval --pair "$tsukuba/scene1.row3.col3.ppm,$tsukuba/scene1.row3.col4.ppm,$tsukuba/truedisp.row3.col3.pgm,16" \
   > "$work/pair.txt" 2>&1
 check "eval --pair scores a real Middlebury pair" grep -q "all ground truth:  bad1 0.0[0-9]* *bad2 0.0" "$work/pair.txt"
+check "eval --pair says how the guided matcher searched it" grep -q "guided-bm over the whole range" "$work/pair.txt"
+"$stepguard" eval --pair "$tsukuba/scene1.row3.col3.ppm,$tsukuba/scene1.row3.col4.ppm,$tsukuba/truedisp.row3.col3.pgm,16" \
+  --json "$work/pair.json" --write-disparity "$work/pair-disparity" > /dev/null 2>&1
+check "eval --pair --json writes the pair's figures" grep -q '"pairs":\[{"name":"tsukuba/scene1.row3.col3.ppm",.*"bad2":0\.0' "$work/pair.json"
+# The PNG's IHDR: bit depth 16 (byte 24), colour type 0, grey (byte 25).
+check "eval --write-disparity writes a 16-bit grey PNG" \
+  test "$(od -An -tu1 -j24 -N2 "$work/pair-disparity/tsukuba-scene1.row3.col3-disparity.png" | tr -s ' ')" = " 16 0"
+"$stepguard" eval --impaired "curb/target/ideal=$walk" --matrix-resolution 160x120 > "$work/matrix.txt" 2> /dev/null
+check "eval --impaired prints the robustness matrix" grep -q "^robustness matrix at 160x120" "$work/matrix.txt"
+check "with the cell's recall, false danger and unknown share" \
+  grep -Eq "^  curb +\| ideal [01]\.[0-9]{3} / [0-9]+\.[0-9] / [0-9]+\.[0-9]" "$work/matrix.txt"
 "$stepguard" eval --pair "a.png,b.png" 2> "$work/pair.err"
 check "a malformed --pair exits 2" test $? -eq 2
 
