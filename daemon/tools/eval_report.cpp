@@ -311,7 +311,7 @@ h1 { font-size: 1.5em; } h2 { border-bottom: 1px solid #ccc; margin-top: 1.6em; 
 table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.9em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: right; }
 th { background: #f3f3f3; } caption { font-weight: bold; text-align: left; }
-td.wrong, td.miss { background: #fde0dc; } td.right { background: #e2f3dd; } td.zero { color: #aaa; }
+td.wrong, td.miss { background: #fde0dc; } td.told { background: #e8e8e8; } td.right { background: #e2f3dd; } td.zero { color: #aaa; }
 .plots { display: flex; flex-wrap: wrap; gap: 12px; }
 .confusions { display: flex; flex-wrap: wrap; gap: 18px; }
 .frames { display: flex; flex-wrap: wrap; gap: 12px; }

@@ -15,6 +15,20 @@ namespace {
 // Issue 23's bar for an impaired rig.
 constexpr double kRecallBar = 0.99;
 constexpr double kFalseDangerBar = 0.01;
+// A cell this unknown did not decide and said so: its frames are a fault the user hears
+// ("calibration check needed", "cannot see"), not a false or a missed danger. Issue 23
+// asks for exactly that where a rig cannot resolve the margin.
+constexpr double kToldUnknown = 0.95;
+
+enum class Verdict { kMeets, kMisses, kTold };
+
+Verdict verdict(const RobustnessCell& c) {
+  if (c.unknown() >= kToldUnknown && !(c.false_danger() > kFalseDangerBar)) {
+    return Verdict::kTold;
+  }
+  const bool miss = !(c.danger_recall() >= kRecallBar) || c.false_danger() > kFalseDangerBar;
+  return miss ? Verdict::kMisses : Verdict::kMeets;
+}
 
 double share(std::uint64_t part, std::uint64_t whole) {
   return whole ? static_cast<double>(part) / static_cast<double>(whole) : std::nan("");
@@ -216,16 +230,21 @@ void print_matrix(const RobustnessMatrix& m) {
         std::printf(" | %-30s", "");
         continue;
       }
-      const bool miss = !(c->danger_recall() >= kRecallBar) || c->false_danger() > kFalseDangerBar;
+      const Verdict v = verdict(*c);
       const std::string text = c->walks.label + " " + rate(c->danger_recall(), 3) + " / " +
                                rate(c->false_danger(), 1, 100.0) + " / " +
-                               rate(c->unknown(), 1, 100.0) + (miss ? " *" : "");
+                               rate(c->unknown(), 1, 100.0) +
+                               (v == Verdict::kMisses ? " *"
+                                : v == Verdict::kTold ? " !"
+                                                      : "");
       std::printf(" | %-30s", text.c_str());
     }
     std::printf("\n");
   }
-  std::printf("  (* misses the bar: recall %.2f, false danger %.0f %%)\n", kRecallBar,
-              kFalseDangerBar * 100.0);
+  std::printf(
+      "  (* misses the bar: recall %.2f, false danger %.0f %%; ! undecided and told: %.0f %% "
+      "or more unknown, a fault the user hears)\n",
+      kRecallBar, kFalseDangerBar * 100.0, kToldUnknown * 100.0);
 }
 
 void json_matrix(std::FILE* out, const RobustnessMatrix& m) {
@@ -253,7 +272,10 @@ void robustness_section(std::ostringstream& html, const std::vector<RobustnessMa
           "gives danger recall, false danger (safe frames called danger) and the share of "
           "frames left unknown, its walks' frames pooled. Marked cells miss the bar of "
           "recall "
-       << kRecallBar << " and false danger " << kFalseDangerBar * 100.0 << " %.</p>";
+       << kRecallBar << " and false danger " << kFalseDangerBar * 100.0 << " %; grey cells left "
+       << kToldUnknown * 100.0
+       << " % or more of their frames unknown and said so (a fault the user hears), as a rig "
+          "that cannot resolve the drop-off margin must.</p>";
   for (const RobustnessMatrix& m : matrices) {
     html << "<h3>" << m.width_px << "&times;" << m.height_px
          << "</h3><table><tr><th>impairment</th>";
@@ -269,11 +291,13 @@ void robustness_section(std::ostringstream& html, const std::vector<RobustnessMa
           html << "<td></td>";
           continue;
         }
-        const bool miss =
-            !(c->danger_recall() >= kRecallBar) || c->false_danger() > kFalseDangerBar;
-        html << "<td" << (miss ? " class=\"miss\"" : "") << ">" << escape(c->walks.label)
-             << "<br>recall " << rate(c->danger_recall(), 3) << "<br>false danger "
-             << rate(c->false_danger(), 1, 100.0) << " %<br>unknown "
+        const Verdict v = verdict(*c);
+        html << "<td"
+             << (v == Verdict::kMisses ? " class=\"miss\""
+                 : v == Verdict::kTold ? " class=\"told\""
+                                       : "")
+             << ">" << escape(c->walks.label) << "<br>recall " << rate(c->danger_recall(), 3)
+             << "<br>false danger " << rate(c->false_danger(), 1, 100.0) << " %<br>unknown "
              << rate(c->unknown(), 1, 100.0) << " %</td>";
       }
       html << "</tr>";

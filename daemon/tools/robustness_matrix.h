@@ -66,7 +66,8 @@ void print_matrix(const RobustnessMatrix& matrix);
 void json_matrix(std::FILE* out, const RobustnessMatrix& matrix);
 
 // The report's section: one HTML table per resolution, cells that miss issue 23's bar
-// (recall 0.99, false danger 1 %) marked.
+// (recall 0.99, false danger 1 %) marked, and those that decided almost nothing and said
+// so (95 % unknown or more) marked apart.
 void robustness_section(std::ostringstream& html, const std::vector<RobustnessMatrix>& matrices);
 
 }  // namespace stepguard

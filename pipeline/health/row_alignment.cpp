@@ -63,42 +63,52 @@ const std::vector<RowOffsetSample>& RowAlignment::measure(const cv::Mat& left, c
   if (bottom <= top || last <= first) {
     return samples_;
   }
-  for (int gr = 0; gr < params_.grid_rows; ++gr) {
-    const int v0 = top + static_cast<int>((gr + 0.5) * (bottom - top) / params_.grid_rows);
-    for (int gc = 0; gc < params_.grid_cols; ++gc) {
-      const int u0 = first + static_cast<int>((gc + 0.5) * (last - first) / params_.grid_cols);
-      double d0 = -1.0;
-      if (have_disparity) {
-        const std::int16_t d16 = disparity16.at<std::int16_t>(v0, u0);
-        if (d16 >= min_d16 && d16 > 0) {
-          d0 = d16 / 16.0;
+  const auto measure_grid = [&](double min_gradient) {
+    samples_.clear();
+    textured_ = 0;
+    for (int gr = 0; gr < params_.grid_rows; ++gr) {
+      const int v0 = top + static_cast<int>((gr + 0.5) * (bottom - top) / params_.grid_rows);
+      for (int gc = 0; gc < params_.grid_cols; ++gc) {
+        const int u0 = first + static_cast<int>((gc + 0.5) * (last - first) / params_.grid_cols);
+        double d0 = -1.0;
+        if (have_disparity) {
+          const std::int16_t d16 = disparity16.at<std::int16_t>(v0, u0);
+          if (d16 >= min_d16 && d16 > 0) {
+            d0 = d16 / 16.0;
+          }
+        }
+        if (d0 < 0.0 && floor_disparity_px != nullptr) {
+          const cv::Vec3d& plane = *floor_disparity_px;
+          const double d = plane[0] * u0 + plane[1] * v0 + plane[2];
+          d0 = d > 0.0 ? d : -1.0;
+        }
+        // The right patch, with its search, must lie inside the right view.
+        if (d0 < 0.0 || u0 - d0 < margin_u) {
+          continue;
+        }
+        float dy = 0.0F;
+        double expected = 0.0;
+        if (expected_dy_px != nullptr) {
+          const cv::Vec3d& e = *expected_dy_px;
+          expected = e[0] * u0 + e[1] * v0 + e[2];
+        }
+        if (measure_point(left, right, u0, v0, d0, min_gradient,
+                          expected_dy_px ? &expected : nullptr, &dy)) {
+          samples_.push_back({static_cast<float>(u0), static_cast<float>(v0), dy});
         }
       }
-      if (d0 < 0.0 && floor_disparity_px != nullptr) {
-        const cv::Vec3d& plane = *floor_disparity_px;
-        const double d = plane[0] * u0 + plane[1] * v0 + plane[2];
-        d0 = d > 0.0 ? d : -1.0;
-      }
-      // The right patch, with its search, must lie inside the right view.
-      if (d0 < 0.0 || u0 - d0 < margin_u) {
-        continue;
-      }
-      float dy = 0.0F;
-      double expected = 0.0;
-      if (expected_dy_px != nullptr) {
-        const cv::Vec3d& e = *expected_dy_px;
-        expected = e[0] * u0 + e[1] * v0 + e[2];
-      }
-      if (measure_point(left, right, u0, v0, d0, expected_dy_px ? &expected : nullptr, &dy)) {
-        samples_.push_back({static_cast<float>(u0), static_cast<float>(v0), dy});
-      }
     }
+  };
+  measure_grid(params_.min_gradient);
+  if (textured_ < params_.faint_points && params_.faint_min_gradient < params_.min_gradient) {
+    measure_grid(params_.faint_min_gradient);  // a faint surface (the params say why)
   }
   return samples_;
 }
 
 bool RowAlignment::measure_point(const cv::Mat& left, const cv::Mat& right, int u0, int v0,
-                                 double d0, const double* expected_dy, float* dy_px) {
+                                 double d0, double min_gradient, const double* expected_dy,
+                                 float* dy_px) {
   const int h = params_.half_window_px;
   const int side = 2 * h + 1;
   const auto n = static_cast<float>(side * side);
@@ -141,7 +151,7 @@ bool RowAlignment::measure_point(const cv::Mat& left, const cv::Mat& right, int 
       gy_energy += jac[1] * jac[1];
     }
   }
-  if (std::sqrt(gy_energy / n_d) < params_.min_gradient) {
+  if (std::sqrt(gy_energy / n_d) < min_gradient) {
     return false;  // no texture across the rows: the row offset cannot be seen here
   }
   const Eigen::LDLT<Eigen::Matrix3d> solver(normal);

@@ -18,16 +18,20 @@ struct RowOffsetSample {
 
 // Where and how the rows are measured.
 struct RowAlignmentParams {
-  int grid_cols = 12;       // points across the view ...
-  int grid_rows = 8;        // ... and down it
-  int half_window_px = 5;   // the patch is (2 h + 1)^2 pixels
-  int search_rows_px = 10;  // the coarse search's reach up and down
-  int search_cols_px = 2;   // ... and along the row, about the disparity
-  int iterations = 5;       // Gauss-Newton steps of the refinement, at most
-  // RMS vertical gradient a patch needs, grey levels a px. Real surfaces are faint: the
-  // robustness matrix's photographs (terrazzo, stair carpet, docs/robustness.md) give 3 to 6,
-  // and at 6 the check took 3 to 7 samples in 10 s and never corrected a 1 px offset there.
-  double min_gradient = 3.0;
+  int grid_cols = 12;         // points across the view ...
+  int grid_rows = 8;          // ... and down it
+  int half_window_px = 5;     // the patch is (2 h + 1)^2 pixels
+  int search_rows_px = 10;    // the coarse search's reach up and down
+  int search_cols_px = 2;     // ... and along the row, about the disparity
+  int iterations = 5;         // Gauss-Newton steps of the refinement, at most
+  double min_gradient = 6.0;  // RMS vertical gradient a patch needs, grey levels a px
+  // Real surfaces are fainter: the robustness matrix's photographs (terrazzo, stair carpet,
+  // docs/robustness.md) give 3 to 6, and at 6 alone the check took 3 to 7 samples in 10 s
+  // there and never corrected a 1 px offset. A view with fewer than faint_points textured
+  // points at min_gradient is measured again at faint_min_gradient. Not always the lower
+  // one: on a rich texture its weak patches pull a large rotation's fit off by 20 %.
+  int faint_points = 24;  // a quarter of the grid
+  double faint_min_gradient = 3.0;
   double max_residual = 10.0;  // RMS grey-level misfit above which a patch is refused
 };
 
@@ -65,7 +69,7 @@ class RowAlignment {
 
  private:
   bool measure_point(const cv::Mat& left, const cv::Mat& right, int u0, int v0, double d0,
-                     const double* expected_dy, float* dy_px);
+                     double min_gradient, const double* expected_dy, float* dy_px);
 
   RowAlignmentParams params_;
   int textured_ = 0;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,28 @@ TEST(RowAlignment, AWrongStartingDisparityIsFoundByTheSearch) {
                                           cv::Rect(cv::Point(0, 0), left.size()), 16, nullptr);
   ASSERT_GE(samples.size(), 30U);
   EXPECT_NEAR(median_dy(samples), -1.2, 0.05);
+}
+
+TEST(RowAlignment, AFaintSurfaceIsMeasuredAtTheFaintGradient) {
+  // Teddy at a quarter of its contrast, as faint as a real carpet: few of its patches reach
+  // min_gradient, so the look is made again at faint_min_gradient.
+  cv::Mat faint;
+  teddy().convertTo(faint, CV_8U, 0.25, 100.0);
+  const cv::Mat right = right_view(faint, 9.0, {0.7, 0.0, 0.0});
+  const cv::Mat disparity = constant_disparity(faint.size(), 9.0);
+  const cv::Rect all(cv::Point(0, 0), faint.size());
+  RowAlignmentParams strict;
+  strict.faint_min_gradient = strict.min_gradient;  // no second look
+  RowAlignment only_strict(strict);
+  const std::size_t strict_samples =
+      only_strict.measure(faint, right, disparity, all, 16, nullptr).size();
+  EXPECT_LT(only_strict.textured_points(), strict.faint_points);
+  RowAlignment alignment(RowAlignmentParams{});
+  const auto& samples = alignment.measure(faint, right, disparity, all, 16, nullptr);
+  std::printf("faint teddy: %zu samples at the strict gradient, %zu with the faint one\n",
+              strict_samples, samples.size());
+  ASSERT_GE(samples.size(), 2 * strict_samples + 10);
+  EXPECT_NEAR(median_dy(samples), 0.7, 0.08);
 }
 
 TEST(RowAlignment, NoTextureGivesNoSample) {

@@ -116,6 +116,17 @@ TEST(RobustnessMatrix, TheTableMarksTheCellsThatMissTheBar) {
   std::free(text);
   EXPECT_NE(json.find("\"severity\":\"severe\""), std::string::npos);
   EXPECT_NE(json.find("\"false_danger\":0.050000"), std::string::npos);
+
+  // All unknown: undecided and told (a fault), not a miss.
+  ConfusionMatrix told;
+  for (int i = 0; i < 100; ++i) {
+    told.add(DropOffState::kDanger, DropOffState::kUnknown);
+    told.add(DropOffState::kSafe, DropOffState::kUnknown);
+  }
+  std::ostringstream grey;
+  robustness_section(grey, {make_matrix(102, 76, {cell("baseline", "severe", told)})});
+  EXPECT_NE(grey.str().find("class=\"told\""), std::string::npos);
+  EXPECT_EQ(grey.str().find("class=\"miss\""), std::string::npos);
 }
 
 }  // namespace
