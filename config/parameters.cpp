@@ -411,6 +411,9 @@ constexpr std::array kParameters{
     real<&Config::dropoff, &DropOffParams::edge_row_share>(
         "dropoff.edge_row_share", "share", 0.0, 1.0,
         "A row whose below-ground share reaches this is past the edge"),
+    real<&Config::dropoff, &DropOffParams::corridor_half_width_m>(
+        "dropoff.corridor_half_width_m", "m", 0.1, 10.0,
+        "The bands hold the floor this far either side of the heading (the user's path)"),
     real<&Config::dropoff, &DropOffParams::min_resolvable_px>(
         "dropoff.min_resolvable_px", "px", 0.0, 2.0,
         "Smallest disparity step the matcher resolves: a rig whose margin at the warning "
@@ -459,7 +462,7 @@ constexpr std::array kParameters{
         "staircase.level_tolerance_m", "m", 0.005, 0.1,
         "Cells and regions this close in height are one level"),
     real<&Config::staircase, &StaircaseParams::riser_min_m>(
-        "staircase.riser_min_m", "m", 0.02, 0.5, "H_min: the lowest riser of the building code"),
+        "staircase.riser_min_m", "m", 0.02, 0.5, "H_min: the lowest riser built (IBC: 4 in)"),
     real<&Config::staircase, &StaircaseParams::riser_max_m>(
         "staircase.riser_max_m", "m", 0.05, 0.6, "H_max: the highest riser of the building code"),
     real<&Config::staircase, &StaircaseParams::riser_tolerance_m>(
@@ -467,7 +470,10 @@ constexpr std::array kParameters{
         "H_tol: levels differ by H_min - H_tol/2 .. H_max + H_tol/2"),
     real<&Config::staircase, &StaircaseParams::min_step_width_m>(
         "staircase.min_step_width_m", "m", 0.1, 5.0,
-        "A level narrower than this is not a step (a box top)"),
+        "A single step narrower than this is not one (a box top)"),
+    real<&Config::staircase, &StaircaseParams::min_flight_width_m>(
+        "staircase.min_flight_width_m", "m", 0.1, 5.0,
+        "Two or more connected steps narrower than this are no flight"),
     real<&Config::staircase, &StaircaseParams::min_level_area_m2>(
         "staircase.min_level_area_m2", "m2", 0.001, 1.0, "Levels smaller than this are noise"),
     boolean<&Config::staircase, &StaircaseParams::image_cue>(
@@ -522,6 +528,18 @@ constexpr std::array kParameters{
         "ground.max_residual_ratio", "", 0.0, 100.0,
         "A fit whose RMS residual is this many times the typical one straddles two levels and "
         "is rejected (0 = off)"),
+    real<&Config::ground, &GroundTrackerParams::attitude_tolerance_deg>(
+        "ground.attitude_tolerance_deg", "deg", 0.0, 15.0,
+        "A fit's tilt or roll further than this from the gyroscope's or the gait model's "
+        "prediction (or the near floor's own) is not the user's floor (0 = off)"),
+    real<&Config::ground, &GroundTrackerParams::attitude_rate_dps>(
+        "ground.attitude_rate_dps", "deg/s", 0.0, 500.0,
+        "Without either prediction, that tolerance grows by this per second since the last "
+        "fused fit (how fast walking turns the rig)"),
+    real<&Config::ground, &GroundTrackerParams::near_floor_tolerance_m>(
+        "ground.near_floor_tolerance_m", "m", 0.0, 0.2,
+        "A fit this far above or below the floor seen in front of the user's feet is another "
+        "level (0 = off)"),
     boolean<&Config::ground, &GroundTrackerParams::use_gait>(
         "ground.use_gait", "Predict tilt and roll with the gait model while walking"),
     boolean<&Config::ground, &GroundTrackerParams::use_gyro>(
@@ -565,6 +583,10 @@ constexpr std::array kParameters{
     real<&Config::ground_fit, &GroundFitParams::max_roll_change_deg>(
         "ground_fit.max_roll_change_deg", "deg", 0.5, 45.0,
         "A fitted roll this far from the mount's is not the user's floor"),
+    real<&Config::ground_fit, &GroundFitParams::near_floor_share>(
+        "ground_fit.near_floor_share", "share", 0.05, 1.0,
+        "The region's nearest rows, this share of them, are the floor in front of the user's "
+        "feet"),
 
     real<&Config::gait, &GaitParams::window_s>("gait.window_s", "s", 1.0, 20.0,
                                                "The rhythm is read from this much recent motion"),
@@ -762,6 +784,8 @@ constexpr std::array kCrossRules{
     // floor: that level would hide the drop the margin is there to see.
     CrossRule{"dropoff.t_gl_margin_m", Relation::kGreater, "ground_fit.max_height_change_m"},
     CrossRule{"dropoff.t_gu_margin_m", Relation::kGreater, "ground_fit.max_height_change_m"},
+    CrossRule{"dropoff.t_gl_margin_m", Relation::kGreater, "ground.near_floor_tolerance_m"},
+    CrossRule{"dropoff.t_gu_margin_m", Relation::kGreater, "ground.near_floor_tolerance_m"},
     CrossRule{"gait.max_frequency_hz", Relation::kGreater, "gait.min_frequency_hz"},
     CrossRule{"audio.danger_repeat_s", Relation::kGreater, "audio.beep_s"},
     CrossRule{"audio.warning_repeat_s", Relation::kGreater, "audio.beep_s"},

@@ -153,6 +153,8 @@ dropoff:
   histogram_bin_m: 0.01
   # A row whose below-ground share reaches this is past the edge [share, 0 .. 1]
   edge_row_share: 0.25
+  # The bands hold the floor this far either side of the heading (the user's path) [m, 0.1 .. 10]
+  corridor_half_width_m: 0.5
   # Smallest disparity step the matcher resolves: a rig whose margin at the warning distance makes less is unknown, calibration check needed [px, 0 .. 2]
   min_resolvable_px: 0.2
 
@@ -191,14 +193,16 @@ staircase:
   vertical_deg: 20.0
   # Cells and regions this close in height are one level [m, 0.005 .. 0.1]
   level_tolerance_m: 0.04
-  # H_min: the lowest riser of the building code [m, 0.02 .. 0.5]
-  riser_min_m: 0.13
+  # H_min: the lowest riser built (IBC: 4 in) [m, 0.02 .. 0.5]
+  riser_min_m: 0.1
   # H_max: the highest riser of the building code [m, 0.05 .. 0.6]
   riser_max_m: 0.185
   # H_tol: levels differ by H_min - H_tol/2 .. H_max + H_tol/2 [m, 0 .. 0.2]
   riser_tolerance_m: 0.06
-  # A level narrower than this is not a step (a box top) [m, 0.1 .. 5]
+  # A single step narrower than this is not one (a box top) [m, 0.1 .. 5]
   min_step_width_m: 0.5
+  # Two or more connected steps narrower than this are no flight [m, 0.1 .. 5]
+  min_flight_width_m: 0.4
   # Levels smaller than this are noise [m2, 0.001 .. 1]
   min_level_area_m2: 0.015
   # Look for stair edges in the image where depth is sparse [true or false]
@@ -243,6 +247,12 @@ ground:
   lost_after_s: 1.0
   # A fit whose RMS residual is this many times the typical one straddles two levels and is rejected (0 = off) [0 .. 100]
   max_residual_ratio: 2.5
+  # A fit's tilt or roll further than this from the gyroscope's or the gait model's prediction (or the near floor's own) is not the user's floor (0 = off) [deg, 0 .. 15]
+  attitude_tolerance_deg: 4.0
+  # Without either prediction, that tolerance grows by this per second since the last fused fit (how fast walking turns the rig) [deg/s, 0 .. 500]
+  attitude_rate_dps: 60.0
+  # A fit this far above or below the floor seen in front of the user's feet is another level (0 = off) [m, 0 .. 0.2]
+  near_floor_tolerance_m: 0.03
   # Predict tilt and roll with the gait model while walking [true or false]
   use_gait: true
   # Predict tilt and roll with the gyroscope where frames carry it [true or false]
@@ -276,6 +286,8 @@ ground_fit:
   max_tilt_change_deg: 15.0
   # A fitted roll this far from the mount's is not the user's floor [deg, 0.5 .. 45]
   max_roll_change_deg: 15.0
+  # The region's nearest rows, this share of them, are the floor in front of the user's feet [share, 0.05 .. 1]
+  near_floor_share: 0.4
 
 # The walking-rhythm model that predicts tilt and roll while the ground is unseen.
 gait:

@@ -127,6 +127,7 @@ add_executable(stepguard_integration_tests
   integration/haptic_walk_test.cpp
   integration/obstacle_walk_test.cpp
   integration/service_notify_test.cpp
+  integration/staircase_walk_test.cpp
   integration/walk_test.cpp
   support/mount_truth.cpp
 )

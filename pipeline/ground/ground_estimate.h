@@ -19,12 +19,24 @@ enum class GroundState : std::uint8_t {
 
 std::string_view to_string(GroundState state);
 
+// Why the tracker refused a fit the fitter found.
+enum class GroundRejection : std::uint8_t {
+  kNone,       // no fit was refused this frame
+  kStraddle,   // its residual: a plane tilted to pass between two levels
+  kNearFloor,  // it leaves the floor right in front of the user's feet: the level below
+  kAttitude,   // its tilt or roll is beyond what the gyroscope or the gait model predict
+  kJump,       // further from the prediction than the filter's gate: a jump walking cannot make
+};
+
+std::string_view to_string(GroundRejection rejection);
+
 // The ground a frame is classified against, and how it was found.
 struct GroundEstimate {
   GroundState state = GroundState::kFixed;
   Mount mount;                // the camera's pose over the floor for this frame
   bool fit_found = false;     // this frame's fit found a floor
-  bool fit_rejected = false;  // ... but it jumped further than walking can
+  bool fit_rejected = false;  // ... but the tracker refused it
+  GroundRejection rejection = GroundRejection::kNone;  // why
   GroundFitRefusal refusal = GroundFitRefusal::kNone;  // why no floor was found
   double inlier_share = 0.0;
   GaitState gait = GaitState::kUnknown;

@@ -23,6 +23,13 @@ struct GroundFitParams {
   double max_height_change_m = 0.03;
   double max_tilt_change_deg = 15.0;  // same for the tilt
   double max_roll_change_deg = 15.0;  // same for the roll
+  // The floor right in front of the user's feet: the nearest rows of the region, this share
+  // of them (at the seed mount, 0.4 is the floor from 0.62 m to 0.76 m). Every plane found
+  // is measured against the points seen there (GroundFit::near_offset_m, near_floor), so
+  // that the tracker can refuse a plane that leaves that floor: one through the level beyond
+  // an edge, tilted to pass the height check. A larger share reads the near floor's own
+  // tilt better (over more depth) but reaches nearer to an edge ahead.
+  double near_floor_share = 0.4;
 };
 
 }  // namespace stepguard

@@ -28,6 +28,56 @@ bool plane_through(const DisparityPoint& p, const DisparityPoint& q, const Dispa
   return true;
 }
 
+// Least squares of d = a (u - mu) + b (v - mv) + c over chosen points, centred on their mean
+// pixel (as GroundPlaneFitter::refit()), with what the coefficients' covariance needs.
+struct PlaneLeastSquares {
+  double mu = 0.0, mv = 0.0;
+  int n = 0;
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();        // (a, b, c at the mean pixel)
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();      // sum of [u-mu v-mv 1]^T d
+  Eigen::Matrix3d inverse = Eigen::Matrix3d::Zero();  // of the normal matrix
+  double squares = 0.0;                               // sum of d^2
+
+  DisparityPlane plane() const { return {x(0), x(1), x(2) - x(0) * mu - x(1) * mv}; }
+};
+
+// False with fewer than 4 points, or all of them in one row or column.
+template <typename Take>
+bool least_squares(std::span<const DisparityPoint> points, Take take, PlaneLeastSquares& out) {
+  double mu = 0.0, mv = 0.0;
+  int n = 0;
+  for (const DisparityPoint& p : points) {
+    if (take(p)) {
+      mu += double{p.u}, mv += double{p.v}, ++n;
+    }
+  }
+  if (n < 4) {
+    return false;
+  }
+  mu /= n, mv /= n;
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  double squares = 0.0;
+  for (const DisparityPoint& p : points) {
+    if (take(p)) {
+      const Eigen::Vector3d x(double{p.u} - mu, double{p.v} - mv, 1.0);
+      normal += x * x.transpose();
+      rhs += x * double{p.d};
+      squares += double{p.d} * double{p.d};
+    }
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> solver(normal);
+  if (solver.info() != Eigen::Success || !solver.isPositive()) {
+    return false;
+  }
+  const Eigen::Vector3d x = solver.solve(rhs);
+  if (!x.allFinite()) {
+    return false;
+  }
+  out = {mu, mv, n, x, rhs, solver.solve(Eigen::Matrix3d::Identity()), squares};
+  return true;
+}
+
 }  // namespace
 
 std::string_view to_string(GroundFitRefusal refusal) {
@@ -66,6 +116,7 @@ GroundPlaneFitter::GroundPlaneFitter(const GroundFitParams& params,
                         static_cast<std::size_t>(geometry.size.width + geometry.size.height) + 1;
   points_.resize(capacity);
   inlier_.resize(capacity);
+  near_heights_.resize(capacity);
 }
 
 const GroundFit& GroundPlaneFitter::fit(const cv::Mat& disparity16, const cv::Rect& roi,
@@ -199,9 +250,24 @@ const GroundFit& GroundPlaneFitter::fit_points(std::span<const DisparityPoint> p
     plane = refined;
     inliers = count_inliers(plane, points, true);
   }
+  judge(plane, points);
+  return fit;
+}
+
+const GroundFit& GroundPlaneFitter::judge_plane(const DisparityPlane& plane,
+                                                std::span<const DisparityPoint> points) {
+  fit_ = GroundFit{};
+  fit_.points = static_cast<int>(std::min(points.size(), inlier_.size()));
+  judge(plane, points.first(static_cast<std::size_t>(fit_.points)));
+  return fit_;
+}
+
+void GroundPlaneFitter::judge(const DisparityPlane& plane, std::span<const DisparityPoint> points) {
+  GroundFit& fit = fit_;
+  const int inliers = count_inliers(plane, points, true);
   fit.plane = plane;
   fit.inliers = inliers;
-  fit.inlier_share = static_cast<double>(inliers) / fit.points;
+  fit.inlier_share = points.empty() ? 0.0 : static_cast<double>(inliers) / fit.points;
   double squares = 0.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (inlier_[i]) {
@@ -213,10 +279,11 @@ const GroundFit& GroundPlaneFitter::fit_points(std::span<const DisparityPoint> p
     }
   }
   fit.rms_residual_m = inliers ? std::sqrt(squares / inliers) : 0.0;
-  if (fit.inlier_share < params_.min_inlier_share) {
+  if (fit.inliers < 3 || fit.inlier_share < params_.min_inlier_share) {
     fit.refusal = GroundFitRefusal::kThinSupport;
-    return fit;
+    return;
   }
+  measure_near_floor(plane, points);
   const std::optional<Mount> mount = mount_from_disparity_plane(plane, geometry_);
   if (!mount ||
       std::abs(mount->camera_height_m - configured_.camera_height_m) >
@@ -227,12 +294,124 @@ const GroundFit& GroundPlaneFitter::fit_points(std::span<const DisparityPoint> p
     if (mount) {
       fit.mount = *mount;
     }
-    return fit;
+    return;
   }
   fit.mount = *mount;
   fit.found = true;
   fit.refusal = GroundFitRefusal::kNone;
-  return fit;
+}
+
+void GroundPlaneFitter::measure_near_floor(const DisparityPlane& plane,
+                                           std::span<const DisparityPoint> points) {
+  // The region runs from its far row down to the bottom of the view, and the bottom rows see
+  // the floor nearest the camera's foot point: the floor the user stands on, which must
+  // continue into any plane taken for it. A plane through the level beyond an edge, tilted
+  // so that its height at the camera passes the height check, runs centimetres below that
+  // floor there (8 deg of tilt: 11 cm at 0.65 m), where the height check extrapolates to a
+  // foot point no camera sees; and where the edge is so close that the nearest rows see
+  // the level below themselves, the plane crosses that level at its tilt instead of lying
+  // on it. So the near floor is measured twice against the plane: the median height of its
+  // points above it, and its own plane's tilt and roll.
+  fit_.near_points = 0;
+  fit_.near_offset_m = 0.0;
+  fit_.near_floor_seen = false;
+  fit_.near_tilt_sigma_deg = fit_.near_roll_sigma_deg = 0.0;
+  if (points.empty()) {
+    return;
+  }
+  float top = points[0].v, bottom = points[0].v;
+  for (const DisparityPoint& p : points) {
+    top = std::min(top, p.v);
+    bottom = std::max(bottom, p.v);
+  }
+  const auto from =
+      static_cast<float>(double{bottom} - params_.near_floor_share * double{bottom - top});
+  const auto near = [&](const DisparityPoint& p) { return p.v >= from && p.d > 0.0F; };
+  // As the residual: a point's height over the plane along its ray, h (d - d_p) / d.
+  const auto height = [&](const DisparityPoint& p) {
+    return configured_.camera_height_m * (double{p.d} - plane.at(p.u, p.v)) / double{p.d};
+  };
+  std::size_t n = 0;
+  for (const DisparityPoint& p : points) {
+    if (near(p)) {
+      near_heights_[n++] = static_cast<float>(height(p));
+    }
+  }
+  if (n == 0) {
+    return;
+  }
+  // The median: the level most of the near floor is on, whatever an obstacle or a few
+  // mismatches there say.
+  const auto middle = near_heights_.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(near_heights_.begin(), middle,
+                   near_heights_.begin() + static_cast<std::ptrdiff_t>(n));
+  fit_.near_points = static_cast<int>(n);
+  fit_.near_offset_m = double{*middle};
+  // The near floor's own plane: least squares on the points of that level (within twice the
+  // inlier tolerance of the median: a step's two levels are further apart), then twice more
+  // on the points within the inlier tolerance of the plane found, so that it is the near
+  // floor's own and not leaning towards the plane under test (a band of heights over a
+  // plane tilted across the level cuts the level's points at a slant).
+  const double band = 2.0 * params_.inlier_tolerance_m;
+  PlaneLeastSquares ls;
+  if (!least_squares(
+          points,
+          [&](const DisparityPoint& p) {
+            return near(p) && std::abs(height(p) - fit_.near_offset_m) <= band;
+          },
+          ls)) {
+    return;  // too few, or all in one row: no tilt to read
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    const DisparityPlane level = ls.plane();
+    if (!least_squares(
+            points,
+            [&](const DisparityPoint& p) {
+              const double over =
+                  configured_.camera_height_m * (double{p.d} - level.at(p.u, p.v)) / double{p.d};
+              return near(p) && std::abs(over) <= params_.inlier_tolerance_m;
+            },
+            ls)) {
+      return;
+    }
+  }
+  const Eigen::Vector3d x = ls.x;
+  const double mu = ls.mu, mv = ls.mv;
+  const auto pose = [&](const Eigen::Vector3d& y) {
+    return mount_from_disparity_plane(DisparityPlane{y(0), y(1), y(2) - y(0) * mu - y(1) * mv},
+                                      geometry_);
+  };
+  const std::optional<Mount> mount = pose(x);
+  if (!mount) {
+    return;
+  }
+  // How well the near rows fix that plane's tilt and roll: the least squares' covariance,
+  // s^2 (N^T N)^-1 with s^2 the residuals' variance, carried to the angles through their
+  // derivatives in the plane's coefficients (central differences). The nearest rows span
+  // little depth: on rendered walks the tilt read there is good to 0.07 deg at 320x240 but
+  // 0.4 deg at 102x76 (and the matcher's errors, correlated over its blocks, make the true
+  // error about twice that), and a test of it must allow for that.
+  const double variance = std::max(0.0, ls.squares - x.dot(ls.rhs)) / (ls.n - 3);
+  const Eigen::Matrix3d covariance = variance * ls.inverse;
+  Eigen::Vector3d tilt_gradient = Eigen::Vector3d::Zero(), roll_gradient = tilt_gradient;
+  for (int i = 0; i < 3; ++i) {
+    const double step = 1e-6 * (1.0 + std::abs(x(i)));
+    Eigen::Vector3d up = x, down = x;
+    up(i) += step;
+    down(i) -= step;
+    const std::optional<Mount> a = pose(up), b = pose(down);
+    if (!a || !b) {
+      return;
+    }
+    tilt_gradient(i) = (a->tilt_deg - b->tilt_deg) / (2.0 * step);
+    roll_gradient(i) = (a->roll_deg - b->roll_deg) / (2.0 * step);
+  }
+  fit_.near_floor = *mount;
+  fit_.near_tilt_sigma_deg =
+      std::sqrt(std::max(0.0, tilt_gradient.dot(covariance * tilt_gradient)));
+  fit_.near_roll_sigma_deg =
+      std::sqrt(std::max(0.0, roll_gradient.dot(covariance * roll_gradient)));
+  fit_.near_floor_seen = true;
 }
 
 }  // namespace stepguard

@@ -43,6 +43,19 @@ struct GroundFit {
   int points = 0;               // valid points sampled in the region
   int inliers = 0;
   int samples = 0;  // RANSAC samples drawn
+  // The floor right in front of the user's feet (GroundFitParams::near_floor_share of the
+  // region's rows, the nearest) against the plane: how many valid points it holds, their
+  // median height above the plane (positive: the floor seen there is above it, as the
+  // user's floor is above a plane through the level beyond an edge), and the pose of the
+  // near floor's own plane (least squares on the points of the median's level), whose tilt
+  // and roll a floor continuing into the plane shares. Measured for every plane that came
+  // as far as the plausibility limits.
+  int near_points = 0;
+  double near_offset_m = 0.0;
+  bool near_floor_seen = false;  // near_floor holds a pose (the near rows span more than one)
+  Mount near_floor;
+  double near_tilt_sigma_deg = 0.0;  // how well the near rows fix its tilt (standard error)
+  double near_roll_sigma_deg = 0.0;  // and its roll
 };
 
 // Eq. 3 solved for m: the samples of size p needed to draw one free of contamination
@@ -69,12 +82,21 @@ class GroundPlaneFitter {
   // The fit on given points (the core of fit(), for tests and offline use).
   const GroundFit& fit_points(std::span<const DisparityPoint> points);
 
+  // What fit_points() makes of one given plane, as if RANSAC had found it: its support,
+  // residual, pose, plausibility and near floor, with no refit (for tests: the exact plane
+  // through the level beyond an edge that passes the height check).
+  const GroundFit& judge_plane(const DisparityPlane& plane, std::span<const DisparityPoint> points);
+
   // The points the last fit() sampled.
   std::span<const DisparityPoint> points() const { return {points_.data(), count_}; }
 
  private:
   int count_inliers(const DisparityPlane& plane, std::span<const DisparityPoint> points, bool mark);
   bool refit(std::span<const DisparityPoint> points, DisparityPlane& plane) const;
+  // The plane's inlier share, residual, pose and plausibility into fit_ (inlier_ marked).
+  void judge(const DisparityPlane& plane, std::span<const DisparityPoint> points);
+  // The near floor against the plane: GroundFit::near_points, near_offset_m, near_floor.
+  void measure_near_floor(const DisparityPlane& plane, std::span<const DisparityPoint> points);
 
   GroundFitParams params_;
   RectifiedGeometry geometry_;
@@ -82,6 +104,7 @@ class GroundPlaneFitter {
   double relative_tolerance_;  // |d - plane| <= this * plane: within inlier_tolerance_m
   std::vector<DisparityPoint> points_;
   std::vector<std::uint8_t> inlier_;
+  std::vector<float> near_heights_;  // the near floor's heights above the plane (scratch)
   std::size_t count_ = 0;
   std::minstd_rand random_{20261214U};
   GroundFit fit_;

@@ -19,6 +19,11 @@ constexpr double kReopenSigmaDeg = 3.0;
 constexpr double kInitialHeightSigmaM = 0.05, kInitialHeightRateSigma = 0.3;
 constexpr double kInitialAngleSigmaDeg = 8.0, kInitialAngleRateSigma = 40.0;
 
+// Fewer valid points than this in front of the user's feet say nothing about the floor there
+// (a bare patch of floor, or rows outside the matcher's view): the near-floor test is not made.
+constexpr int kMinNearFloorPoints = 10;
+constexpr double kNearFloorSigmas = 3.0;
+
 }  // namespace
 
 std::string_view to_string(GroundState state) {
@@ -31,6 +36,22 @@ std::string_view to_string(GroundState state) {
       return "predicted";
     case GroundState::kLost:
       return "lost";
+  }
+  return "?";
+}
+
+std::string_view to_string(GroundRejection rejection) {
+  switch (rejection) {
+    case GroundRejection::kNone:
+      return "none";
+    case GroundRejection::kStraddle:
+      return "straddle";
+    case GroundRejection::kNearFloor:
+      return "near floor";
+    case GroundRejection::kAttitude:
+      return "attitude";
+    case GroundRejection::kJump:
+      return "jump";
   }
   return "?";
 }
@@ -149,6 +170,29 @@ void GroundTracker::predict_with_gyro(Axis& axis, double rate_dps, double dt_s) 
   axis.p(1, 1) += drift * drift * dt_s;
 }
 
+bool GroundTracker::continues_near_floor(const GroundFit& fit) const {
+  // The floor the user stands on is seen in the region's nearest rows; a plane that passes
+  // more than near_floor_tolerance_m above or below it there is another level (the one
+  // beyond an edge, or a straddle of both), however close it passes to the camera's height,
+  // and so is one that crosses the floor seen there at another tilt or roll (the level
+  // below filling the nearest rows too, crossed by a plane tilted to pass the height check).
+  // With too little seen there, the height and attitude tests stand alone.
+  if (params_.near_floor_tolerance_m <= 0.0 || fit.near_points < kMinNearFloorPoints) {
+    return true;
+  }
+  if (std::abs(fit.near_offset_m) > params_.near_floor_tolerance_m) {
+    return false;
+  }
+  // The near rows span little depth: their own plane's angles are allowed their standard
+  // error, kNearFloorSigmas of it, on top of the attitude tolerance.
+  const double tolerance = params_.attitude_tolerance_deg;
+  return !fit.near_floor_seen || tolerance <= 0.0 ||
+         (std::abs(fit.near_floor.tilt_deg - fit.mount.tilt_deg) <=
+              tolerance + kNearFloorSigmas * fit.near_tilt_sigma_deg &&
+          std::abs(fit.near_floor.roll_deg - fit.mount.roll_deg) <=
+              tolerance + kNearFloorSigmas * fit.near_roll_sigma_deg);
+}
+
 bool GroundTracker::gate(const Axis& axis, double measured, double noise, double sigmas) {
   const double innovation = measured - axis.x(0);
   const double variance = axis.p(0, 0) + noise * noise;
@@ -208,6 +252,7 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
   GroundEstimate& e = estimate_;
   e.fit_found = fit.found;
   e.fit_rejected = false;
+  e.rejection = GroundRejection::kNone;
   e.refusal = fit.refusal;
   e.inlier_share = fit.inlier_share;
   if (!params_.enabled) {
@@ -246,10 +291,12 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
   t_ns_ = t_ns;
   // While walking, the gait model predicts the rotations better than constant rates (the
   // gyroscope, when there is one, better still).
+  bool gait_used = false;
   if (!gyro_used && params_.use_gait && e.state != GroundState::kLost) {
     if (const auto attitude = gait_.predict(t_ns)) {
       tilt_.x(0) = attitude->pitch_deg;
       roll_.x(0) = attitude->roll_deg;
+      gait_used = true;
     }
   }
 
@@ -259,7 +306,24 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
   const bool straddle = params_.max_residual_ratio > 0.0 && fit.found &&
                         fused_fits_ >= kFitsForTypicalResidual &&
                         fit.rms_residual_m > params_.max_residual_ratio * typical_rms_m_;
-  if (fit.found && !straddle) {
+  if (straddle) {
+    e.rejection = GroundRejection::kStraddle;
+  } else if (fit.found && !continues_near_floor(fit)) {
+    e.rejection = GroundRejection::kNearFloor;
+  } else if (fit.found && e.state != GroundState::kLost) {
+    // Against what the rig is known to have done since the last fused fit. (Lost, the pose
+    // is the configured mount, a guess: the fitter's limits hold the fit to it.)
+    double tolerance = params_.attitude_tolerance_deg;
+    if (!gyro_used && !gait_used) {
+      tolerance += params_.attitude_rate_dps * static_cast<double>(t_ns - last_fused_ns_) * 1e-9;
+    }
+    if (params_.attitude_tolerance_deg > 0.0 &&
+        (std::abs(fit.mount.tilt_deg - tilt_.x(0)) > tolerance ||
+         std::abs(fit.mount.roll_deg - roll_.x(0)) > tolerance)) {
+      e.rejection = GroundRejection::kAttitude;
+    }
+  }
+  if (fit.found && e.rejection == GroundRejection::kNone) {
     const Mount& m = fit.mount;
     const double s = params_.gate_sigma;
     const auto height_ok = [&] {
@@ -273,7 +337,9 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
     if (!accept && gyro_mode_ && height_ok() && ++angle_refusals_ >= kRefusalsToReopen) {
       // Fits that keep disagreeing with the gyroscope's angles at a sound height are the
       // floor's own slope changing (onto a ramp), which no gyroscope sees: reopen the
-      // angles to them rather than hold a wrong tilt until the ground is lost.
+      // angles to them rather than hold a wrong tilt until the ground is lost. (Never
+      // beyond attitude_tolerance_deg of the gyroscope's, tested above: a plane through the
+      // level below, tilted to pass the height test, is refused however often it comes.)
       for (Axis* axis : {&tilt_, &roll_}) {
         axis->p(0, 0) += kReopenSigmaDeg * kReopenSigmaDeg;
       }
@@ -292,11 +358,10 @@ const GroundEstimate& GroundTracker::update(std::int64_t t_ns, const GroundFit& 
       const double weight = std::max(0.05, 1.0 / fused_fits_);
       typical_rms_m_ += weight * (fit.rms_residual_m - typical_rms_m_);
     } else {
-      e.fit_rejected = true;
+      e.rejection = GroundRejection::kJump;
     }
-  } else if (straddle) {
-    e.fit_rejected = true;
   }
+  e.fit_rejected = e.rejection != GroundRejection::kNone;
   if (!fused) {
     // No evidence this frame: hold the last estimate rather than extrapolate rates that a
     // few noisy fits next to an edge can make large (the uncertainty still grows). While

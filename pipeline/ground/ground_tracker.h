@@ -27,7 +27,11 @@ namespace stepguard {
 // the classic inclinometer filter: the fits then pull both the angle and the bias, and a
 // gap is bridged by what the body did, a bump or a stumble the gait model cannot know, not
 // by what walking usually does. Each axis is its own position-rate filter: the axes' noises
-// are independent, and 2x2 filters cost a Cortex-A8 nothing. Allocates nothing per frame.
+// are independent, and 2x2 filters cost a Cortex-A8 nothing. A fit that would put the level
+// beyond an edge under the user is refused whatever the filter's gate says: one whose tilt or
+// roll leaves the gyroscope's or the gait model's prediction, or that leaves the floor seen
+// right in front of the user's feet (GroundTrackerParams::attitude_tolerance_deg,
+// near_floor_tolerance_m; issue 23). Allocates nothing per frame.
 class GroundTracker {
  public:
   // rectified_from_camera turns the gyroscope's rates from the camera's axes into those the
@@ -65,6 +69,8 @@ class GroundTracker {
   // the bias and its variance for the next time the gyroscope drives them.
   void enter_gyro_mode(std::int64_t t_ns);
   void leave_gyro_mode(std::int64_t t_ns);
+  // The fit's plane agrees with the floor seen right in front of the user's feet.
+  bool continues_near_floor(const GroundFit& fit) const;
   static bool gate(const Axis& axis, double measured, double noise, double sigmas);
   static void correct(Axis& axis, double measured, double noise);
   Mount mount_of(const Axis& height, const Axis& tilt, const Axis& roll) const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -71,6 +72,8 @@ DropOffClassifier::DropOffClassifier(const DropOffParams& params, const Rectifie
   const auto rows = static_cast<std::size_t>(geometry.size.height);
   height_coefficient_.resize(rows);
   row_floor_distance_m_.resize(rows);
+  row_first_.resize(rows);
+  row_end_.resize(rows);
   row_valid_.resize(rows);
   row_below_.resize(rows);
   if (!set_mount(mount)) {
@@ -135,6 +138,7 @@ bool DropOffClassifier::set_mount(const Mount& mount) {
         static_cast<float>(f_t * (down[1] * (v - geometry_.cy_px) / geometry_.fy_px + down[2] -
                                   down[0] * geometry_.cx_px / geometry_.fx_px));
   }
+  set_corridor(mount, down);
   // Heights are kept in the frame of the configured mount: shifted so that the tracked floor
   // lies at the configured camera height. T_G and the histograms then mean the same on every
   // frame, and threshold training and the operating curves apply to tracked frames as they
@@ -145,6 +149,46 @@ bool DropOffClassifier::set_mount(const Mount& mount) {
   mount_ = mount;
   configured_ = true;
   return true;
+}
+
+void DropOffClassifier::set_corridor(const Mount& mount, const cv::Vec3d& down) {
+  // The floor point of pixel (x, y) (x = (u - cx) / fx) lies h (l . r) / (n . r) to the side
+  // of the heading, for the ray r = (x, y, 1), the floor's down normal n and its lateral
+  // axis l = n x f: with n . r = n0 + nx x and l . r = l0 + lx x along a row, the columns
+  // where it is +-W follow from a linear equation, and between them it is within W (it is
+  // monotonic in x where the ray meets the floor, n . r > 0).
+  const cv::Vec3d forward = cv::normalize(cv::Vec3d(0.0, 0.0, 1.0) - down[2] * down);
+  const cv::Vec3d lateral = down.cross(forward);
+  const double h = mount.camera_height_m;
+  const double w = params_.corridor_half_width_m;
+  const int width = geometry_.size.width;
+  for (int v = 0; v < geometry_.size.height; ++v) {
+    const double y = (v - geometry_.cy_px) / geometry_.fy_px;
+    const double n0 = down[1] * y + down[2], nx = down[0];
+    const double l0 = lateral[1] * y + lateral[2], lx = lateral[0];
+    double x_lo = -std::numeric_limits<double>::infinity();
+    double x_hi = std::numeric_limits<double>::infinity();
+    for (const double side : {-1.0, 1.0}) {
+      const double denominator = h * lx - side * w * nx;
+      if (std::abs(denominator) < 1e-12) {
+        continue;  // the floor never lies W to that side along this row
+      }
+      const double x = (side * w * n0 - h * l0) / denominator;
+      if (n0 + nx * x <= 0.0) {
+        continue;  // ... or only behind the horizon
+      }
+      (side < 0.0 ? x_lo : x_hi) = x;
+    }
+    if (x_lo > x_hi) {
+      std::swap(x_lo, x_hi);
+    }
+    const double u_lo = std::max(0.0, std::ceil(geometry_.cx_px + geometry_.fx_px * x_lo));
+    const double u_hi = std::min(static_cast<double>(width),
+                                 std::floor(geometry_.cx_px + geometry_.fx_px * x_hi) + 1.0);
+    const auto i = static_cast<std::size_t>(v);
+    row_first_[i] = static_cast<int>(std::min(u_lo, static_cast<double>(width)));
+    row_end_[i] = std::max(row_first_[i], static_cast<int>(std::max(u_hi, 0.0)));
+  }
 }
 
 DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::Rect& roi,
@@ -172,11 +216,13 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
     HeightHistogram& band = lower ? lower_ : upper_;
     heights.t_g_m = static_cast<float>(lower ? t_gl_m_ : t_gu_m_);
     heights.coefficient16 = height_coefficient_[i] * 16.0F;
+    const int first = std::max(area.x, row_first_[i]);
+    const int end = std::max(first, std::min(area.x + area.width, row_end_[i]));
     const RowTally tally =
-        tally_row_heights(disparity16.ptr<std::int16_t>(v), area.x, area.x + area.width, heights,
+        tally_row_heights(disparity16.ptr<std::int16_t>(v), first, end, heights,
                           histograms_ ? (lower ? lower_tally_ : upper_tally_).data() : nullptr);
     band.valid += tally.valid;
-    band.pixels += static_cast<std::uint32_t>(area.width);
+    band.pixels += static_cast<std::uint32_t>(end - first);
     row_valid_[i] = tally.valid;
     row_below_[i] = tally.below;
     (lower ? lower_below : upper_below) += tally.below;
@@ -216,9 +262,11 @@ DropOffResult DropOffClassifier::classify(const cv::Mat& disparity16, const cv::
     const bool danger = result.state == DropOffState::kDanger;
     const int band_begin = std::max(row_begin, danger ? lower_first_ : upper_first_);
     const int band_end = std::min(row_end, danger ? lower_end_ : upper_end_);
-    const auto min_row_valid = static_cast<std::uint32_t>(area.width / 4);
     for (int v = band_end - 1; v >= band_begin; --v) {
       const auto i = static_cast<std::size_t>(v);
+      const int first = std::max(area.x, row_first_[i]);
+      const int end = std::min(area.x + area.width, row_end_[i]);
+      const auto min_row_valid = static_cast<std::uint32_t>(std::max(0, end - first) / 4);
       if (row_valid_[i] > min_row_valid &&
           row_below_[i] >= params_.edge_row_share * row_valid_[i]) {
         result.distance_m = row_floor_distance_m_[i];

@@ -19,7 +19,7 @@ namespace stepguard {
 struct HeightHistogram {
   std::vector<std::uint32_t> counts;
   std::uint32_t valid = 0;   // pixels with depth
-  std::uint32_t pixels = 0;  // pixels of the band inside the matchable columns
+  std::uint32_t pixels = 0;  // pixels of the band inside the matchable columns and the corridor
 };
 
 // Valid pixels of the histogram lying deeper than t_g_m below the camera (Algorithm 1's
@@ -46,8 +46,10 @@ DropOffState predict(bool lower_positive, bool lower_readable, bool upper_positi
 //
 // The bands are the image rows whose flat-floor distance falls in [0, danger_distance_m)
 // (lower) and [danger_distance_m, warning_distance_m) (upper); at the paper's mount they
-// are the lower and upper halves of the image. Buffers are sized at construction:
-// classify() allocates nothing.
+// are the lower and upper halves of the image. Each row is read only where the floor lies
+// within corridor_half_width_m of the camera's heading (the user's path; at the paper's
+// mount, nearly the whole row). Buffers are sized at construction: classify() allocates
+// nothing.
 class DropOffClassifier {
  public:
   DropOffClassifier(const DropOffParams& params, const RectifiedGeometry& geometry,
@@ -84,6 +86,9 @@ class DropOffClassifier {
   double t_gu_m() const { return t_gu_m_; }
 
  private:
+  // The columns of each row whose floor lies within the corridor, for a pose.
+  void set_corridor(const Mount& mount, const cv::Vec3d& down);
+
   DropOffParams params_;
   RectifiedGeometry geometry_;
   double t_gl_m_ = 0.0;
@@ -98,6 +103,7 @@ class DropOffClassifier {
   std::vector<float> height_coefficient_;
   float column_slope_ = 0.0F;
   std::vector<double> row_floor_distance_m_;
+  std::vector<int> row_first_, row_end_;  // per row: the columns of the corridor
   std::vector<std::uint32_t> row_valid_;
   std::vector<std::uint32_t> row_below_;
   HeightHistogram lower_;

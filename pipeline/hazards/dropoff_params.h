@@ -21,6 +21,14 @@ struct DropOffParams {
   double min_valid_share = 0.30;     // less valid depth than this in a band: unknown
   double histogram_bin_m = 0.01;     // bin width of Algorithm 1's height histogram
   double edge_row_share = 0.25;      // a row whose below-ground share reaches this is past the edge
+  // The bands hold the floor within this of the camera's heading, either side: the
+  // rollator's path (about 0.6 m wide) with room to veer. A 36 degree view at the paper's
+  // mount (the scene generator's rig) sees about that much of the bands, 0.4 m either side
+  // at 1 m and 0.6 m at 1.69 m; a Kinect's 70 degrees sees 1.2 m to either side at 1.69 m,
+  // where beside a staircase up it reads the floor 4 to 7 cm low
+  // (../shared/data/real/kinect2-stairs: a drop-off warning at 1.57 m on a safe floor). A
+  // drop beside the path is not in the way.
+  double corridor_half_width_m = 0.5;
   // The smallest systematic disparity step the matcher resolves on a floor. A drop of the
   // margin at the warning distance moves the floor's disparity by disparity_tolerance_px()
   // (pipeline/health/calibration_tolerance.h); a rig and working resolution that make it

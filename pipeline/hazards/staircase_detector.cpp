@@ -15,6 +15,24 @@ namespace {
 // A band of a step's width needs this many pixels for its edge to count.
 constexpr std::uint32_t kMinBandPixels = 12;
 
+// Regions of one height are one level when they lie together (section 4 joins the regions
+// of a level by their connectivity, not by their height alone): when they touch (apart by
+// a cell or two that did not read as horizontal), or lie side by side at the same distance
+// and this close across: the pieces of a tread either side of a person on the stairs (30
+// to 40 cm wide, their depth spread a little past their silhouette), or of a far tread
+// seen as a strip at the top of the view. A table or a shelf at a tread's height beyond the
+// top of a flight does not join it (it made the top step metres deep, and the widest
+// level, whose axes give the stairs' direction, turned the flight by 70 degrees).
+constexpr double kLevelTouchGapM = 0.1;
+constexpr double kLevelJoinGapM = 0.5;
+// A step is connected to the one below it (section 5.1's connectivity test). Going up their
+// footprints meet (the riser between them has no depth; a cell or two next to it may not
+// read as horizontal): 15 cm apart at most, so that a shelf or a box beside the top of a
+// flight is not a step of it. Going down they are apart by the part of the lower tread
+// hidden behind the nosing above it, less than a tread.
+constexpr double kStepUpConnectGapM = 0.15;
+constexpr double kStepDownConnectGapM = 0.5;
+
 // The principal axes of a 2-D covariance: the unit eigenvector of the larger eigenvalue,
 // and both eigenvalues.
 struct Axes2 {
@@ -36,6 +54,33 @@ Axes2 principal_axes(double cff, double cfl, double cll) {
 }
 
 }  // namespace
+
+void StaircaseDetector::Box::add(double f, double l) {
+  f_lo = std::min(f_lo, f);
+  f_hi = std::max(f_hi, f);
+  l_lo = std::min(l_lo, l);
+  l_hi = std::max(l_hi, l);
+}
+
+void StaircaseDetector::Box::add(const Box& other) {
+  f_lo = std::min(f_lo, other.f_lo);
+  f_hi = std::max(f_hi, other.f_hi);
+  l_lo = std::min(l_lo, other.l_lo);
+  l_hi = std::max(l_hi, other.l_hi);
+}
+
+bool StaircaseDetector::Box::beside(const Box& other) const {
+  const double overlap = std::min(f_hi, other.f_hi) - std::max(f_lo, other.f_lo);
+  const double shorter = std::min(f_hi - f_lo, other.f_hi - other.f_lo);
+  // (A cell's centres round the extents: 5 cm.)
+  return overlap >= 0.5 * shorter - 0.05;
+}
+
+double StaircaseDetector::Box::gap(const Box& other) const {
+  const double df = std::max({0.0, f_lo - other.f_hi, other.f_lo - f_hi});
+  const double dl = std::max({0.0, l_lo - other.l_hi, other.l_lo - l_hi});
+  return std::hypot(df, dl);
+}
 
 std::string_view to_string(StairDirection direction) {
   switch (direction) {
@@ -75,6 +120,10 @@ StaircaseDetector::StaircaseDetector(const StaircaseParams& params,
   regions_.reserve(cells);
   region_level_.reserve(cells);
   levels_.reserve(cells);
+  floor_beside_.reserve(cells);
+  floor_sum_.reserve(cells);
+  floor_weight_.reserve(cells);
+  wanted_.reserve(cells);
   projections_.reserve(cells);
   histogram_.resize(kMaxBands *
                     (static_cast<std::size_t>(200.0 * (params_.max_range_m + 1.0)) + 1));
@@ -268,6 +317,7 @@ void StaircaseDetector::grow_regions() {
       const int r = i / cols_, col = i % cols_;
       region.col_min = std::min(region.col_min, col);
       region.col_max = std::max(region.col_max, col);
+      region.box.add(cell_f_[ui], cell_l_[ui]);
       const int neighbours[4] = {r > 0 ? i - cols_ : -1, r + 1 < rows_ ? i + cols_ : -1,
                                  col > 0 ? i - 1 : -1, col + 1 < cols_ ? i + 1 : -1};
       for (const int j : neighbours) {
@@ -287,8 +337,11 @@ void StaircaseDetector::grow_regions() {
 }
 
 void StaircaseDetector::form_levels() {
-  // Planar regions of one height (within level_tolerance_m) are one level: a tread split by
-  // an occlusion (a person on the stairs) is still one step. The floor is the level at 0.
+  // Planar regions of one height (within level_tolerance_m) that lie together (within
+  // kLevelJoinGapM) are one level: a tread split by an occlusion (a person on the stairs)
+  // is still one step, and a table top at a tread's height across the room is a level of
+  // its own (joined, it made the tread metres wide and turned the stairs' direction). The
+  // floor is the largest level at 0.
   levels_.clear();
   region_level_.assign(regions_.size(), -1);
   for (std::size_t r = 0; r < regions_.size(); ++r) {
@@ -303,7 +356,10 @@ void StaircaseDetector::form_levels() {
     }
     int level = -1;
     for (std::size_t k = 0; k < levels_.size(); ++k) {
-      if (std::abs(levels_[k].height_m - h) <= params_.level_tolerance_m) {
+      const double gap = levels_[k].box.gap(region.box);
+      if (std::abs(levels_[k].height_m - h) <= params_.level_tolerance_m &&
+          (gap <= kLevelTouchGapM ||
+           (gap <= kLevelJoinGapM && levels_[k].box.beside(region.box)))) {
         level = static_cast<int>(k);
         break;
       }
@@ -324,6 +380,7 @@ void StaircaseDetector::form_levels() {
     l.area_m2 += region.area_m2;
     l.col_min = std::min(l.col_min, region.col_min);
     l.col_max = std::max(l.col_max, region.col_max);
+    l.box.add(region.box);
     region_level_[r] = level;
   }
 }
@@ -348,6 +405,54 @@ double StaircaseDetector::quantile(int level, double a_f, double a_l, double sha
   return static_cast<double>(projections_[k]);
 }
 
+void StaircaseDetector::floor_beside_levels(int sign, double floor_h, double lo, double hi) const {
+  // For each level that could be a first step, the mean height of the floor's cells just
+  // before it, across its width: up to kFloorBesideUpM before its near edge going up (the
+  // riser's foot), up to kFloorBesideDownM going down (the floor's end lies a hidden strip
+  // of the tread before the tread's visible start).
+  constexpr double kFloorBesideUpM = 0.3, kFloorBesideDownM = 0.6;
+  const double reach = sign > 0 ? kFloorBesideUpM : kFloorBesideDownM;
+  const double min_points = 2.0 * cell_px_ * cell_px_;  // two cells' worth
+  floor_beside_.assign(levels_.size(), std::numeric_limits<double>::quiet_NaN());
+  floor_sum_.assign(levels_.size(), 0.0);
+  floor_weight_.assign(levels_.size(), 0.0);
+  wanted_.clear();
+  for (std::size_t k = 0; k < levels_.size(); ++k) {
+    const double rise = sign * (levels_[k].height_m - floor_h);
+    if (levels_[k].area_m2 >= params_.min_level_area_m2 && rise >= lo - params_.level_tolerance_m &&
+        rise <= hi + params_.level_tolerance_m) {
+      wanted_.push_back(static_cast<std::int32_t>(k));
+    }
+  }
+  if (wanted_.empty()) {
+    return;
+  }
+  for (std::size_t i = 0; i < label_.size(); ++i) {
+    if (!horizontal_[i] || label_[i] < 0) {
+      continue;
+    }
+    const int level = region_level_[static_cast<std::size_t>(label_[i])];
+    if (level < 0 ||
+        std::abs(levels_[static_cast<std::size_t>(level)].height_m) > params_.level_tolerance_m) {
+      continue;  // not the floor
+    }
+    for (const std::int32_t k : wanted_) {
+      const Box& box = levels_[static_cast<std::size_t>(k)].box;
+      if (cell_l_[i] >= box.l_lo && cell_l_[i] <= box.l_hi && cell_f_[i] <= box.f_lo &&
+          cell_f_[i] >= box.f_lo - reach) {
+        floor_sum_[static_cast<std::size_t>(k)] += cells_[i].h;
+        floor_weight_[static_cast<std::size_t>(k)] += cells_[i].n;
+      }
+    }
+  }
+  for (const std::int32_t k : wanted_) {
+    const auto uk = static_cast<std::size_t>(k);
+    if (floor_weight_[uk] >= min_points) {
+      floor_beside_[uk] = floor_sum_[uk] / floor_weight_[uk];
+    }
+  }
+}
+
 StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out) const {
   StaircaseModel model;
   out.n = 0;
@@ -363,41 +468,66 @@ StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out) const {
       floor_level = static_cast<int>(k);
     }
   }
-  // Chain levels from the floor by risers within the code's band (section 5.1).
+  // Chain levels from the floor by risers within the code's band (section 5.1), bottom-up:
+  // the paper takes the step candidates by height, each connected to the level below it.
   const double lo = params_.riser_min_m - params_.riser_tolerance_m / 2.0;
   const double hi = params_.riser_max_m + params_.riser_tolerance_m / 2.0;
+  floor_beside_levels(sign, floor_h, lo, hi);
   int chain[16];
   int n = 0;
   double previous_h = floor_h;
-  double previous_f = 0.0, previous_l = 0.0;
-  bool first = true;
+  const Level* previous = nullptr;  // the floor: a first step stands on it wherever it is
+  const double connect_gap = sign > 0 ? kStepUpConnectGapM : kStepDownConnectGapM;
+  // The rise of a level from the step below it; a first step's from the floor beside it
+  // (section 5.1: the first step is connected to the floor), where that is seen: the floor's
+  // level as a whole may lie a centimetre or two off under a slightly wrong roll or tilt,
+  // which is a fifth of a low riser.
+  const auto rise_of = [&](std::size_t k) {
+    const double base = n == 0 && std::isfinite(floor_beside_[k]) ? floor_beside_[k] : previous_h;
+    return sign * (levels_[k].height_m - base);
+  };
+  // The risers of a flight are equal (the building codes allow them 1 cm apart): from the
+  // second step on, a rise further than H_tol from the flight's riser so far (each is
+  // measured within H_tol/2) is none of its steps. With risers from 7 cm, a strip of a
+  // riser read as horizontal at the top of the view (the matcher's window smears a grazing
+  // tread into it) lay 7 cm above the tread below a 17 cm riser and was taken for a step.
+  const auto candidate = [&](std::size_t k) {
+    const Level& l = levels_[k];
+    const double rise = rise_of(k);
+    const bool even =
+        n == 0 || std::abs(rise - sign * (previous_h - floor_h) / n) <= params_.riser_tolerance_m;
+    return rise >= lo && rise <= hi && even && l.area_m2 >= params_.min_level_area_m2 &&
+           (previous == nullptr || previous->box.gap(l.box) <= connect_gap);
+  };
   for (;;) {
-    // Of the levels a riser away, the largest: a tread, rather than a strip of a riser or
-    // of noise that happens to lie at a height between two.
+    // The next step is the lowest candidate, not the largest: with risers under half the
+    // band (10 cm ones in a band up to 21.5 cm) the step after it is a candidate too, and
+    // the larger, so taking the largest skipped every other step and read the risers double.
+    double lowest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < levels_.size(); ++k) {
+      if (candidate(k)) {
+        lowest = std::min(lowest, rise_of(k));
+      }
+    }
+    // Of the candidates less than a riser above the lowest (two levels so close cannot both
+    // be steps: one is a strip of a riser, or noise, at a height between two treads), the
+    // largest: the tread.
     int best = -1;
     for (std::size_t k = 0; k < levels_.size(); ++k) {
-      const Level& l = levels_[k];
-      const double rise = sign * (l.height_m - previous_h);
-      if (rise < lo || rise > hi || l.area_m2 < params_.min_level_area_m2) {
-        continue;
-      }
-      // Connected: a step is within a metre of the one before (a table top is not).
-      if (!first && std::hypot(l.forward_m - previous_f, l.lateral_m - previous_l) > 1.0) {
-        continue;
-      }
-      if (best < 0 || l.area_m2 > levels_[static_cast<std::size_t>(best)].area_m2) {
+      if (candidate(k) && rise_of(k) < lowest + lo &&
+          (best < 0 || levels_[k].area_m2 > levels_[static_cast<std::size_t>(best)].area_m2)) {
         best = static_cast<int>(k);
       }
     }
     if (best < 0 || n == 16) {
       break;
     }
+    if (n == 0 && std::isfinite(floor_beside_[static_cast<std::size_t>(best)])) {
+      floor_h = floor_beside_[static_cast<std::size_t>(best)];  // the flight's own floor
+    }
     chain[n++] = best;
-    const Level& l = levels_[static_cast<std::size_t>(best)];
-    previous_h = l.height_m;
-    previous_f = l.forward_m;
-    previous_l = l.lateral_m;
-    first = false;
+    previous = &levels_[static_cast<std::size_t>(best)];
+    previous_h = previous->height_m;
   }
   if (n == 0) {
     return model;
@@ -433,15 +563,16 @@ StaircaseModel StaircaseDetector::model_chain(int sign, Chain& out) const {
     dir_f = -dir_f;
     dir_l = -dir_l;
   }
-  // A single step must show its width, and so must steps up (box tops, whose ends show). A
-  // flight of two or more down, below the floor where no box top is, may be cut off by a
-  // narrow view: looking down from its top, a 35 degree view spans about 0.5 m of it. (Its
-  // steps together reach both sides; each may not, one cut off left, one right. Half the
-  // width still shows.)
+  // A single step must show min_step_width_m (a box top may look like one); a flight of two
+  // or more, min_flight_width_m (a narrow flight is 0.6 m wide). A flight down, below the
+  // floor where no box top is, may be cut off by a narrow view: looking down from its top, a
+  // 35 degree view spans about 0.5 m of it. (Its steps together reach both sides; each may
+  // not, one cut off left, one right. Half the width still shows.)
   const bool cut_off_flight_down = sign < 0 && n >= 2 && col_min <= first_col &&
                                    col_max >= last_col &&
                                    best_width >= params_.min_step_width_m / 2.0;
-  if (best_width < params_.min_step_width_m && !cut_off_flight_down) {
+  const double min_width = n >= 2 ? params_.min_flight_width_m : params_.min_step_width_m;
+  if (best_width < min_width && !cut_off_flight_down) {
     return model;  // a box top, or a strip of noise
   }
   // Risers: the least-squares slope of height over level number through the floor.

@@ -26,13 +26,15 @@ enum class SurfaceClass : std::uint8_t { kNone, kFloor, kStep, kWall, kObstacle 
 // horizontal cells are grown into regions of one height (region growing over the grid's
 // neighbours), a region whose heights scatter is not planar, and planar regions are
 // classified against the floor: the floor itself, or step candidates from
-// H_min - H_tol/2 above or below it. Candidates of one height form a level; levels chained
-// from the floor by risers within the code's band make the staircase, and the PCA of each
-// level's footprint gives the width and the stairs' direction (section 5.2). Risers are
-// the least-squares slope of level height over level number, treads the mean distance
-// between consecutive step edges along that direction: near edges going up (a riser's
-// foot is seen), far edges going down (a nosing is seen, the tread's back is hidden by
-// the step above). A single step must be min_step_width_m wide, so a box top is not one.
+// H_min - H_tol/2 above or below it. Candidates of one height that lie together form a
+// level; levels chained from the floor make the staircase: taken by height, the lowest
+// first, each a riser within the code's band above (or below) the one before, connected to
+// it, and with the flight's even risers (section 5.1). The PCA of each level's footprint
+// gives the width and the stairs' direction (section 5.2). Risers are the least-squares
+// slope of level height over level number, treads the mean distance between consecutive
+// step edges along that direction: near edges going up (a riser's foot is seen), far edges
+// going down (a nosing is seen, the tread's back is hidden by the step above). A single
+// step must be min_step_width_m wide, so a box top is not one; a flight min_flight_width_m.
 // Buffers are sized at construction: detect() allocates nothing.
 class StaircaseDetector {
  public:
@@ -41,8 +43,22 @@ class StaircaseDetector {
   StaircaseModel detect(const cv::Mat& disparity16, const cv::Rect& roi, int min_valid_disparity16,
                         const Mount& floor);
 
-  // Levels found in the last detect() (for tests and evaluation): height above the floor
-  // and footprint centroid, floor level first.
+  // A footprint's extent on the floor: forward and lateral, from its cells' centres.
+  struct Box {
+    double f_lo = 1e9, f_hi = -1e9, l_lo = 1e9, l_hi = -1e9;
+    void add(double f, double l);
+    void add(const Box& other);
+    // The distance between two footprints (0 where they overlap).
+    double gap(const Box& other) const;
+    // Whether two footprints lie at the same distance ahead: their forward extents overlap
+    // by half the shorter one's.
+    bool beside(const Box& other) const;
+  };
+
+  // Levels found in the last detect() (for tests and evaluation): height above the floor,
+  // footprint centroid and extent. A level is the regions of one height that lie together
+  // (section 4: a tread split by an occlusion is one step, a table at its height elsewhere
+  // is not).
   struct Level {
     double height_m = 0.0;
     double area_m2 = 0.0;
@@ -50,6 +66,7 @@ class StaircaseDetector {
     double sum_w = 0.0;                       // cell weight (points)
     double ff = 0.0, fl = 0.0, ll = 0.0;      // weighted second moments of the footprint
     int col_min = 1 << 30, col_max = -1;      // grid columns its cells reach
+    Box box;                                  // its cells' footprint
   };
   const std::vector<Level>& levels() const { return levels_; }
   // The class of each cell in the last detect(), row by row (cols() x rows() cells of
@@ -68,6 +85,7 @@ class StaircaseDetector {
     double w = 0, f = 0, l = 0, h = 0, hh = 0, ff = 0, fl = 0, ll = 0;
     double area_m2 = 0.0;
     int col_min = 1 << 30, col_max = -1;  // grid columns its cells reach
+    Box box;
   };
 
   // The levels a staircase model chained, from the first step.
@@ -82,6 +100,9 @@ class StaircaseDetector {
   // The model of the levels chained from the floor upward (sign +1) or downward (-1);
   // `chain` gets its levels (none when it is no staircase).
   StaircaseModel model_chain(int sign, Chain& chain) const;
+  // floor_beside_[k]: the height of the floor just before level k, for the levels that lie
+  // about a riser from floor_h (NaN for the others, and where no floor is seen there).
+  void floor_beside_levels(int sign, double floor_h, double lo, double hi) const;
   // Horizontal cells become step (a level either chain holds), floor (a level at the
   // tracked floor's height) or obstacle (any other level).
   void classify_levels(const Chain& up, const Chain& down);
@@ -117,6 +138,8 @@ class StaircaseDetector {
   std::vector<Region> regions_;
   std::vector<std::int32_t> region_level_;  // per region: level, -1 none
   std::vector<Level> levels_;
+  mutable std::vector<double> floor_beside_, floor_sum_, floor_weight_;  // per level
+  mutable std::vector<std::int32_t> wanted_;
   mutable std::vector<float> projections_;        // quantile work
   mutable std::vector<std::uint32_t> histogram_;  // pixel_quantiles work, 1 cm bins per band
   mutable std::array<std::uint32_t, kMaxBands> band_total_{};

@@ -63,7 +63,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(dropoff, t_gl_margin_m), STEPGUARD_FIELD(dropoff, t_gu_margin_m),
       STEPGUARD_FIELD(dropoff, t_rl), STEPGUARD_FIELD(dropoff, t_ru),
       STEPGUARD_FIELD(dropoff, min_valid_share), STEPGUARD_FIELD(dropoff, histogram_bin_m),
-      STEPGUARD_FIELD(dropoff, edge_row_share),
+      STEPGUARD_FIELD(dropoff, edge_row_share), STEPGUARD_FIELD(dropoff, corridor_half_width_m),
       STEPGUARD_FIELD(dropoff, min_resolvable_px),
       STEPGUARD_FIELD(accessible, enabled), STEPGUARD_FIELD(accessible, block_px),
       STEPGUARD_FIELD(accessible, fine_block_px), STEPGUARD_FIELD(accessible, angle_tolerance_deg),
@@ -75,6 +75,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(staircase, level_tolerance_m),
       STEPGUARD_FIELD(staircase, riser_min_m), STEPGUARD_FIELD(staircase, riser_max_m),
       STEPGUARD_FIELD(staircase, riser_tolerance_m), STEPGUARD_FIELD(staircase, min_step_width_m),
+      STEPGUARD_FIELD(staircase, min_flight_width_m),
       STEPGUARD_FIELD(staircase, min_level_area_m2), STEPGUARD_FIELD(staircase, image_cue),
       STEPGUARD_FIELD(staircase, image_cue_below_share),
       STEPGUARD_FIELD(obstacles, enabled), STEPGUARD_FIELD(obstacles, min_height_m),
@@ -86,6 +87,8 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(ground, angle_accel_dps2), STEPGUARD_FIELD(ground, rate_decay_s),
       STEPGUARD_FIELD(ground, gate_sigma),
       STEPGUARD_FIELD(ground, lost_after_s), STEPGUARD_FIELD(ground, max_residual_ratio),
+      STEPGUARD_FIELD(ground, attitude_tolerance_deg), STEPGUARD_FIELD(ground, attitude_rate_dps),
+      STEPGUARD_FIELD(ground, near_floor_tolerance_m),
       STEPGUARD_FIELD(ground, use_gait), STEPGUARD_FIELD(ground, use_gyro),
       STEPGUARD_FIELD(ground, gyro_noise_dps), STEPGUARD_FIELD(ground, gyro_bias_sigma_dps),
       STEPGUARD_FIELD(ground, gyro_bias_drift_dps),
@@ -96,6 +99,7 @@ const std::vector<FieldProbe>& field_probes() {
       STEPGUARD_FIELD(ground_fit, max_height_change_m),
       STEPGUARD_FIELD(ground_fit, max_tilt_change_deg),
       STEPGUARD_FIELD(ground_fit, max_roll_change_deg),
+      STEPGUARD_FIELD(ground_fit, near_floor_share),
       STEPGUARD_FIELD(gait, window_s), STEPGUARD_FIELD(gait, min_frequency_hz),
       STEPGUARD_FIELD(gait, max_frequency_hz), STEPGUARD_FIELD(gait, frequency_step_hz),
       STEPGUARD_FIELD(gait, pitch_harmonic), STEPGUARD_FIELD(gait, min_explained_share),
@@ -415,7 +419,7 @@ matcher:
   block_size_px: 9
   min_depth_m: 0.4
   max_depth_m: 8.5
-  uniqueness_ratio: 15
+  uniqueness_ratio: 20
   texture_threshold: 20
   prefilter_cap: 63
   speckle_window_px: 100
@@ -435,6 +439,7 @@ dropoff:
   min_valid_share: 0.5
   histogram_bin_m: 0.02
   edge_row_share: 0.3
+  corridor_half_width_m: 0.8
   min_resolvable_px: 0.3
 accessible:
   enabled: false
@@ -457,6 +462,7 @@ staircase:
   riser_max_m: 0.2
   riser_tolerance_m: 0.05
   min_step_width_m: 0.6
+  min_flight_width_m: 0.45
   min_level_area_m2: 0.02
   image_cue: false
   image_cue_below_share: 0.2
@@ -478,6 +484,9 @@ ground:
   gate_sigma: 5.0
   lost_after_s: 2.0
   max_residual_ratio: 4.0
+  attitude_tolerance_deg: 5.0
+  attitude_rate_dps: 80.0
+  near_floor_tolerance_m: 0.025
   use_gait: false
   use_gyro: false
   gyro_noise_dps: 2.0
@@ -494,6 +503,7 @@ ground_fit:
   max_height_change_m: 0.02
   max_tilt_change_deg: 12.0
   max_roll_change_deg: 10.0
+  near_floor_share: 0.3
 gait: {window_s: 5.0, min_frequency_hz: 0.5, max_frequency_hz: 1.6, frequency_step_hz: 0.01,
        pitch_harmonic: 1, min_explained_share: 0.6, still_amplitude_deg: 0.5,
        fit_interval_s: 0.1, max_rate_hz: 400.0}
@@ -565,7 +575,7 @@ log: {level: debug}
   expected.mount = {.camera_height_m = 1.1, .tilt_deg = 45.0, .roll_deg = -2.5};
   expected.rectifier = {.width_px = 640, .height_px = 480};
   expected.matcher = {.block_size_px = 9, .min_depth_m = 0.4, .max_depth_m = 8.5,
-                      .uniqueness_ratio = 15, .texture_threshold = 20, .prefilter_cap = 63,
+                      .uniqueness_ratio = 20, .texture_threshold = 20, .prefilter_cap = 63,
                       .speckle_window_px = 100, .speckle_range_px = 4};
   expected.matcher.engine = MatcherEngine::kOpenCvSgbm;
   expected.matcher.lr_max_diff_px = 2;
@@ -574,13 +584,15 @@ log: {level: debug}
   expected.matcher.band_follow_drops = false;
   expected.dropoff = {.danger_distance_m = 1.2, .warning_distance_m = 2.0, .t_gl_margin_m = 0.05,
                       .t_gu_margin_m = 0.06, .t_rl = 0.03, .t_ru = 0.04, .min_valid_share = 0.5,
-                      .histogram_bin_m = 0.02, .edge_row_share = 0.3, .min_resolvable_px = 0.3};
+                      .histogram_bin_m = 0.02, .edge_row_share = 0.3, .corridor_half_width_m = 0.8,
+                      .min_resolvable_px = 0.3};
   expected.accessible = {.enabled = false, .block_px = 24, .fine_block_px = 12,
                          .angle_tolerance_deg = 30.0, .gradient_ratio = 1.5,
                          .height_tolerance_m = 0.08, .min_valid_share = 0.4, .width_at_m = 1.2};
   expected.staircase = {.enabled = false, .every_n_frames = 3, .cell_px = 6, .max_range_m = 3.5,
                         .horizontal_deg = 10.0, .vertical_deg = 15.0, .level_tolerance_m = 0.03, .riser_min_m = 0.12,
                         .riser_max_m = 0.2, .riser_tolerance_m = 0.05, .min_step_width_m = 0.6,
+                        .min_flight_width_m = 0.45,
                         .min_level_area_m2 = 0.02, .image_cue = false,
                         .image_cue_below_share = 0.2};
   expected.obstacles = {.enabled = false, .min_height_m = 0.15, .max_height_m = 1.8,
@@ -588,13 +600,16 @@ log: {level: debug}
                         .min_area_m2 = 0.02};
   expected.ground = {.enabled = false, .height_noise_m = 0.008, .angle_noise_deg = 0.7,
                      .height_accel_mps2 = 2.0, .angle_accel_dps2 = 200.0, .rate_decay_s = 0.5, .gate_sigma = 5.0,
-                     .lost_after_s = 2.0, .max_residual_ratio = 4.0, .use_gait = false,
+                     .lost_after_s = 2.0, .max_residual_ratio = 4.0,
+                     .attitude_tolerance_deg = 5.0, .attitude_rate_dps = 80.0,
+                     .near_floor_tolerance_m = 0.025, .use_gait = false,
                      .use_gyro = false, .gyro_noise_dps = 2.0, .gyro_bias_sigma_dps = 5.0,
                      .gyro_bias_drift_dps = 0.1};
   expected.ground_fit = {.contamination = 0.6, .confidence = 0.995, .inlier_tolerance_m = 0.03,
                          .min_inlier_share = 0.4, .min_points = 80, .max_points = 2000,
                          .region_distance_m = 1.4, .max_height_change_m = 0.02,
-                         .max_tilt_change_deg = 12.0, .max_roll_change_deg = 10.0};
+                         .max_tilt_change_deg = 12.0, .max_roll_change_deg = 10.0,
+                         .near_floor_share = 0.3};
   expected.gait = {.window_s = 5.0, .min_frequency_hz = 0.5, .max_frequency_hz = 1.6,
                    .frequency_step_hz = 0.01, .pitch_harmonic = 1, .min_explained_share = 0.6,
                    .still_amplitude_deg = 0.5, .fit_interval_s = 0.1, .max_rate_hz = 400.0};

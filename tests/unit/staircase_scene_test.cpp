@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -172,6 +173,95 @@ TEST(StaircaseScene, DescendingStairsShowSeveralStepsLookingDownFromTheirTop) {
     EXPECT_LE(s.model.distance_m, v.at_m + 0.25);
     EXPECT_GE(s.frames_with_stairs, s.frames - 1);  // the arbiter confirms 3 of 5
   }
+}
+
+// Low risers (10 cm: the International Building Code's least, common on old and outdoor
+// flights) and narrow flights (0.6 m, a flight between walls or a side stair, here built of
+// boxes 0.6 m wide) are staircases like any other, up and down.
+TEST(StaircaseScene, LowRisersAndNarrowFlightsAreSteps) {
+  const Seen low_up = look({scenegen::stairs_up(1.5, 0.10, 0.28, 6)}, {});
+  ASSERT_EQ(low_up.model.direction, StairDirection::kUp);
+  EXPECT_GE(low_up.model.steps, 3);
+  EXPECT_NEAR(low_up.model.riser_m, 0.10, 0.015);
+  EXPECT_NEAR(low_up.model.tread_m, 0.28, 0.015);
+  EXPECT_NEAR(low_up.model.distance_m, 1.5, 0.075);
+  EXPECT_EQ(low_up.frames_with_stairs, low_up.frames);
+  const Seen low_down = look({scenegen::stairs(0.5, 0.10, 0.28, 6)}, {}, 45.0);
+  ASSERT_EQ(low_down.model.direction, StairDirection::kDown);
+  EXPECT_GE(low_down.model.steps, 2);
+  EXPECT_NEAR(low_down.model.riser_m, 0.10, 0.015);
+  EXPECT_EQ(low_down.frames_with_stairs, low_down.frames);
+  for (const double riser : {0.10, 0.17}) {
+    SCOPED_TRACE(riser);
+    std::vector<scenegen::Box> flight;
+    for (int i = 0; i < 5; ++i) {
+      flight.push_back({-0.3, 0.3, 1.5 + 0.28 * i, 4.0, riser * (i + 1)});
+    }
+    const Seen narrow = look({}, flight);
+    ASSERT_EQ(narrow.model.direction, StairDirection::kUp);
+    EXPECT_GE(narrow.model.steps, 2);
+    EXPECT_NEAR(narrow.model.riser_m, riser, 0.015);
+    EXPECT_NEAR(narrow.model.tread_m, 0.28, 0.015);
+    EXPECT_NEAR(narrow.model.width_m, 0.6, 0.1);
+    EXPECT_EQ(narrow.frames_with_stairs, narrow.frames);
+  }
+  // ... while low boxes, 8 to 12 cm tall and 40 to 50 cm wide, are no steps.
+  EXPECT_EQ(
+      look({},
+           {{-0.2, 0.2, 1.8, 2.2, 0.08}, {0.4, 0.8, 2.4, 2.8, 0.10}, {-0.9, -0.4, 1.6, 2.0, 0.12}})
+          .frames_with_stairs,
+      0);
+}
+
+// A flight's direction, frame by frame, while the rig sways (2 degrees of tilt at a step's
+// 1.8 Hz, 1 of roll at the stride's 0.9 Hz, which the ground tracker follows).
+struct Directions {
+  int up = 0, down = 0, flights_up = 0, flights_down = 0, frames = 0;
+};
+
+Directions directions_swaying(const std::vector<scenegen::Edge>& edges, double tilt_deg,
+                              int frames = 40) {
+  const scenegen::Scene scene = scene_of(edges, {}, tilt_deg);
+  testing::RenderedStages rendered(scene, config_for(scene));
+  Directions seen;
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / scene.rig.rate_hz;
+    scenegen::CameraPose pose = rendered.renderer().pose_at(0.0, 0.0);
+    pose.tilt_deg += 2.0 * std::sin(2.0 * std::numbers::pi * 1.8 * t);
+    pose.roll_deg += 1.0 * std::sin(2.0 * std::numbers::pi * 0.9 * t);
+    const StaircaseModel& m = rendered.look(pose).staircase;
+    if (i < 2) {
+      continue;  // the tracker's first fits
+    }
+    ++seen.frames;
+    seen.up += m.direction == StairDirection::kUp;
+    seen.down += m.direction == StairDirection::kDown;
+    seen.flights_up += m.direction == StairDirection::kUp && m.steps >= 2;
+    seen.flights_down += m.direction == StairDirection::kDown && m.steps >= 2;
+  }
+  std::printf("  %.0f deg: up %d (flights %d), down %d (flights %d) of %d frames\n", tilt_deg,
+              seen.up, seen.flights_up, seen.down, seen.flights_down, seen.frames);
+  return seen;
+}
+
+// A flight down is never "up" and a flight up never a flight "down", seen from the top of a
+// descending flight looking 40 to 45 degrees down, and before an ascending one, while the
+// rig sways. (A single step down on a frame whose floor the tracker holds a few degrees off
+// is no flight: the arbiter tells a flight down from two steps, a single one is the
+// drop-off classifier's curb.)
+TEST(StaircaseScene, AFlightsDirectionIsNeverConfusedWhileTheRigSways) {
+  struct Viewpoint {
+    double tilt_deg, at_m;
+  };
+  for (const Viewpoint v : {Viewpoint{45.0, 0.5}, Viewpoint{45.0, 0.7}, Viewpoint{40.0, 0.7}}) {
+    SCOPED_TRACE(::testing::Message() << "down, " << v.tilt_deg << " deg from " << v.at_m << " m");
+    const Directions d = directions_swaying({scenegen::stairs(v.at_m, 0.17, 0.28, 6)}, v.tilt_deg);
+    EXPECT_EQ(d.up, 0);
+    EXPECT_GE(2 * d.flights_down, d.frames);
+  }
+  const Directions up = directions_swaying({scenegen::stairs_up(1.5, 0.17, 0.30, 5)}, 20.0);
+  EXPECT_EQ(up.flights_down, 0);
+  EXPECT_GE(2 * up.flights_up, up.frames);
 }
 
 TEST(StaircaseScene, NoStaircaseOnFloorsWallsAndBoxes) {
