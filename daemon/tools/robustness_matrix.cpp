@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "daemon/tools/eval_scene.h"
+#include "daemon/tools/svg_plot.h"
 
 namespace stepguard {
 
@@ -50,29 +51,6 @@ std::vector<std::string> split(const std::string& text, char separator) {
     parts.push_back(part);
   }
   return parts;
-}
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // A rate as text, "-" where it has no frames.
@@ -280,11 +258,11 @@ void robustness_section(std::ostringstream& html, const std::vector<RobustnessMa
     html << "<h3>" << m.width_px << "&times;" << m.height_px
          << "</h3><table><tr><th>impairment</th>";
     for (const std::string& severity : m.severities) {
-      html << "<th>" << escape(severity) << "</th>";
+      html << "<th>" << escape_xml(severity) << "</th>";
     }
     html << "</tr>";
     for (const std::string& axis : m.axes) {
-      html << "<tr><td>" << escape(axis) << "</td>";
+      html << "<tr><td>" << escape_xml(axis) << "</td>";
       for (const std::string& severity : m.severities) {
         const RobustnessCell* c = m.cell(axis, severity);
         if (c == nullptr) {
@@ -296,7 +274,7 @@ void robustness_section(std::ostringstream& html, const std::vector<RobustnessMa
              << (v == Verdict::kMisses ? " class=\"miss\""
                  : v == Verdict::kTold ? " class=\"told\""
                                        : "")
-             << ">" << escape(c->walks.label) << "<br>recall " << rate(c->danger_recall(), 3)
+             << ">" << escape_xml(c->walks.label) << "<br>recall " << rate(c->danger_recall(), 3)
              << "<br>false danger " << rate(c->false_danger(), 1, 100.0) << " %<br>unknown "
              << rate(c->unknown(), 1, 100.0) << " %</td>";
       }
